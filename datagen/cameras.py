@@ -1,0 +1,50 @@
+"""Pinhole cameras in the OpenCV convention (x right, y down, z forward) and their Mitsuba equivalents."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+FLIP_XY = np.diag([-1.0, -1.0, 1.0, 1.0])   # OpenCV camera frame <-> Mitsuba's (x left, y up, z forward)
+
+
+def look_at(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
+    """OpenCV world-to-camera 4x4 for a camera at `eye` looking at `target`; `up` picks the roll."""
+    eye, target, up = (np.asarray(v, dtype=np.float64) for v in (eye, target, up))
+    forward = target - eye
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, up)
+    if np.linalg.norm(right) < 1e-9:
+        raise ValueError("camera up vector is parallel to the viewing direction")
+    right /= np.linalg.norm(right)
+    down = np.cross(forward, right)
+    c2w = np.eye(4)
+    c2w[:3, 0], c2w[:3, 1], c2w[:3, 2], c2w[:3, 3] = right, down, forward, eye
+    return invert_rigid(c2w)
+
+
+def invert_rigid(m: np.ndarray) -> np.ndarray:
+    r, t = m[:3, :3], m[:3, 3]
+    out = np.eye(4)
+    out[:3, :3] = r.T
+    out[:3, 3] = -r.T @ t
+    return out
+
+
+def intrinsics(width: int, height: int, fov_x_deg: float) -> np.ndarray:
+    """K in pixels with pixel (0,0)'s centre at (0,0): what Mitsuba's perspective camera (fov_axis x) images."""
+    fx = width / (2.0 * math.tan(math.radians(fov_x_deg) / 2.0))
+    return np.array([[fx, 0.0, width / 2.0 - 0.5], [0.0, fx, height / 2.0 - 0.5], [0.0, 0.0, 1.0]])
+
+
+def mitsuba_to_world(world_to_camera: np.ndarray) -> np.ndarray:
+    """Mitsuba sensor to_world from an OpenCV world-to-camera matrix."""
+    return invert_rigid(np.asarray(world_to_camera, dtype=np.float64)) @ FLIP_XY
+
+
+def pixel_rays(K: np.ndarray, world_to_camera: np.ndarray, width: int, height: int):
+    """Origin (3,) and unnormalised world directions (H*W, 3) through every pixel centre, with camera z = 1."""
+    v, u = np.mgrid[0:height, 0:width].astype(np.float64)
+    cam = np.stack([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], np.ones_like(u)], -1).reshape(-1, 3)
+    c2w = invert_rigid(np.asarray(world_to_camera, dtype=np.float64))
+    return c2w[:3, 3].copy(), cam @ c2w[:3, :3].T

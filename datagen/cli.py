@@ -1,0 +1,104 @@
+"""The `datagen` command line."""
+from __future__ import annotations
+
+import logging
+import sys
+from pathlib import Path
+
+import click
+
+from . import __version__
+
+
+def _resolution(ctx, param, value):
+    if value is None:
+        return None
+    try:
+        w, h = (int(v) for v in value.lower().split("x"))
+        if w <= 0 or h <= 0:
+            raise ValueError
+        return w, h
+    except ValueError:
+        raise click.BadParameter(f"expected WIDTHxHEIGHT with positive integers, got {value!r}") from None
+
+
+def _setup_backend(variant: str | None):
+    from . import backend
+
+    try:
+        return backend.activate(variant)
+    except ValueError as e:
+        raise click.UsageError(str(e)) from None
+
+
+@click.group()
+@click.version_option(__version__)
+@click.option("-v", "--verbose", is_flag=True, help="debug logging")
+def main(verbose: bool) -> None:
+    """Synthetic, physically rendered training data for seeing through barriers and into transparent objects."""
+    logging.basicConfig(level=logging.DEBUG if verbose else logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+
+
+@main.command()
+@click.option("--recipe", "recipe_path", required=True, type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--scenes", type=click.IntRange(min=1), required=True, help="number of scenes (indices 0..N-1)")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
+@click.option("--spp", type=click.IntRange(min=1), default=None, help="samples per pixel (overrides the recipe)")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="dataset seed")
+@click.option("--resolution", callback=_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
+@click.option("--variant", default=None, help="Mitsuba variant (default: cuda, else llvm, else scalar spectral)")
+@click.option("--no-progress", is_flag=True, help="no progress bar")
+def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress):
+    """Generate scenes 0..SCENES-1 of RECIPE into OUT/scenes/; complete scenes are skipped (resume)."""
+    from .assets import AssetError, load_catalog
+    from .executors import run_local
+    from .recipe import RecipeError, load_recipe
+
+    try:
+        recipe = load_recipe(recipe_path).with_overrides(spp=spp, resolution=resolution)
+        catalog = load_catalog()
+        catalog.resolve_pool(recipe.objects.pool, where=f"{recipe_path}: objects.pool")
+    except (RecipeError, AssetError) as e:
+        raise click.ClickException(str(e)) from None
+    backend = _setup_backend(variant)
+    header = {"recipe": str(recipe_path), "recipe_hash": recipe.digest(), "seed": seed, "variant": backend.variant}
+    outcomes = run_local(recipe, catalog, seed, list(range(scenes)), out, header, progress=not no_progress)
+    failed = [o for o in outcomes if not o.ok]
+    click.echo(f"{len(outcomes) - len(failed)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
+               f"{scenes - len(outcomes)} already complete")
+    if failed:
+        click.echo(f"failed scenes {[o.index for o in failed]}: see {out / 'runs'}", err=True)
+        sys.exit(1)
+
+
+@main.command()
+@click.argument("scene_json", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
+@click.option("--variant", default=None, help="Mitsuba variant")
+def rerender(scene_json, out, variant):
+    """Re-render one scene exactly from its scene.json into OUT/scenes/."""
+    from pydantic import ValidationError
+
+    from .assets import load_catalog
+    from .pipeline import render_spec
+    from .recipe import format_errors
+    from .spec import SceneSpec
+    from .writers.scene_dir import write_scene
+
+    try:
+        spec = SceneSpec.from_json(scene_json.read_text())
+    except ValidationError as e:
+        raise click.ClickException(format_errors(scene_json, e, SceneSpec)) from None
+    _setup_backend(variant)
+    written = write_scene(out, render_spec(spec, load_catalog()))
+    click.echo(f"scene {spec.scene_index} " + (f"written to {written}" if written else f"already complete in {out}"))
+
+
+@main.command()
+@click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
+def preview(directory):
+    """Write a contact sheet per scene to DIR/previews/{index}.png (RGB, depth, instance, material)."""
+    from .preview import write_previews
+
+    paths = write_previews(directory)
+    click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")

@@ -1,0 +1,50 @@
+"""Run many scenes: skip complete ones (resume), retry inside each scene, log every outcome, show progress."""
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+
+from tqdm import tqdm
+
+from .assets import Catalog
+from .pipeline import Outcome, generate_scene
+from .recipe import Recipe
+from .runlog import RunLog
+from .writers.scene_dir import is_complete, remove_stale_temps
+
+log = logging.getLogger("datagen.executors")
+
+
+def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: list[int], out: Path, header: dict,
+              progress: bool = True) -> list[Outcome]:
+    """Generate `indices` into `out` in this process, in order. Complete scenes are skipped, so a killed run
+    started again continues where it stopped; partial temp dirs from the killed run are removed first."""
+    out = Path(out)
+    removed = remove_stale_temps(out)
+    if removed:
+        log.info("removed %d incomplete scene dir(s) left by an earlier run", removed)
+    todo = [i for i in indices if not is_complete(out, i)]
+    if len(todo) < len(indices):
+        log.info("%d of %d scenes already complete in %s: skipping them", len(indices) - len(todo), len(indices), out)
+    runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo)})
+    recipe_hash = recipe.digest()
+    outcomes = []
+    started = time.perf_counter()
+    bar = tqdm(total=len(todo), unit="scene", disable=not progress or not todo, dynamic_ncols=True,
+               bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} scenes [{elapsed}<{remaining}{postfix}]")
+    try:
+        for index in todo:
+            outcome = generate_scene(recipe, catalog, seed, index, out, recipe_hash)
+            outcomes.append(outcome)
+            runlog.scene(outcome)
+            if not outcome.ok:
+                log.warning("scene %d failed after %d attempts: %s", index, outcome.attempts, outcome.error)
+            bar.update(1)
+            bar.set_postfix_str(f"{60 * len(outcomes) / (time.perf_counter() - started):.2f} scenes/min", refresh=True)
+    finally:
+        bar.close()
+        failed = [o.index for o in outcomes if not o.ok]
+        runlog.close({"done": sum(o.ok for o in outcomes), "failed": failed,
+                      "seconds": time.perf_counter() - started})
+    return outcomes

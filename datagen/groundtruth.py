@@ -1,0 +1,99 @@
+"""Ground truth by ray casting: one ray through each pixel centre, never averaged across edges."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .cameras import pixel_rays
+from .render import LoadedScene
+from .spec import CameraSpec
+
+
+@dataclass(frozen=True)
+class GroundTruth:
+    depth: np.ndarray      # H x W float32 planar z (m), 0 = no hit
+    instance: np.ndarray   # H x W uint16
+    semantic: np.ndarray   # H x W uint16
+    material: np.ndarray   # H x W uint8
+    normal: np.ndarray     # H x W x 3 float32, unit, OpenCV camera frame, facing the camera; 0 where no hit
+
+
+@dataclass(frozen=True)
+class Hits:
+    valid: np.ndarray      # (N,) bool
+    points: np.ndarray     # (N, 3) float64 world
+    normals: np.ndarray    # (N, 3) float64 world geometric normals
+    shape: np.ndarray      # (N,) int index into scene.shapes(), -1 = none
+
+
+def intersect(scene, origin: np.ndarray, directions: np.ndarray) -> Hits:
+    """First hits of rays from one origin; vectorised on JIT variants, a loop on scalar ones."""
+    import drjit as dr
+    import mitsuba as mi
+
+    n = len(directions)
+    unit = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    if not mi.variant().startswith("scalar"):
+        o = np.broadcast_to(origin, (n, 3))
+        ray = mi.Ray3f(mi.Point3f(*(mi.Float(np.ascontiguousarray(o[:, k], dtype=np.float32)) for k in range(3))),
+                       mi.Vector3f(*(mi.Float(np.ascontiguousarray(unit[:, k], dtype=np.float32)) for k in range(3))))
+        si = scene.ray_intersect(ray)
+        valid = np.array(si.is_valid(), dtype=bool)
+        points = np.stack([np.array(si.p[k], dtype=np.float64) for k in range(3)], -1)
+        normals = np.stack([np.array(si.n[k], dtype=np.float64) for k in range(3)], -1)
+        # a ShapePtr is a registry id on JIT backends; map it to the index in scene.shapes()
+        registry = np.array(dr.reinterpret_array(mi.UInt32, scene.shapes_dr()), dtype=np.int64)
+        lut = np.full(registry.max() + 2, -1, dtype=np.int64)
+        lut[registry] = np.arange(len(registry))
+        hit_ids = np.array(dr.reinterpret_array(mi.UInt32, si.shape), dtype=np.int64)
+        shape = np.where(valid, lut[np.clip(hit_ids, 0, len(lut) - 1)], -1)
+        return Hits(valid, points, normals, shape)
+    by_name = {s.id(): k for k, s in enumerate(scene.shapes())}
+    valid = np.zeros(n, dtype=bool)
+    points = np.zeros((n, 3))
+    normals = np.zeros((n, 3))
+    shape = np.full(n, -1, dtype=np.int64)
+    o = mi.Point3f(*origin.tolist())
+    for k in range(n):
+        si = scene.ray_intersect(mi.Ray3f(o, mi.Vector3f(*unit[k].tolist())))
+        if si.is_valid():
+            valid[k] = True
+            points[k] = (si.p[0], si.p[1], si.p[2])
+            normals[k] = (si.n[0], si.n[1], si.n[2])
+            shape[k] = by_name[si.shape.id()]
+    return Hits(valid, points, normals, shape)
+
+
+def cast(loaded: LoadedScene, camera: CameraSpec) -> GroundTruth:
+    H, W = camera.height, camera.width
+    K = np.asarray(camera.K)
+    w2c = np.asarray(camera.world_to_camera)
+    origin, directions = pixel_rays(K, w2c, W, H)
+    hits = intersect(loaded.scene, origin, directions)
+
+    shapes = loaded.scene.shapes()
+    table = np.zeros((len(shapes) + 1, 3), dtype=np.int64)   # last row: no hit
+    for k, s in enumerate(shapes):
+        label = loaded.labels.get(s.id())
+        if label is None:
+            raise KeyError(f"shape {s.id()!r} has no ground-truth label")
+        table[k] = (label.instance, label.semantic, label.material)
+    rows = np.where(hits.valid, hits.shape, len(shapes))
+    labels = table[rows]
+
+    forward = w2c[2, :3]
+    z = (hits.points - origin) @ forward
+    valid = hits.valid & (z > 0)
+    n_cam = hits.normals @ w2c[:3, :3].T
+    n_cam /= np.maximum(np.linalg.norm(n_cam, axis=1, keepdims=True), 1e-12)
+    p_cam = (hits.points - origin) @ w2c[:3, :3].T
+    facing = np.sum(n_cam * p_cam, axis=1) > 0
+    n_cam[facing] *= -1
+    return GroundTruth(
+        depth=np.where(valid, z, 0.0).astype(np.float32).reshape(H, W),
+        instance=np.where(valid, labels[:, 0], 0).astype(np.uint16).reshape(H, W),
+        semantic=np.where(valid, labels[:, 1], 0).astype(np.uint16).reshape(H, W),
+        material=np.where(valid, labels[:, 2], 0).astype(np.uint8).reshape(H, W),
+        normal=np.where(valid[:, None], n_cam, 0.0).astype(np.float32).reshape(H, W, 3),
+    )

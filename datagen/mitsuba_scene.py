@@ -1,0 +1,105 @@
+"""SceneSpec -> Mitsuba scene dict: a pure function of the spec (needs only an active variant, no rendering)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assets import Catalog, MeshData
+from .cameras import mitsuba_to_world
+from .geometry import object_geometry
+from .materials import to_mitsuba
+from .spec import CameraSpec, SceneSpec
+from .transforms import apply
+
+
+@dataclass(frozen=True)
+class Label:
+    """What ground truth reports for a surface hit on one shape."""
+
+    instance: int
+    semantic: int
+    material: int
+
+
+def shape_key(instance_id: int) -> str:
+    return f"obj_{instance_id:05d}"
+
+
+def _mesh(name: str, data: MeshData, pose: np.ndarray, bsdf: dict):
+    import mitsuba as mi
+
+    props = mi.Properties()
+    props["bsdf"] = mi.load_dict(bsdf)
+    vertices = apply(pose, data.vertices)
+    normals = data.normals.astype(np.float64) @ pose[:3, :3].T   # rigid pose: rotate normals alike
+    mesh = mi.Mesh(name, len(vertices), len(data.faces), props=props, has_vertex_normals=True)
+    params = mi.traverse(mesh)
+    params["vertex_positions"] = mi.Float(np.ascontiguousarray(vertices, dtype=np.float32).ravel())
+    params["vertex_normals"] = mi.Float(np.ascontiguousarray(normals, dtype=np.float32).ravel())
+    params["faces"] = mi.UInt32(np.ascontiguousarray(data.faces, dtype=np.uint32).ravel())
+    params.update()
+    return mesh
+
+
+def sensor_dict(camera: CameraSpec) -> dict:
+    import mitsuba as mi
+
+    return {
+        "type": "perspective", "fov": camera.fov_x_deg, "fov_axis": "x", "near_clip": 0.01, "far_clip": 1000.0,
+        "to_world": mi.ScalarTransform4f(mitsuba_to_world(np.asarray(camera.world_to_camera)).tolist()),
+        "film": {"type": "hdrfilm", "width": camera.width, "height": camera.height, "pixel_format": "rgb"},
+        "sampler": {"type": "independent"},
+    }
+
+
+def environment_dict(spec: SceneSpec) -> dict:
+    import mitsuba as mi
+
+    env = spec.lights.environment
+    if env.type == "hdri":
+        # Mitsuba's envmap has +y up; our world is z up
+        to_world = mi.ScalarTransform4f().rotate([0, 0, 1], env.rotation_deg).rotate([1, 0, 0], 90)
+        return {"type": "envmap", "filename": env.path, "scale": env.radiance, "to_world": to_world}
+    return {"type": "constant", "radiance": {"type": "rgb", "value": [env.radiance] * 3}}
+
+
+def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str, Label]]:
+    """The Mitsuba dict of a scene (one sensor per camera, in order) and the label of every shape key."""
+    import mitsuba as mi
+
+    scene: dict = {"type": "scene",
+                   "integrator": {"type": "path", "max_depth": spec.render.max_depth, "rr_depth": 8}}
+    labels: dict[str, Label] = {}
+    for camera in spec.cameras:
+        scene[f"sensor_{camera.name}"] = sensor_dict(camera)
+    scene["environment"] = environment_dict(spec)
+
+    floor = spec.floor
+    scene["floor"] = {
+        "type": "rectangle", "bsdf": to_mitsuba(floor.material),
+        "to_world": mi.ScalarTransform4f().translate([0, 0, floor.height]).scale([floor.half_extent] * 2 + [1]),
+    }
+    labels["floor"] = Label(floor.instance_id, floor.semantic_id, floor.material_class)
+
+    for obj in spec.objects:
+        key = shape_key(obj.instance_id)
+        geo = object_geometry(obj, catalog)
+        pose = np.asarray(obj.pose, dtype=np.float64)
+        if geo.sphere_radius is not None:
+            scene[key] = {"type": "sphere", "center": pose[:3, 3].tolist(), "radius": geo.sphere_radius,
+                          "bsdf": to_mitsuba(obj.material)}
+        else:
+            scene[key] = _mesh(key, geo.mesh, pose, to_mitsuba(obj.material))
+        labels[key] = Label(obj.instance_id, obj.semantic_id, obj.material_class)
+
+    light = spec.lights.sphere
+    if light is not None:
+        scene["light"] = {"type": "sphere", "center": list(light.position), "radius": light.radius,
+                          "emitter": {"type": "area", "radiance": {"type": "rgb", "value": list(light.radiance)}}}
+        labels["light"] = Label(0, int(_class_id(spec, "light")), 0)
+    return scene, labels
+
+
+def _class_id(spec: SceneSpec, name: str) -> int:
+    return next(int(k) for k, v in spec.classes["semantic"].items() if v == name)

@@ -1,0 +1,151 @@
+"""settle(spec) -> spec with resting poses: a PyBullet drop on its own DIRECT client, fixed step, deterministic."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+import trimesh
+
+from .assets import Catalog
+from .geometry import ObjectGeometry, object_geometry, primitive_geometry
+from .recipe import PhysicsCfg
+from .spec import ObjectSpec, PhysicsRecord, SceneSpec, matrix
+from .transforms import apply, matrix_to_quat, quat_to_matrix, rigid
+
+DENSITY = 400.0        # kg/m^3: mass only sets how items push each other; contacts do not depend on it much
+MIN_MASS = 0.01
+
+
+class SceneRejected(RuntimeError):
+    """The sampled layout cannot be used (still moving, left the tote, ...): retry with another sub-seed."""
+
+
+@dataclass(frozen=True)
+class Collider:
+    """A dynamic item's collision hull, centred at its centre of mass."""
+
+    hull_vertices: np.ndarray   # (N, 3) in object coordinates
+    com: np.ndarray             # (3,) centre of mass in object coordinates
+    sphere_radius: float | None
+    mass: float
+
+
+def collider(geo: ObjectGeometry) -> Collider:
+    if geo.sphere_radius is not None:
+        r = geo.sphere_radius
+        return Collider(geo.mesh.vertices, np.zeros(3), r, max(DENSITY * 4 / 3 * np.pi * r**3, MIN_MASS))
+    hull = trimesh.Trimesh(geo.mesh.vertices, geo.mesh.faces, process=False).convex_hull
+    com = np.asarray(hull.center_mass if hull.volume > 1e-12 else hull.vertices.mean(axis=0))
+    return Collider(np.asarray(hull.vertices), com, None, max(DENSITY * float(hull.volume), MIN_MASS))
+
+
+def _collision_shape(c: Collider, client: int) -> int:
+    if c.sphere_radius is not None:
+        return p.createCollisionShape(p.GEOM_SPHERE, radius=c.sphere_radius, physicsClientId=client)
+    return p.createCollisionShape(p.GEOM_MESH, vertices=(c.hull_vertices - c.com).tolist(), physicsClientId=client)
+
+
+def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tuple[int, Collider]]:
+    """Floor, containers (static boxes) and items (dynamic hulls) at their spec poses; item id -> (body, collider)."""
+    p.setGravity(0, 0, -9.81, physicsClientId=client)
+    plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
+    p.createMultiBody(0, plane, basePosition=(0, 0, spec.floor.height), physicsClientId=client)
+    for obj in spec.objects:
+        if obj.role != "container":
+            continue
+        pose = np.asarray(obj.pose)
+        for box in primitive_geometry(obj.primitive).boxes:
+            shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=box.half, physicsClientId=client)
+            p.createMultiBody(0, shape, basePosition=apply(pose, np.array([box.centre]))[0].tolist(),
+                              baseOrientation=matrix_to_quat(pose[:3, :3]).tolist(), physicsClientId=client)
+    bodies = {}
+    for obj in spec.items():
+        c = collider(object_geometry(obj, catalog))
+        pose = np.asarray(obj.pose)
+        body = p.createMultiBody(c.mass, _collision_shape(c, client), basePosition=apply(pose, c.com[None])[0].tolist(),
+                                 baseOrientation=matrix_to_quat(pose[:3, :3]).tolist(), physicsClientId=client)
+        bodies[obj.instance_id] = (body, c)
+    return bodies
+
+
+def body_pose(body: int, c: Collider, client: int) -> np.ndarray:
+    """Mesh-to-world pose of a body (PyBullet reports its centre-of-mass frame)."""
+    pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=client)
+    return rigid(quat_to_matrix(quat), pos) @ rigid(None, -c.com)
+
+
+def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
+    """Drop the items until every one is at rest; reject a scene whose items keep moving or leave the tote."""
+    client = p.connect(p.DIRECT)
+    try:
+        p.setPhysicsEngineParameter(fixedTimeStep=cfg.time_step, deterministicOverlappingPairs=1, physicsClientId=client)
+        bodies = build_world(spec, catalog, client)
+        for body, _ in bodies.values():
+            p.changeDynamics(body, -1, lateralFriction=cfg.friction, rollingFriction=1e-4, spinningFriction=1e-4,
+                             physicsClientId=client)
+        min_steps = int(0.25 / cfg.time_step)   # items start at rest in the air: do not call that settled
+        settled, step = False, 0
+        while step < cfg.max_steps:
+            p.stepSimulation(physicsClientId=client)
+            step += 1
+            if step >= min_steps and step % cfg.check_every == 0 and _at_rest(bodies, cfg, client):
+                settled = True
+                break
+        if not settled:
+            raise SceneRejected(f"items still moving after {cfg.max_steps} steps")
+        poses = {iid: body_pose(body, c, client) for iid, (body, c) in bodies.items()}
+    finally:
+        p.disconnect(client)
+    objects = tuple(o.model_copy(update={"pose": matrix(poses[o.instance_id])}) if o.instance_id in poses else o
+                    for o in spec.objects)
+    settled_spec = spec.model_copy(update={"objects": objects, "physics": PhysicsRecord(steps=step, settled=True)})
+    outside = outside_container(settled_spec, catalog, cfg.containment_tolerance)
+    if outside:
+        raise SceneRejected(f"items {outside} ended outside the tote")
+    return settled_spec
+
+
+def _at_rest(bodies, cfg: PhysicsCfg, client: int) -> bool:
+    for body, _ in bodies.values():
+        lin, ang = p.getBaseVelocity(body, physicsClientId=client)
+        if np.linalg.norm(lin) > cfg.linear_threshold or np.linalg.norm(ang) > cfg.angular_threshold:
+            return False
+    return True
+
+
+def outside_container(spec: SceneSpec, catalog: Catalog, tolerance: float) -> list[int]:
+    """Items whose hull leaves the tote's inner footprint, sinks below its floor, or whose centre of mass is above
+    the rim (an item may stick out of a full tote, but must rest in it)."""
+    tote = next(o for o in spec.objects if o.role == "container")
+    inner = np.asarray(tote.primitive.inner_size)
+    to_tote = np.linalg.inv(np.asarray(tote.pose))
+    bad = []
+    for obj in spec.items():
+        c = collider(object_geometry(obj, catalog))
+        local = apply(to_tote @ np.asarray(obj.pose), c.hull_vertices)
+        com = apply(to_tote @ np.asarray(obj.pose), c.com[None])[0]
+        if c.sphere_radius is not None:
+            lo, hi = com - c.sphere_radius, com + c.sphere_radius
+        else:
+            lo, hi = local.min(axis=0), local.max(axis=0)
+        inside = (np.all(np.abs(lo[:2]) <= inner[:2] / 2 + tolerance) and np.all(np.abs(hi[:2]) <= inner[:2] / 2 + tolerance)
+                  and lo[2] >= -tolerance and com[2] <= inner[2])
+        if not inside:
+            bad.append(obj.instance_id)
+    return bad
+
+
+def max_penetration(spec: SceneSpec, catalog: Catalog) -> float:
+    """Deepest overlap (m, >= 0) between any two bodies of a settled scene, from PyBullet's closest points."""
+    client = p.connect(p.DIRECT)
+    try:
+        bodies = build_world(spec, catalog, client)
+        p.performCollisionDetection(physicsClientId=client)
+        deepest = 0.0
+        for body, _ in bodies.values():
+            for contact in p.getContactPoints(bodyA=body, physicsClientId=client):
+                deepest = max(deepest, -contact[8])
+        return deepest
+    finally:
+        p.disconnect(client)

@@ -1,0 +1,22 @@
+"""A rendered scene as plain arrays plus its spec: what writers take (they never see renderer state)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .groundtruth import GroundTruth
+from .spec import CameraSpec, SceneSpec
+
+
+@dataclass(frozen=True)
+class ViewSample:
+    camera: CameraSpec
+    rgb: np.ndarray          # H x W x 3 float32 linear radiance
+    gt: GroundTruth
+
+
+@dataclass(frozen=True)
+class Sample:
+    spec: SceneSpec
+    views: tuple[ViewSample, ...]

@@ -1,0 +1,107 @@
+"""sample(recipe, catalog, seed, index) -> SceneSpec: layout, materials, lights and cameras before physics."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import __version__
+from .assets import Catalog, load_mesh
+from .cameras import intrinsics, look_at
+from .materials import diffuse, sample_material
+from .recipe import Recipe
+from .seeding import render_seed, stream
+from .spec import (MATERIAL_CLASSES, CameraSpec, EnvironmentSpec, FloorSpec, LightsSpec, ObjectSpec, Primitive,
+                   RenderSpec, SceneSpec, SphereLightSpec, matrix)
+from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
+
+
+def _item_shape(entry, size: float, rng: np.random.Generator):
+    """(scale, primitive, bbox centre in object coords, bounding radius) of one item of target size `size`."""
+    if entry.source == "procedural":
+        if entry.primitive == "box":
+            dims = (size, size * rng.uniform(0.4, 1.0), size * rng.uniform(0.3, 1.0))
+            prim = Primitive(type="box", size=tuple(float(d) for d in dims))
+        elif entry.primitive == "sphere":
+            prim = Primitive(type="sphere", radius=float(size * rng.uniform(0.25, 0.5)))
+            dims = (2 * prim.radius,) * 3
+        else:
+            prim = Primitive(type="cylinder", radius=float(size * rng.uniform(0.2, 0.4)), height=float(size))
+            dims = (2 * prim.radius, 2 * prim.radius, prim.height)
+        return 1.0, prim, np.zeros(3), 0.5 * float(np.linalg.norm(dims))
+    mesh = load_mesh(entry)
+    scale = size / mesh.max_extent
+    lo, hi = mesh.bounds * scale
+    return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo))
+
+
+def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int, attempt: int = 0,
+                 recipe_hash: str | None = None) -> SceneSpec:
+    layout = stream(dataset_seed, index, "layout", attempt)
+    mats = stream(dataset_seed, index, "materials", attempt)
+    lighting = stream(dataset_seed, index, "lighting", attempt)
+    cams = stream(dataset_seed, index, "cameras", attempt)
+
+    # the tote stands on the floor (z = 0); its origin is the centre of the inner floor's top face
+    inner = tuple(float(v) for v in recipe.tote.inner_size.sample(layout))
+    wall = float(recipe.tote.wall_thickness.sample(layout))
+    yaw = math.radians(float(recipe.tote.yaw_deg.sample(layout)))
+    tote_pose = rigid(rot_z(yaw), (0.0, 0.0, wall))
+    pool = catalog.resolve_pool(recipe.objects.pool)
+    families = sorted(recipe.objects.materials)
+    weights = np.array([recipe.objects.materials[f] for f in families], dtype=np.float64)
+
+    objects = []
+    z = inner[2] + recipe.objects.drop_gap   # spawn spheres are stacked above the rim: no initial overlap
+    count = int(recipe.objects.count.sample(layout))
+    for k in range(count):
+        entry = catalog.entries[pool[int(layout.integers(len(pool)))]]
+        scale, prim, centre, radius = _item_shape(entry, float(recipe.objects.size.sample(layout)), layout)
+        margin = np.maximum(np.array(inner[:2]) / 2 - radius, 0.0)
+        spot_local = np.array([layout.uniform(-margin[0], margin[0]), layout.uniform(-margin[1], margin[1]), z + radius])
+        z += 2 * radius + recipe.objects.drop_gap
+        rotation = quat_to_matrix(random_quaternion(layout))
+        spot = apply(tote_pose, spot_local[None])[0]
+        pose = rigid(rotation, spot - rotation @ centre)   # bbox centre lands on the spawn point
+        family = families[int(mats.choice(len(families), p=weights / weights.sum()))]
+        material = sample_material(family, mats)
+        objects.append(ObjectSpec(instance_id=k + 1, asset_id=entry.asset_id, category=entry.category,
+                                  semantic_id=catalog.semantic_id(entry.category), material_class=material.material_class,
+                                  scale=scale, pose=matrix(pose), material=material, primitive=prim))
+    tote_material = diffuse(recipe.tote.color.sample(mats))
+    objects.append(ObjectSpec(instance_id=count + 1, asset_id="tote", category="tote", role="container",
+                              semantic_id=catalog.semantic_id("tote"), material_class=tote_material.material_class,
+                              pose=matrix(tote_pose), material=tote_material,
+                              primitive=Primitive(type="tote", inner_size=inner, wall_thickness=wall)))
+    floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
+                      material=diffuse(recipe.floor.color.sample(mats)))
+
+    env_cfg = recipe.lighting.environment
+    environment = EnvironmentSpec(type=env_cfg.type, radiance=float(env_cfg.radiance.sample(lighting)),
+                                  path=env_cfg.path, rotation_deg=float(env_cfg.rotation_deg.sample(lighting)))
+    sphere = None
+    if recipe.lighting.sphere is not None:
+        s = recipe.lighting.sphere
+        offset = s.offset_xy.sample(lighting)
+        radiance = float(s.radiance.sample(lighting)) * np.asarray(s.color.sample(lighting))
+        sphere = SphereLightSpec(position=(float(offset[0]), float(offset[1]), float(s.height.sample(lighting))),
+                                 radius=float(s.radius.sample(lighting)), radiance=tuple(float(v) for v in radiance))
+
+    cam = recipe.camera
+    width, height = cam.resolution
+    jitter = np.asarray(cam.xy_jitter.sample(cams))
+    eye = (float(jitter[0]), float(jitter[1]), float(cam.height.sample(cams)))
+    target = np.array([0.0, 0.0, wall]) + np.asarray(cam.target_jitter.sample(cams))
+    w2c = look_at(eye, target, up=(0.0, 1.0, 0.0))
+    camera = CameraSpec(name="cam0", width=width, height=height, fov_x_deg=cam.fov_deg,
+                        K=matrix(intrinsics(width, height, cam.fov_deg)), world_to_camera=matrix(w2c))
+
+    return SceneSpec(
+        code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
+        dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=("cam0",),
+        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
+                          seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr),
+        floor=floor, objects=tuple(objects), lights=LightsSpec(environment=environment, sphere=sphere),
+        cameras=(camera,),
+        classes={"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}},
+    )

@@ -1,0 +1,141 @@
+"""SceneSpec: the frozen, JSON-serialisable description of one scene. Every stage is a function of it, and
+scene.json is exactly its JSON, so `datagen rerender scene.json` rebuilds the scene from this alone."""
+from __future__ import annotations
+
+import json
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, model_validator
+
+Vec3 = tuple[float, float, float]
+Matrix3 = tuple[Vec3, Vec3, Vec3]
+Matrix4 = tuple[tuple[float, float, float, float], ...]
+
+MATERIAL_CLASSES = {0: "none", 1: "diffuse", 2: "specular", 3: "transparent", 4: "soft_plastic", 5: "hard_plastic"}
+
+
+class Spec(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+def matrix(a: np.ndarray) -> tuple:
+    """A numpy matrix as nested tuples of Python floats (exact JSON round trip)."""
+    return tuple(tuple(float(x) for x in row) for row in np.asarray(a, dtype=np.float64))
+
+
+class MaterialSpec(Spec):
+    family: str                 # recipe family: diffuse, metal, plastic, glass
+    material_class: int         # 0..5, see MATERIAL_CLASSES
+    bsdf: dict[str, Any]        # Mitsuba plugin type and its parameters, JSON values only
+
+
+class Primitive(Spec):
+    type: Literal["sphere", "box", "cylinder", "tote"]
+    radius: float | None = None             # sphere, cylinder (axis = object z)
+    height: float | None = None             # cylinder
+    size: Vec3 | None = None                # box: full extents, centred at the object origin
+    inner_size: Vec3 | None = None          # tote: inner x, y, z; origin at the centre of the floor's top face
+    wall_thickness: float | None = None
+
+
+class ObjectSpec(Spec):
+    instance_id: int
+    asset_id: str
+    category: str
+    semantic_id: int
+    material_class: int
+    role: Literal["item", "container"] = "item"
+    scale: float = 1.0                      # applied to the catalog mesh before `pose`
+    pose: Matrix4                           # mesh coordinates (after scale) -> world
+    material: MaterialSpec
+    primitive: Primitive | None = None
+
+
+class FloorSpec(Spec):
+    type: Literal["plane"] = "plane"
+    normal: Vec3 = (0.0, 0.0, 1.0)
+    height: float = 0.0
+    half_extent: float = 5.0
+    instance_id: int = 0
+    semantic_id: int = 1
+    material_class: int = 1
+    material: MaterialSpec
+
+
+class EnvironmentSpec(Spec):
+    type: Literal["constant", "hdri"]
+    radiance: float = 1.0       # constant: uniform radiance; hdri: scale
+    path: str | None = None
+    rotation_deg: float = 0.0
+
+
+class SphereLightSpec(Spec):
+    position: Vec3
+    radius: float
+    radiance: Vec3              # linear RGB radiance of the emitting surface
+
+
+class LightsSpec(Spec):
+    environment: EnvironmentSpec
+    sphere: SphereLightSpec | None = None
+
+
+class CameraSpec(Spec):
+    name: str
+    width: int
+    height: int
+    fov_x_deg: float
+    K: Matrix3
+    world_to_camera: Matrix4    # OpenCV frame: x right, y down, z forward
+
+
+class RenderSpec(Spec):
+    spp: int
+    max_depth: int
+    exposure: float
+    seed: int
+    linear_exr: bool = False
+
+
+class PhysicsRecord(Spec):
+    steps: int
+    settled: bool
+
+
+class SceneSpec(Spec):
+    code_version: str
+    recipe_name: str
+    recipe_hash: str
+    dataset_seed: int
+    scene_index: int
+    attempt: int
+    views: tuple[str, ...]
+    render: RenderSpec
+    floor: FloorSpec
+    objects: tuple[ObjectSpec, ...]
+    barriers: tuple[dict[str, Any], ...] = ()
+    lights: LightsSpec
+    cameras: tuple[CameraSpec, ...]
+    classes: dict[str, dict[str, str]]      # {"semantic": {id: name}, "material": {id: name}}
+    physics: PhysicsRecord | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.views != tuple(c.name for c in self.cameras):
+            raise ValueError(f"views {self.views} must list the cameras' names in order")
+        ids = [o.instance_id for o in self.objects]
+        if len(set(ids)) != len(ids) or any(not 0 < i < 65536 for i in ids):
+            raise ValueError(f"instance ids must be unique in 1..65535, got {ids}")
+        return self
+
+    def to_json(self) -> str:
+        """Canonical text of scene.json: no timestamps, hosts or absolute paths, stable key order."""
+        return json.dumps(self.model_dump(mode="json"), indent=1) + "\n"
+
+    @classmethod
+    def from_json(cls, text: str) -> "SceneSpec":
+        return cls.model_validate_json(text)
+
+    def items(self) -> tuple[ObjectSpec, ...]:
+        return tuple(o for o in self.objects if o.role == "item")

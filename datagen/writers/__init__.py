@@ -1,0 +1,1 @@
+"""Writers turn Samples into files: the scene directory (master copy) and, later, shards and exports."""

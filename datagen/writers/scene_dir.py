@@ -1,0 +1,93 @@
+"""The scene directory (DESIGN.md layout), written into a temp dir and renamed: it appears complete or not at all."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import uuid
+from pathlib import Path
+
+from ..imageio import write_depth, write_normals, write_png, write_rgb_exr
+from ..render import to_srgb8
+from ..sample import Sample, ViewSample
+
+TMP_PREFIX = ".tmp-"
+
+
+def scene_dir(out: Path, index: int) -> Path:
+    return Path(out) / "scenes" / f"{index:06d}"
+
+
+def is_complete(out: Path, index: int) -> bool:
+    # scene.json is written last inside the temp dir, and the dir is renamed whole: its presence means complete
+    return (scene_dir(out, index) / "scene.json").is_file()
+
+
+def remove_stale_temps(out: Path) -> int:
+    """Delete temp dirs left by a killed run (they are never complete). Returns how many were removed."""
+    scenes = Path(out) / "scenes"
+    stale = [p for p in scenes.glob(TMP_PREFIX + "*")] if scenes.is_dir() else []
+    for p in stale:
+        shutil.rmtree(p, ignore_errors=True)
+    return len(stale)
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(f"{TMP_PREFIX}{path.name}.{uuid.uuid4().hex}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def write_classes(out: Path, classes: dict) -> None:
+    """OUT/classes.json; a directory must not mix datasets with different class tables."""
+    path = Path(out) / "classes.json"
+    text = json.dumps(classes, indent=1) + "\n"
+    if path.exists():
+        if json.loads(path.read_text()) != classes:
+            raise ValueError(f"{path}: holds a different class table; write this dataset to another --out")
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, text)
+
+
+def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool) -> None:
+    vdir.mkdir()
+    cam = view.camera
+    camera_json = {"K": [list(r) for r in cam.K], "world_to_camera": [list(r) for r in cam.world_to_camera],
+                   "width": cam.width, "height": cam.height, "fov_x_deg": cam.fov_x_deg}
+    (vdir / "camera.json").write_text(json.dumps(camera_json, indent=1) + "\n")
+    write_png(vdir / "rgb.png", to_srgb8(view.rgb, exposure))
+    if linear_exr:
+        write_rgb_exr(vdir / "rgb.exr", view.rgb)
+    write_depth(vdir / "depth.exr", view.gt.depth)
+    write_normals(vdir / "normal.exr", view.gt.normal)
+    write_png(vdir / "instance.png", view.gt.instance)
+    write_png(vdir / "semantic.png", view.gt.semantic)
+    write_png(vdir / "material.png", view.gt.material)
+
+
+def write_scene(out: Path, sample: Sample) -> Path | None:
+    """Write one scene; returns its directory, or None when a complete copy was already there."""
+    spec = sample.spec
+    final = scene_dir(out, spec.scene_index)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    write_classes(out, spec.classes)
+    if final.exists():
+        return None
+    tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{uuid.uuid4().hex[:8]}"
+    tmp.mkdir()
+    try:
+        for view in sample.views:
+            _write_view(tmp / view.camera.name, view, spec.render.exposure, spec.render.linear_exr)
+        (tmp / "scene.json").write_text(spec.to_json())
+        try:
+            os.rename(tmp, final)
+        except OSError:
+            if final.exists():   # another worker finished the same scene first: keep theirs
+                shutil.rmtree(tmp, ignore_errors=True)
+                return None
+            raise
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return final

@@ -1,0 +1,33 @@
+import logging
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = ROOT.parent / "shared"
+ASSETS_REAL = SHARED / "assets-real"
+GTCHECK = SHARED / "tools" / "gtcheck.py"
+
+
+@pytest.fixture(scope="session")
+def backend():
+    """The automatically chosen Mitsuba variant, activated once (llvm here when libllvm19 is installed)."""
+    from datagen import backend as b
+
+    logging.getLogger("datagen").setLevel(logging.INFO)
+    return b.activate()
+
+
+@pytest.fixture(scope="session")
+def catalog():
+    from datagen.assets import load_catalog
+
+    return load_catalog()
+
+
+def tiny_recipe(**changes):
+    """A fast tote recipe (48x48, 4 spp) with optional top-level overrides, as a validated Recipe."""
+    from datagen.recipe import load_recipe
+
+    recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=4, resolution=(48, 48))
+    return recipe.model_copy(update=changes) if changes else recipe

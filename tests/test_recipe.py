@@ -1,0 +1,98 @@
+"""Recipes fail at once, naming file, key and expectation."""
+from pathlib import Path
+
+import pytest
+import yaml
+
+from datagen.assets import AssetError, load_catalog
+from datagen.recipe import RecipeError, load_recipe
+
+from conftest import ROOT
+
+GOOD = yaml.safe_load((ROOT / "scenes" / "tote.yaml").read_text())
+
+
+def write(tmp_path: Path, data) -> Path:
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data) if not isinstance(data, str) else data)
+    return path
+
+
+def broken(**sections):
+    data = yaml.safe_load(yaml.safe_dump(GOOD))
+    for dotted, value in sections.items():
+        node = data
+        *parents, leaf = dotted.split("__")
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = value
+    return data
+
+
+@pytest.mark.parametrize("change, key, expected", [
+    ({"render__spp": -4}, "render.spp", "greater than 0"),
+    ({"render__spp": "many"}, "render.spp", "valid integer"),
+    ({"tote__inner_size": [0.0, 0.3, 0.1]}, "tote.inner_size", "> 0"),
+    ({"tote__wall_thickness": {"uniform": [-0.01, 0.01]}}, "tote.wall_thickness", "> 0"),
+    ({"objects__pool": []}, "objects.pool", "at least 1"),
+    ({"objects__count": {"uniform": [5, 2]}}, "objects.count", "lo <= hi"),
+    ({"objects__count": {"uniform": [1.5, 2.5]}}, "objects.count", "whole numbers"),
+    ({"objects__materials": {"wood": 1.0}}, "objects.materials.wood", "'diffuse', 'metal', 'plastic' or 'glass'"),
+    ({"render__spp_count": 3}, "render.spp_count", "unknown key; expected one of: exposure, linear_exr, max_depth, spp"),
+    ({"camera__fov_deg": 200}, "camera.fov_deg", "less than 180"),
+    ({"lighting__environment": {"type": "hdri"}}, "lighting.environment", "needs a path"),
+    ({"floor__color": [0.2, 0.2]}, "floor.color", "expected 3 value(s)"),
+])
+def test_bad_values_name_file_key_and_expectation(tmp_path, change, key, expected):
+    path = write(tmp_path, broken(**change))
+    with pytest.raises(RecipeError) as err:
+        load_recipe(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: {key}: "), message
+    assert expected in message, message
+
+
+def test_unknown_top_level_key_lists_the_valid_ones(tmp_path):
+    data = dict(GOOD, objcts={})
+    with pytest.raises(RecipeError, match=r"bad.yaml: objcts: unknown key; expected one of: camera, floor"):
+        load_recipe(write(tmp_path, data))
+
+
+def test_missing_file_and_broken_yaml(tmp_path):
+    with pytest.raises(RecipeError, match="recipe file not found"):
+        load_recipe(tmp_path / "nope.yaml")
+    with pytest.raises(RecipeError, match="not valid YAML"):
+        load_recipe(write(tmp_path, "name: [unclosed"))
+    with pytest.raises(RecipeError, match="expected a mapping"):
+        load_recipe(write(tmp_path, "- just a list"))
+
+
+def test_unknown_asset_in_pool_names_the_entry(tmp_path):
+    recipe = load_recipe(write(tmp_path, broken(objects__pool=["duck", "category:nothing"])))
+    with pytest.raises(AssetError, match=r"objects.pool\[1\]: no asset matches 'category:nothing'"):
+        load_catalog().resolve_pool(recipe.objects.pool)
+
+
+def test_missing_hdri_is_reported_before_rendering(tmp_path):
+    data = broken(lighting__environment={"type": "hdri", "path": "missing.hdr"})
+    with pytest.raises(RecipeError, match="lighting.environment.path: HDRI file 'missing.hdr' not found"):
+        load_recipe(write(tmp_path, data))
+
+
+def test_every_shipped_recipe_is_valid():
+    catalog = load_catalog()
+    for path in sorted((ROOT / "scenes").glob("*.yaml")):
+        recipe = load_recipe(path)
+        assert catalog.resolve_pool(recipe.objects.pool), path
+
+
+def test_digest_changes_with_content():
+    a = load_recipe(ROOT / "scenes" / "tote.yaml")
+    assert a.digest() == load_recipe(ROOT / "scenes" / "tote.yaml").digest()
+    assert a.digest() != a.with_overrides(spp=7).digest()
+
+
+def test_recipe_is_frozen():
+    recipe = load_recipe(ROOT / "scenes" / "tote.yaml")
+    with pytest.raises(Exception):
+        recipe.render.spp = 3
