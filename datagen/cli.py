@@ -102,3 +102,7 @@ def preview(directory):
 
     paths = write_previews(directory)
     click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")
+
+
+if __name__ == "__main__":
+    main()

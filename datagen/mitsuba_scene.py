@@ -35,9 +35,10 @@ def _mesh(name: str, data: MeshData, pose: np.ndarray, bsdf: dict):
     normals = data.normals.astype(np.float64) @ pose[:3, :3].T   # rigid pose: rotate normals alike
     mesh = mi.Mesh(name, len(vertices), len(data.faces), props=props, has_vertex_normals=True)
     params = mi.traverse(mesh)
-    params["vertex_positions"] = mi.Float(np.ascontiguousarray(vertices, dtype=np.float32).ravel())
-    params["vertex_normals"] = mi.Float(np.ascontiguousarray(normals, dtype=np.float32).ravel())
-    params["faces"] = mi.UInt32(np.ascontiguousarray(data.faces, dtype=np.uint32).ravel())
+    # the buffers' own types: flat JIT arrays on llvm/cuda, dr.scalar.ArrayX* on scalar variants
+    for key, values, dtype in (("vertex_positions", vertices, np.float32), ("vertex_normals", normals, np.float32),
+                               ("faces", data.faces, np.uint32)):
+        params[key] = type(params[key])(np.ascontiguousarray(values, dtype=dtype).ravel())
     params.update()
     return mesh
 

@@ -42,3 +42,9 @@ def ray_sphere_z(cam: CameraSpec, centre, radius):
     disc = b * b - 4 * a * c
     s = np.where(disc >= 0, (-b - np.sqrt(np.maximum(disc, 0))) / (2 * a), 0.0)
     return np.where((disc >= 0) & (s > 0), s, 0.0).reshape(cam.height, cam.width)   # camera-z of d is 1
+
+
+def box(instance_id, centre, size, semantic_id=6, material_class=1):
+    return ObjectSpec(instance_id=instance_id, asset_id="box", category="box", semantic_id=semantic_id,
+                      material_class=material_class, pose=matrix(rigid(None, centre)),
+                      material=diffuse((0.2, 0.6, 0.2)), primitive=Primitive(type="box", size=tuple(size)))

@@ -11,7 +11,7 @@ from datagen.groundtruth import cast
 from datagen.render import load
 
 from conftest import ROOT
-from scenes_for_tests import analytic_spec, camera, ray_sphere_z, sphere
+from scenes_for_tests import analytic_spec, box, camera, ray_sphere_z, sphere
 
 
 def test_floor_depth_equals_camera_height(backend, catalog):
@@ -72,10 +72,10 @@ def test_pixel_rays_match_mitsubas_sensor(backend, catalog):
 
 
 def test_scalar_variant_gives_the_same_ground_truth(backend, catalog, tmp_path):
-    """The scalar fallback (no LLVM) casts the same rays: same depth and ids."""
+    """The scalar fallback (no LLVM) builds meshes and casts the same rays: same depth and ids."""
     centre, radius = (0.0, 0.0, 0.05), 0.05
     cam = camera(eye=(0.1, -0.2, 0.5), target=centre, width=20, height=16, fov=40.0)
-    spec = analytic_spec([cam], [sphere(3, centre, radius)])
+    spec = analytic_spec([cam], [sphere(3, centre, radius), box(4, (0.08, 0.05, 0.03), (0.04, 0.04, 0.06))])
     (tmp_path / "scene.json").write_text(spec.to_json())
     script = (
         "import sys, numpy as np\n"
@@ -88,5 +88,6 @@ def test_scalar_variant_gives_the_same_ground_truth(backend, catalog, tmp_path):
     subprocess.run([sys.executable, "-c", script], check=True, cwd=ROOT, capture_output=True)
     scalar = np.load(tmp_path / "gt.npz")
     jit = cast(load(spec, catalog), cam)
+    assert {3, 4} <= set(np.unique(jit.instance).tolist())
     assert (scalar["instance"] == jit.instance).all()
     assert np.abs(scalar["depth"] - jit.depth).max() < 1e-5

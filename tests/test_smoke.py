@@ -1,0 +1,27 @@
+"""CI smoke: every recipe in scenes/ renders at 96x96, 4 spp, and passes the independent checker."""
+import subprocess
+import sys
+
+import pytest
+
+from datagen.executors import run_local
+from datagen.recipe import load_recipe
+from datagen.writers.scene_dir import scene_dir
+
+from conftest import GTCHECK, ROOT
+
+RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
+
+
+@pytest.mark.smoke
+@pytest.mark.parametrize("path", RECIPES, ids=[p.stem for p in RECIPES])
+def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
+    recipe = load_recipe(path).with_overrides(spp=4, resolution=(96, 96))
+    outcomes = run_local(recipe, catalog, 0, [0], tmp_path, {}, progress=False)
+    assert outcomes[0].ok, outcomes[0].error
+    scene = scene_dir(tmp_path, 0)
+    if not GTCHECK.is_file():
+        pytest.skip(f"independent checker not found at {GTCHECK} (../shared is absent in this checkout)")
+    done = subprocess.run([sys.executable, str(GTCHECK), str(scene)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "SUMMARY PASS" in done.stdout

@@ -1,0 +1,89 @@
+"""Small pure pieces: seeding, backend choice, cameras, mesh cleaning, writers."""
+import numpy as np
+import pytest
+import trimesh
+
+from datagen import backend
+from datagen.assets import clean_mesh
+from datagen.cameras import intrinsics, invert_rigid, look_at, mitsuba_to_world
+from datagen.imageio import read_exr, read_png, write_depth, write_png
+from datagen.render import to_srgb8
+from datagen.seeding import STREAMS, stream
+from datagen.transforms import matrix_to_quat, quat_to_matrix, random_quaternion
+
+from conftest import ASSETS_REAL
+
+
+def test_streams_are_reproducible_and_independent():
+    a = stream(7, 3, "layout").random(4)
+    assert np.array_equal(a, stream(7, 3, "layout").random(4))
+    others = [stream(7, 3, s).random(4) for s in STREAMS if s != "layout"]
+    others += [stream(7, 4, "layout").random(4), stream(8, 3, "layout").random(4), stream(7, 3, "layout", 1).random(4)]
+    assert all(not np.array_equal(a, o) for o in others)
+    with pytest.raises(KeyError):
+        stream(0, 0, "weather")
+
+
+@pytest.mark.parametrize("path, version", [
+    ("/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1", 19), ("/usr/lib/x86_64-linux-gnu/libLLVM-15.so.1", 15),
+    ("/usr/lib/llvm-17/lib/libLLVM.so", 17), ("/usr/lib/x86_64-linux-gnu/libLLVM-14.0.6.so.1", 14)])
+def test_llvm_version_from_file_name(path, version):
+    assert backend.llvm_version(path) == version
+
+
+def test_unknown_variant_is_a_clear_error():
+    with pytest.raises(ValueError, match="not built into this Mitsuba"):
+        backend.choose("no_such_variant")
+
+
+def test_look_at_is_opencv_and_matches_mitsuba_frame():
+    w2c = look_at((0.0, 0.0, 1.0), (0.0, 0.0, 0.0))
+    assert np.allclose(w2c[:3, :3] @ [0, 0, -1], [0, 0, 1])         # looking down: world -z is camera forward
+    assert np.isclose(np.linalg.det(w2c[:3, :3]), 1.0)
+    to_world = mitsuba_to_world(w2c)
+    assert np.allclose(np.diag([-1, -1, 1, 1]) @ invert_rigid(to_world), w2c)   # DESIGN.md relation
+    K = intrinsics(640, 480, 90.0)
+    assert np.isclose(K[0, 0], 320.0) and K[0, 2] == 319.5 and K[1, 2] == 239.5
+
+
+def test_quaternion_round_trip():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        r = quat_to_matrix(random_quaternion(rng))
+        assert np.allclose(quat_to_matrix(matrix_to_quat(r)), r)
+
+
+def test_clean_mesh_repairs_nan_and_degenerate_input():
+    box = trimesh.creation.box()
+    vertices = np.vstack([box.vertices, [[np.nan, 0, 0]], box.vertices[:1]])   # a NaN vertex, a duplicate
+    faces = np.vstack([box.faces, [[0, 0, 1]], [[8, 1, 2]], [[9, 1, 2]]])       # degenerate, uses NaN, duplicate
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    clean = clean_mesh(mesh)
+    assert np.isfinite(clean.vertices).all() and np.isfinite(clean.normals).all()
+    assert np.allclose(np.linalg.norm(clean.normals, axis=1), 1.0, atol=1e-6)
+    assert len(clean.vertices) == 8
+
+
+def test_real_scan_with_nan_normals_loads_clean():
+    path = ASSETS_REAL / "ycb_elpis" / "tuna_fish_can" / "textured.obj"
+    if not path.is_file():
+        pytest.skip(f"real scans not found at {ASSETS_REAL} (../shared/assets-real is absent)")
+    clean = clean_mesh(trimesh.load(path, force="mesh", process=False), "tuna_fish_can")
+    assert np.isfinite(clean.normals).all()
+    assert np.allclose(np.linalg.norm(clean.normals, axis=1), 1.0, atol=1e-5)
+
+
+def test_files_round_trip_exactly(tmp_path):
+    depth = np.random.default_rng(1).uniform(0.1, 3.0, (5, 7)).astype(np.float32)
+    write_depth(tmp_path / "d.exr", depth)
+    back = read_exr(tmp_path / "d.exr")
+    assert list(back) == ["Z"] and back["Z"].dtype == np.float32 and np.array_equal(back["Z"], depth)
+    ids = np.arange(35, dtype=np.uint16).reshape(5, 7) * 1000
+    write_png(tmp_path / "i.png", ids)
+    assert read_png(tmp_path / "i.png").dtype == np.uint16 and np.array_equal(read_png(tmp_path / "i.png"), ids)
+
+
+def test_srgb_encoding_and_exposure():
+    px = to_srgb8(np.array([[[0.0, 0.0031308, 1.0], [0.5, 2.0, -1.0]]], dtype=np.float32), exposure=1.0)
+    assert px.tolist() == [[[0, 10, 255], [188, 255, 0]]]
+    assert to_srgb8(np.full((1, 1, 3), 0.25, np.float32), exposure=2.0)[0, 0, 0] == 188

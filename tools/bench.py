@@ -1,0 +1,50 @@
+"""`make bench`: seconds per tote scene at 256x256 and 64 spp (the foundation issue's figure), per stage.
+
+Prints figures only; nothing here asserts a time. Usage: python tools/bench.py [--scenes N] [--variant V]
+"""
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from datagen import backend
+from datagen.assets import load_catalog
+from datagen.executors import run_local
+from datagen.recipe import load_recipe
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scenes", type=int, default=4)
+    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--resolution", default="256x256")
+    ap.add_argument("--variant", default=None)
+    args = ap.parse_args()
+    chosen = backend.activate(args.variant)
+    w, h = (int(v) for v in args.resolution.split("x"))
+    recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=args.spp, resolution=(w, h))
+    catalog = load_catalog()
+    with tempfile.TemporaryDirectory() as tmp:
+        run_local(recipe, catalog, 999, [0], Path(tmp) / "warm", {}, progress=False)   # JIT kernels compile once
+        t0 = time.perf_counter()
+        outcomes = run_local(recipe, catalog, 0, list(range(args.scenes)), Path(tmp) / "run", {}, progress=False)
+        wall = time.perf_counter() - t0
+    ok = [o for o in outcomes if o.ok]
+    stages = sorted({k for o in ok for k in o.seconds})
+    print(f"variant {chosen.variant} ({chosen.reason})")
+    print(f"tote scenes {w}x{h} @ {args.spp} spp: {len(ok)}/{len(outcomes)} ok, "
+          f"{wall / max(len(ok), 1):.2f} s/scene wall, {60 * len(ok) / wall:.1f} scenes/min")
+    for stage in stages:
+        values = [o.seconds.get(stage, 0.0) for o in ok]
+        print(f"  {stage:<14} mean {statistics.mean(values):7.3f} s   max {max(values):7.3f} s")
+    print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB")
+
+
+if __name__ == "__main__":
+    main()
