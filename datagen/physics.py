@@ -10,7 +10,7 @@ import trimesh
 from .assets import Catalog
 from .geometry import ObjectGeometry, object_geometry, primitive_geometry
 from .recipe import PhysicsCfg
-from .spec import ObjectSpec, PhysicsRecord, SceneSpec, matrix
+from .spec import PhysicsRecord, SceneSpec, matrix
 from .transforms import apply, matrix_to_quat, quat_to_matrix, rigid
 
 DENSITY = 400.0        # kg/m^3: mass only sets how items push each other; contacts do not depend on it much

@@ -1,10 +1,8 @@
 """Ground truth against analytic geometry, and the camera convention against Mitsuba's own sensor."""
-import json
 import subprocess
 import sys
 
 import numpy as np
-import pytest
 
 from datagen.cameras import pixel_rays
 from datagen.groundtruth import cast

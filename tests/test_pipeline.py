@@ -130,3 +130,24 @@ def test_bad_recipe_fails_before_any_work(tmp_path):
     assert f"{bad}: render.spp: Input should be greater than 0" in done.stderr
     assert not (tmp_path / "out").exists()
     assert time.time() - t0 < 30
+
+
+def test_dataset_readme_states_the_conventions(batch):
+    text = (batch / "README.md").read_text()
+    assert "planar z-depth" in text and "OpenCV" in text and "valid iff depth > 0" in text
+
+
+def test_hdri_environment_renders(backend, catalog, tmp_path):
+    from conftest import ASSETS_REAL
+    from datagen.recipe import parse_recipe
+
+    hdri = ASSETS_REAL / "hdri" / "studio_small_03_1k.hdr"
+    if not hdri.is_file():
+        pytest.skip(f"HDRI not found at {hdri} (../shared/assets-real is absent)")
+    data = tiny_recipe().model_dump(mode="json")
+    data["lighting"] = {"environment": {"type": "hdri", "path": str(hdri), "radiance": 1.0}, "sphere": None}
+    recipe = parse_recipe(data)
+    outcome = run_local(recipe, catalog, 0, [0], tmp_path, {}, progress=False)[0]
+    assert outcome.ok, outcome.error
+    rgb = read_png(scene_dir(tmp_path, 0) / "cam0" / "rgb.png")
+    assert 10 < rgb.mean() < 250          # lit by the HDRI alone: neither black nor blown out

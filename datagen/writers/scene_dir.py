@@ -10,9 +10,8 @@ from pathlib import Path
 from ..imageio import write_depth, write_normals, write_png, write_rgb_exr
 from ..render import to_srgb8
 from ..sample import Sample, ViewSample
-
-TMP_PREFIX = ".tmp-"
-
+from .atomic import TMP_PREFIX, atomic_write_text
+from .dataset_readme import write_dataset_readme
 
 def scene_dir(out: Path, index: int) -> Path:
     return Path(out) / "scenes" / f"{index:06d}"
@@ -30,12 +29,6 @@ def remove_stale_temps(out: Path) -> int:
     for p in stale:
         shutil.rmtree(p, ignore_errors=True)
     return len(stale)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f"{TMP_PREFIX}{path.name}.{uuid.uuid4().hex}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def write_classes(out: Path, classes: dict) -> None:
@@ -72,6 +65,7 @@ def write_scene(out: Path, sample: Sample) -> Path | None:
     final = scene_dir(out, spec.scene_index)
     final.parent.mkdir(parents=True, exist_ok=True)
     write_classes(out, spec.classes)
+    write_dataset_readme(out, spec.code_version)
     if final.exists():
         return None
     tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{uuid.uuid4().hex[:8]}"
