@@ -51,7 +51,7 @@ def main(verbose: bool) -> None:
 def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress):
     """Generate scenes 0..SCENES-1 of RECIPE into OUT/scenes/; complete scenes are skipped (resume)."""
     from .assets import AssetError, load_catalog
-    from .executors import run_local
+    from .executors import DatasetMismatch, run_local
     from .recipe import RecipeError, load_recipe
 
     try:
@@ -62,7 +62,10 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress
         raise click.ClickException(str(e)) from None
     backend = _setup_backend(variant)
     header = {"recipe": str(recipe_path), "recipe_hash": recipe.digest(), "seed": seed, "variant": backend.variant}
-    outcomes = run_local(recipe, catalog, seed, list(range(scenes)), out, header, progress=not no_progress)
+    try:
+        outcomes = run_local(recipe, catalog, seed, list(range(scenes)), out, header, progress=not no_progress)
+    except DatasetMismatch as e:
+        raise click.ClickException(str(e)) from None
     failed = [o for o in outcomes if not o.ok]
     click.echo(f"{len(outcomes) - len(failed)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
                f"{scenes - len(outcomes)} already complete")

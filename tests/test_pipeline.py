@@ -151,3 +151,12 @@ def test_hdri_environment_renders(backend, catalog, tmp_path):
     assert outcome.ok, outcome.error
     rgb = read_png(scene_dir(tmp_path, 0) / "cam0" / "rgb.png")
     assert 10 < rgb.mean() < 250          # lit by the HDRI alone: neither black nor blown out
+
+
+def test_resuming_with_another_recipe_or_seed_is_refused(batch, catalog):
+    from datagen.executors import DatasetMismatch
+
+    with pytest.raises(DatasetMismatch, match="another recipe or seed"):
+        run_local(tiny_recipe(), catalog, SEED + 1, [0], batch, {}, progress=False)
+    with pytest.raises(DatasetMismatch, match="another recipe or seed"):
+        run_local(tiny_recipe().with_overrides(spp=5), catalog, SEED, [0], batch, {}, progress=False)
