@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.datagen-installed
 OUT    ?= out/tote
 SCENES ?= 4
 
-.PHONY: setup llvm test smoke bench dataset preview clean
+.PHONY: setup llvm test smoke bench dataset clean distclean
 
 setup: $(STAMP)
 

@@ -67,8 +67,9 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress
     except DatasetMismatch as e:
         raise click.ClickException(str(e)) from None
     failed = [o for o in outcomes if not o.ok]
-    click.echo(f"{len(outcomes) - len(failed)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
-               f"{scenes - len(outcomes)} already complete")
+    written = [o for o in outcomes if o.ok and not o.skipped]
+    click.echo(f"{len(written)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
+               f"{scenes - len(written) - len(failed)} already complete")
     if failed:
         click.echo(f"failed scenes {[o.index for o in failed]}: see {out / 'runs'}", err=True)
         sys.exit(1)
@@ -92,8 +93,16 @@ def rerender(scene_json, out, variant):
         spec = SceneSpec.from_json(scene_json.read_text())
     except ValidationError as e:
         raise click.ClickException(format_errors(scene_json, e, SceneSpec)) from None
+    catalog = load_catalog()
+    for k, obj in enumerate(spec.objects):
+        if obj.primitive is None and obj.asset_id not in catalog.entries:
+            raise click.ClickException(f"{scene_json}: objects[{k}].asset_id: asset {obj.asset_id!r} is not in the "
+                                       f"catalog; known: {', '.join(sorted(catalog.entries))}")
     _setup_backend(variant)
-    written = write_scene(out, render_spec(spec, load_catalog()))
+    try:
+        written = write_scene(out, render_spec(spec, catalog))
+    except ValueError as e:   # e.g. --out holds another dataset's classes.json
+        raise click.ClickException(str(e)) from None
     click.echo(f"scene {spec.scene_index} " + (f"written to {written}" if written else f"already complete in {out}"))
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from typing import Any, Union
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
 
 class Frozen(BaseModel):
@@ -79,7 +79,10 @@ class Choice(Frozen):
         return self.choice[int(rng.choice(len(self.choice), p=p))]
 
     def bounds(self):
-        values = np.asarray(self.choice, dtype=np.float64)
+        try:
+            values = np.asarray(self.choice, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"choice options must be numbers or equal-length lists of numbers, got {list(self.choice)}") from None
         return np.atleast_1d(values.min(axis=0)), np.atleast_1d(values.max(axis=0))
 
 
@@ -97,18 +100,32 @@ Dist = Union[Uniform, RandInt, Choice, Constant]
 
 
 def parse_dist(value: Any) -> Any:
-    """Before-validator: bare numbers and lists become Constant; mappings are left to the union."""
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
+    """Before-validator: numbers and lists become Constant; a mapping becomes the form its key names."""
+    if isinstance(value, (Uniform, RandInt, Choice, Constant)):
+        return value
+    if isinstance(value, bool):
+        raise ValueError("expected a number, a list of numbers or a distribution, got a boolean")
+    if isinstance(value, (int, float)):
         return Constant(value=float(value))
-    if isinstance(value, (list, tuple)) and all(isinstance(v, (int, float)) for v in value):
+    if isinstance(value, (list, tuple)) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                          for v in value):
         return Constant(value=tuple(float(v) for v in value))
-    return value
+    forms = {"uniform": Uniform, "randint": RandInt, "choice": Choice, "value": Constant}   # value: as dumped
+    named = [k for k in forms if isinstance(value, dict) and k in value]
+    if len(named) == 1:
+        try:
+            return forms[named[0]].model_validate(value)
+        except ValidationError as e:
+            raise ValueError("; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())) from None
+    raise ValueError(f"expected a number, a list of numbers or {{uniform|randint|choice: ...}}, got {value!r}")
 
 
 def check_dist(dist: Dist, *, lo: float | None = None, hi: float | None = None, size: int | None = None,
                strict_lo: bool = False) -> Dist:
     """Raise ValueError when a distribution can produce values outside [lo, hi] or of the wrong length."""
     low, high = dist.bounds()
+    if not (np.isfinite(low).all() and np.isfinite(high).all()):
+        raise ValueError(f"values must be finite numbers, got the range {low.tolist()} .. {high.tolist()}")
     if size is not None and low.size != size:
         raise ValueError(f"expected {size} value(s) per sample, got {low.size}")
     if lo is not None and (np.any(low <= lo) if strict_lo else np.any(low < lo)):

@@ -12,7 +12,8 @@ from .assets import Catalog
 from .pipeline import Outcome, generate_scene
 from .recipe import Recipe
 from .runlog import RunLog
-from .writers.scene_dir import is_complete, remove_stale_temps
+from .sampling import dataset_classes
+from .writers.scene_dir import is_complete, remove_stale_temps, write_classes
 
 log = logging.getLogger("datagen.executors")
 
@@ -38,6 +39,10 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: list[int], o
     out = Path(out)
     recipe_hash = recipe.digest()
     check_same_dataset(out, recipe_hash, seed)
+    try:
+        write_classes(out, dataset_classes(catalog))
+    except ValueError as e:
+        raise DatasetMismatch(str(e)) from None
     removed = remove_stale_temps(out)
     if removed:
         log.info("removed %d incomplete scene dir(s) left by an earlier run", removed)

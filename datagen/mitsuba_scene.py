@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -54,14 +55,17 @@ def sensor_dict(camera: CameraSpec) -> dict:
     }
 
 
-def environment_dict(spec: SceneSpec) -> dict:
+def environment_dict(spec: SceneSpec) -> dict | None:
+    """The environment emitter, or None when its radiance is 0 (Mitsuba refuses an emitter with no energy)."""
     import mitsuba as mi
 
     env = spec.lights.environment
+    if env.radiance <= 0:
+        return None
     if env.type == "hdri":
         # Mitsuba's envmap has +y up; our world is z up
         to_world = mi.ScalarTransform4f().rotate([0, 0, 1], env.rotation_deg).rotate([1, 0, 0], 90)
-        return {"type": "envmap", "filename": env.path, "scale": env.radiance, "to_world": to_world}
+        return {"type": "envmap", "filename": str(Path(env.path).resolve()), "scale": env.radiance, "to_world": to_world}
     return {"type": "constant", "radiance": {"type": "rgb", "value": [env.radiance] * 3}}
 
 
@@ -74,7 +78,9 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     labels: dict[str, Label] = {}
     for camera in spec.cameras:
         scene[f"sensor_{camera.name}"] = sensor_dict(camera)
-    scene["environment"] = environment_dict(spec)
+    environment = environment_dict(spec)
+    if environment is not None:
+        scene["environment"] = environment
 
     floor = spec.floor
     scene["floor"] = {

@@ -11,7 +11,7 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import AfterValidator, BeforeValidator, Field, ValidationError, field_validator, model_validator
 
-from .distributions import Choice, Constant, Dist, Frozen, RandInt, Uniform, check_dist
+from .distributions import Constant, Dist, Frozen, Uniform, check_dist, parse_dist
 
 MATERIAL_FAMILIES = ("diffuse", "metal", "plastic", "glass")
 
@@ -20,28 +20,9 @@ class RecipeError(ValueError):
     """A recipe that cannot be used; the message names file, key and expectation."""
 
 
-def _parse_dist(value: Any) -> Any:
-    if isinstance(value, (Uniform, RandInt, Choice, Constant)):
-        return value
-    if isinstance(value, bool):
-        raise ValueError("expected a number, a list of numbers or a distribution, got a boolean")
-    if isinstance(value, (int, float)):
-        return Constant(value=float(value))
-    if isinstance(value, (list, tuple)) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                          for v in value):
-        return Constant(value=tuple(float(v) for v in value))
-    forms = {"uniform": Uniform, "randint": RandInt, "choice": Choice}
-    if isinstance(value, dict) and value and next(iter(value)) in forms:
-        try:
-            return forms[next(iter(value))].model_validate(value)
-        except ValidationError as e:
-            raise ValueError("; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())) from None
-    raise ValueError(f"expected a number, a list of numbers or {{uniform|randint|choice: ...}}, got {value!r}")
-
-
 def D(lo: float | None = None, hi: float | None = None, size: int = 1, strict_lo: bool = False):
     """A distribution-valued recipe field whose samples must lie in [lo, hi] (or (lo, hi] with strict_lo)."""
-    return Annotated[Dist, BeforeValidator(_parse_dist),
+    return Annotated[Dist, BeforeValidator(parse_dist),
                      AfterValidator(partial(check_dist, lo=lo, hi=hi, size=size, strict_lo=strict_lo))]
 
 
@@ -91,8 +72,8 @@ class ObjectsCfg(Frozen):
     @classmethod
     def _integer_count(cls, v):
         low, high = v.bounds()
-        if any(x != math.floor(x) for x in (*low, *high)):
-            raise ValueError("object count must be whole numbers (use randint or a constant)")
+        if isinstance(v, Uniform) or any(x != math.floor(x) for x in (*low, *high)):
+            raise ValueError("object count must be whole numbers: use randint, choice or a constant")
         return v
 
 
@@ -113,7 +94,7 @@ class SphereLightCfg(Frozen):
     radius: D(lo=0, strict_lo=True) = Constant(value=0.05)
     height: D(lo=0, strict_lo=True) = Constant(value=1.2)
     offset_xy: D(size=2) = Constant(value=(0.3, 0.2))
-    radiance: D(lo=0) = Constant(value=30.0)
+    radiance: D(lo=0, strict_lo=True) = Constant(value=30.0)   # no light wanted: `sphere: null`
     color: D(lo=0, hi=1, size=3) = Constant(value=(1.0, 1.0, 1.0))
 
 
@@ -197,7 +178,8 @@ def parse_recipe(data: Any, source: str = "<recipe>") -> Recipe:
 
 
 def load_recipe(path: str | Path) -> Recipe:
-    """Read and validate a recipe file; resolves a relative HDRI path against the recipe's folder."""
+    """Read and validate a recipe file. An HDRI path is kept as written (so scene.json and the recipe hash do not
+    depend on where the checkout lives); relative paths are resolved against the working directory."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -208,11 +190,7 @@ def load_recipe(path: str | Path) -> Recipe:
     recipe = parse_recipe(data, str(path))
     env = recipe.lighting.environment
     if env.type == "hdri":
-        hdri = Path(env.path)
-        if not hdri.is_absolute():
-            hdri = (path.parent / hdri).resolve()
+        hdri = Path(env.path).resolve()
         if not hdri.is_file():
             raise RecipeError(f"{path}: lighting.environment.path: HDRI file {env.path!r} not found (looked at {hdri})")
-        recipe = recipe.model_copy(update={"lighting": recipe.lighting.model_copy(
-            update={"environment": env.model_copy(update={"path": str(hdri)})})})
     return recipe

@@ -35,6 +35,11 @@ def _item_shape(entry, size: float, rng: np.random.Generator):
     return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo))
 
 
+def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
+    """classes.json of a dataset: semantic ids from the catalog, the fixed material classes."""
+    return {"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}}
+
+
 def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int, attempt: int = 0,
                  recipe_hash: str | None = None) -> SceneSpec:
     layout = stream(dataset_seed, index, "layout", attempt)
@@ -103,5 +108,5 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr),
         floor=floor, objects=tuple(objects), lights=LightsSpec(environment=environment, sphere=sphere),
         cameras=(camera,),
-        classes={"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}},
+        classes=dataset_classes(catalog),
     )

@@ -160,3 +160,34 @@ def test_resuming_with_another_recipe_or_seed_is_refused(batch, catalog):
         run_local(tiny_recipe(), catalog, SEED + 1, [0], batch, {}, progress=False)
     with pytest.raises(DatasetMismatch, match="another recipe or seed"):
         run_local(tiny_recipe().with_overrides(spp=5), catalog, SEED, [0], batch, {}, progress=False)
+
+
+def test_incomplete_dirs_are_replaced_and_live_temps_kept(backend, catalog, tmp_path):
+    scenes = tmp_path / "scenes"
+    (scenes / "000000").mkdir(parents=True)                     # no scene.json: not complete
+    live = scenes / f".tmp-000001-{os.getppid()}-abcd"          # another live process is writing it
+    dead = scenes / ".tmp-000002-999999999-abcd"                # its writer is gone
+    live.mkdir()
+    dead.mkdir()
+    outcome = run_local(tiny_recipe(), catalog, SEED, [0], tmp_path, {}, progress=False)[0]
+    assert outcome.ok and not outcome.skipped
+    assert (scenes / "000000" / "scene.json").is_file()
+    assert live.exists() and not dead.exists()
+
+
+def test_foreign_class_table_is_refused_before_rendering(catalog, tmp_path):
+    from datagen.executors import DatasetMismatch
+
+    (tmp_path / "classes.json").write_text('{"semantic": {"0": "background", "1": "cat"}, "material": {}}')
+    with pytest.raises(DatasetMismatch, match="different class table"):
+        run_local(tiny_recipe(), catalog, SEED, [0], tmp_path, {}, progress=False)
+    assert not (tmp_path / "scenes").exists()
+
+
+def test_environment_radiance_zero_renders_with_the_sphere_light_only(backend, catalog, tmp_path):
+    from datagen.recipe import parse_recipe
+
+    data = tiny_recipe().model_dump(mode="json")
+    data["lighting"]["environment"] = {"type": "constant", "radiance": 0.0}
+    outcome = run_local(parse_recipe(data), catalog, 0, [0], tmp_path, {}, progress=False)[0]
+    assert outcome.ok, outcome.error

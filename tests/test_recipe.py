@@ -96,3 +96,32 @@ def test_recipe_is_frozen():
     recipe = load_recipe(ROOT / "scenes" / "tote.yaml")
     with pytest.raises(Exception):
         recipe.render.spp = 3
+
+
+@pytest.mark.parametrize("value, expected", [
+    ({"choice": [None]}, "finite"), (float("nan"), "finite"), ({"uniform": [0, float("inf")]}, "finite"),
+    ({"choice": [{"r": 1}]}, "choice options must be numbers"), ({"gauss": [0, 1]}, "expected a number"),
+])
+def test_unusable_distributions_are_refused(tmp_path, value, expected):
+    with pytest.raises(RecipeError, match=expected) as err:
+        load_recipe(write(tmp_path, broken(tote__yaw_deg=value)))
+    assert "tote.yaw_deg" in str(err.value)
+
+
+def test_distribution_keys_in_any_order(tmp_path):
+    recipe = load_recipe(write(tmp_path, broken(tote__yaw_deg={"weights": [1, 3], "choice": [0, 5]})))
+    assert recipe.tote.yaw_deg.choice == (0, 5)
+
+
+def test_hdri_path_is_kept_as_written(tmp_path, monkeypatch):
+    (tmp_path / "env.hdr").write_bytes(b"")
+    monkeypatch.chdir(tmp_path)
+    recipe = load_recipe(write(tmp_path, broken(lighting__environment={"type": "hdri", "path": "env.hdr"})))
+    assert recipe.lighting.environment.path == "env.hdr"
+
+
+def test_validated_recipe_round_trips_through_its_json():
+    from datagen.recipe import parse_recipe
+
+    recipe = load_recipe(ROOT / "scenes" / "tote.yaml")
+    assert parse_recipe(recipe.model_dump(mode="json")) == recipe

@@ -22,13 +22,28 @@ def is_complete(out: Path, index: int) -> bool:
     return (scene_dir(out, index) / "scene.json").is_file()
 
 
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def remove_stale_temps(out: Path) -> int:
-    """Delete temp dirs left by a killed run (they are never complete). Returns how many were removed."""
+    """Delete temp dirs left by killed runs (never complete); a live process's temp dir (.tmp-INDEX-PID-*) is kept.
+    Returns how many were removed."""
     scenes = Path(out) / "scenes"
-    stale = [p for p in scenes.glob(TMP_PREFIX + "*")] if scenes.is_dir() else []
-    for p in stale:
-        shutil.rmtree(p, ignore_errors=True)
-    return len(stale)
+    removed = 0
+    for p in scenes.glob(TMP_PREFIX + "*") if scenes.is_dir() else []:
+        parts = p.name[len(TMP_PREFIX):].split("-")
+        pid = int(parts[1]) if len(parts) > 2 and parts[1].isdigit() else None
+        if pid is None or pid == os.getpid() or not _pid_alive(pid):
+            shutil.rmtree(p, ignore_errors=True)
+            removed += 1
+    return removed
 
 
 def write_classes(out: Path, classes: dict) -> None:
@@ -66,9 +81,11 @@ def write_scene(out: Path, sample: Sample) -> Path | None:
     final.parent.mkdir(parents=True, exist_ok=True)
     write_classes(out, spec.classes)
     write_dataset_readme(out, spec.code_version)
-    if final.exists():
+    if is_complete(out, spec.scene_index):
         return None
-    tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{uuid.uuid4().hex[:8]}"
+    if final.exists():   # a directory without scene.json was not made by this writer's rename: replace it
+        shutil.rmtree(final)
+    tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
     tmp.mkdir()
     try:
         for view in sample.views:
