@@ -51,7 +51,7 @@ def contact_sheet(scene: Path) -> Image.Image:
                  MATERIAL_COLOURS[np.clip(read_png(vdir / "material.png"), 0, 5)]]
         rows.append(np.concatenate(tiles, axis=1))
     sheet = np.concatenate(rows, axis=0)
-    scale = max(1, 256 // sheet.shape[0] * len(rows)) if sheet.shape[0] < 256 else 1
+    scale = max(1, 256 // rows[0].shape[0])   # tiny test renders are enlarged to ~256 px per row
     image = Image.fromarray(sheet).resize((sheet.shape[1] * scale, sheet.shape[0] * scale), Image.NEAREST)
     draw = ImageDraw.Draw(image)
     tile_w = image.width // 4

@@ -191,3 +191,20 @@ def test_environment_radiance_zero_renders_with_the_sphere_light_only(backend, c
     data["lighting"]["environment"] = {"type": "constant", "radiance": 0.0}
     outcome = run_local(parse_recipe(data), catalog, 0, [0], tmp_path, {}, progress=False)[0]
     assert outcome.ok, outcome.error
+
+
+def test_preview_tiles_show_the_scene_arrays(batch):
+    from PIL import Image
+
+    from datagen.preview import write_previews
+
+    paths = write_previews(batch)
+    assert [p.name for p in paths] == ["000000.png", "000001.png", "000002.png"]
+    sheet = np.asarray(Image.open(paths[0]).convert("RGB"))
+    a = arrays(scene_dir(batch, 0))
+    h, w = a["instance"].shape
+    scale = sheet.shape[0] // h
+    assert sheet.shape == (h * scale, 4 * w * scale, 3)
+    instance_tile = sheet[::scale, 2 * w * scale::scale][:, :w]
+    lit = instance_tile.any(axis=-1)
+    assert (lit[4:] == (a["instance"] > 0)[4:]).all()   # top rows carry the tile's text label
