@@ -1,17 +1,20 @@
-# Bundled, read-only assets. `source: pybullet_data` meshes ship inside the pybullet wheel (zlib licence), so a
-# fresh install has them with no download; `source: procedural` shapes are generated from their primitive.
-# Each mesh is loaded with trimesh, cleaned and scaled per object to the recipe's target size.
+# Bundled, read-only defaults: a fresh clone renders meaningful scenes with no downloads and no library.
+# - source: pybullet_data   meshes inside the pybullet wheel (zlib licence); `size` is their largest extent in m
+#                           (their files have no reliable units); `up` is the file's up axis.
+# - source: generated       procedural warehouse items (datagen/assets/generators.py), textured, with UVs.
+# - source: primitive       analytic box / sphere / cylinder, sized by the recipe's objects.size (exact geometry,
+#                           so ground truth can be checked analytically).
+# Bundled meshes and generated items are imported on first use into the cache ($DATAGEN_CACHE or
+# ~/.cache/datagen/bundled), exactly like user files: nothing generated is committed.
 assets:
-  duck:      {source: pybullet_data, path: duck.obj,       category: toy}
-  bunny:     {source: pybullet_data, path: bunny.obj,      category: figurine}
-  mug:       {source: pybullet_data, path: objects/mug.obj, category: mug}
-  soccerball: {source: pybullet_data, path: soccerball.obj, category: ball}
-  blob_000:  {source: pybullet_data, path: random_urdfs/000/000.obj, category: blob}
-  blob_001:  {source: pybullet_data, path: random_urdfs/001/001.obj, category: blob}
-  blob_002:  {source: pybullet_data, path: random_urdfs/002/002.obj, category: blob}
-  blob_003:  {source: pybullet_data, path: random_urdfs/003/003.obj, category: blob}
-  blob_004:  {source: pybullet_data, path: random_urdfs/004/004.obj, category: blob}
-  blob_005:  {source: pybullet_data, path: random_urdfs/005/005.obj, category: blob}
-  box:       {source: procedural, primitive: box,      category: box}
-  sphere:    {source: procedural, primitive: sphere,   category: ball}
-  cylinder:  {source: procedural, primitive: cylinder, category: can}
+  duck:       {source: pybullet_data, path: duck.obj,               category: toy,      size: 0.10, up: y}
+  bunny:      {source: pybullet_data, path: bunny.obj,              category: figurine, size: 0.10}
+  mug:        {source: pybullet_data, path: objects/mug.obj,        category: mug}
+  soccerball: {source: pybullet_data, path: soccerball.obj,         category: ball,     size: 0.09}
+  blob_000:   {source: pybullet_data, path: random_urdfs/000/000.obj, category: blob,   size: 0.07}
+  blob_001:   {source: pybullet_data, path: random_urdfs/001/001.obj, category: blob,   size: 0.07}
+  blob_002:   {source: pybullet_data, path: random_urdfs/002/002.obj, category: blob,   size: 0.07}
+  blob_003:   {source: pybullet_data, path: random_urdfs/003/003.obj, category: blob,   size: 0.07}
+  box:        {source: primitive, primitive: box,      category: box}
+  sphere:     {source: primitive, primitive: sphere,   category: ball}
+  cylinder:   {source: primitive, primitive: cylinder, category: can}

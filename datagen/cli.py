@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from . import __version__
+from .cli_assets import LIBRARY_OPTION, assets
 
 
 def _resolution(ctx, param, value):
@@ -48,7 +49,8 @@ def main(verbose: bool) -> None:
 @click.option("--resolution", callback=_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
 @click.option("--variant", default=None, help="Mitsuba variant (default: cuda, else llvm, else scalar spectral)")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
-def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress):
+@LIBRARY_OPTION
+def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress, library):
     """Generate scenes 0..SCENES-1 of RECIPE into OUT/scenes/; complete scenes are skipped (resume)."""
     from .assets import AssetError, load_catalog
     from .executors import DatasetMismatch, run_local
@@ -56,8 +58,9 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress
 
     try:
         recipe = load_recipe(recipe_path).with_overrides(spp=spp, resolution=resolution)
-        catalog = load_catalog()
-        catalog.resolve_pool(recipe.objects.pool, where=f"{recipe_path}: objects.pool")
+        catalog = load_catalog(library)
+        # build bundled assets and read every stored one now: a bad asset fails before any rendering
+        catalog.prepare(catalog.resolve_pool(recipe.objects.pool, where=f"{recipe_path}: objects.pool"))
     except (RecipeError, AssetError) as e:
         raise click.ClickException(str(e)) from None
     backend = _setup_backend(variant)
@@ -79,11 +82,12 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress
 @click.argument("scene_json", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
 @click.option("--variant", default=None, help="Mitsuba variant")
-def rerender(scene_json, out, variant):
+@LIBRARY_OPTION
+def rerender(scene_json, out, variant, library):
     """Re-render one scene exactly from its scene.json into OUT/scenes/."""
     from pydantic import ValidationError
 
-    from .assets import load_catalog
+    from .assets import AssetError, load_catalog
     from .pipeline import render_spec
     from .recipe import format_errors
     from .spec import SceneSpec
@@ -93,11 +97,14 @@ def rerender(scene_json, out, variant):
         spec = SceneSpec.from_json(scene_json.read_text())
     except ValidationError as e:
         raise click.ClickException(format_errors(scene_json, e, SceneSpec)) from None
-    catalog = load_catalog()
-    for k, obj in enumerate(spec.objects):
-        if obj.primitive is None and obj.asset_id not in catalog.entries:
-            raise click.ClickException(f"{scene_json}: objects[{k}].asset_id: asset {obj.asset_id!r} is not in the "
-                                       f"catalog; known: {', '.join(sorted(catalog.entries))}")
+    try:
+        catalog = load_catalog(library)
+        for k, obj in enumerate(spec.objects):
+            if obj.primitive is None:
+                catalog.item(obj.asset_id, where=f"{scene_json}: objects[{k}].asset_id")
+                catalog.stored(obj.asset_id)
+    except AssetError as e:
+        raise click.ClickException(str(e)) from None
     _setup_backend(variant)
     try:
         written = write_scene(out, render_spec(spec, catalog))
@@ -115,6 +122,8 @@ def preview(directory):
     paths = write_previews(directory)
     click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")
 
+
+main.add_command(assets)
 
 if __name__ == "__main__":
     main()

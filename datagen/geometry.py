@@ -1,13 +1,17 @@
 """Object geometry in object coordinates, shared by physics and rendering so both see the same shape."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 import trimesh
 
-from .assets import Catalog, MeshData, clean_mesh, load_mesh, primitive_mesh
+from .assets import Catalog, Part, primitive_part
+from .assets.inertia import MassProperties, mass_properties
 from .spec import ObjectSpec, Primitive
+
+PRIMITIVE_DENSITY = 400.0   # kg/m^3 for analytic primitives (no category table entry needed)
 
 
 @dataclass(frozen=True)
@@ -18,9 +22,16 @@ class Box:
 
 @dataclass(frozen=True)
 class ObjectGeometry:
-    mesh: MeshData                     # triangles in object coordinates (scale applied)
-    sphere_radius: float | None = None  # analytic sphere: render and collide as the exact sphere
-    boxes: tuple[Box, ...] = ()         # static boxes (the tote), for collision
+    parts: tuple[Part, ...]                      # render triangles in object coordinates (scale applied)
+    texture_files: tuple[Path | None, ...]       # per part, for Mitsuba's bitmap texture
+    hulls: tuple[np.ndarray, ...] = ()           # convex collision pieces, object coordinates
+    mass: MassProperties | None = None           # None for static scenery
+    sphere_radius: float | None = None           # analytic sphere: render and collide as the exact sphere
+    boxes: tuple[Box, ...] = ()                  # static boxes (the tote), for collision
+
+    @property
+    def vertices(self) -> np.ndarray:
+        return np.vstack([p.vertices for p in self.parts])
 
 
 def tote_boxes(inner: tuple[float, float, float], t: float) -> tuple[Box, ...]:
@@ -35,29 +46,53 @@ def tote_boxes(inner: tuple[float, float, float], t: float) -> tuple[Box, ...]:
     )
 
 
-def boxes_mesh(boxes: tuple[Box, ...]) -> MeshData:
-    parts = [trimesh.creation.box(extents=2 * np.asarray(b.half), transform=trimesh.transformations.translation_matrix(b.centre))
-             for b in boxes]
-    return clean_mesh(trimesh.util.concatenate(parts), "tote")
+def boxes_part(boxes: tuple[Box, ...]) -> Part:
+    parts = [primitive_part("box", tuple(2 * np.asarray(b.half))) for b in boxes]
+    offsets = np.cumsum([0] + [len(p.vertices) for p in parts[:-1]])
+    return Part(name="tote", vertices=np.vstack([p.vertices + b.centre for p, b in zip(parts, boxes)]),
+                faces=np.vstack([p.faces + o for p, o in zip(parts, offsets)]),
+                normals=np.vstack([p.normals for p in parts]))
+
+
+def _solid(part: Part, **kw) -> ObjectGeometry:
+    hull = np.asarray(trimesh.convex.convex_hull(part.vertices).vertices)
+    return ObjectGeometry((part,), (None,), hulls=(hull,), mass=mass_properties([hull], PRIMITIVE_DENSITY), **kw)
 
 
 def primitive_geometry(p: Primitive) -> ObjectGeometry:
     if p.type == "tote":
         boxes = tote_boxes(p.inner_size, p.wall_thickness)
-        return ObjectGeometry(boxes_mesh(boxes), boxes=boxes)
+        return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)
     if p.type == "sphere":
-        return ObjectGeometry(primitive_mesh("sphere", (2 * p.radius,) * 3), sphere_radius=p.radius)
+        return _solid(primitive_part("sphere", (2 * p.radius,) * 3), sphere_radius=p.radius)
     if p.type == "box":
-        return ObjectGeometry(primitive_mesh("box", p.size))
+        return _solid(primitive_part("box", p.size))
     if p.type == "cylinder":
-        return ObjectGeometry(primitive_mesh("cylinder", (2 * p.radius, 2 * p.radius, p.height)))
+        return _solid(primitive_part("cylinder", (2 * p.radius, 2 * p.radius, p.height)))
     raise ValueError(f"unknown primitive {p.type!r}")
+
+
+def scaled_mass(m, s: float) -> MassProperties:
+    """Mass properties of the same solid scaled uniformly by s (density unchanged)."""
+    return MassProperties(m.mass * s**3, m.volume * s**3, np.asarray(m.com) * s, np.asarray(m.inertia) * s**5,
+                          np.asarray(m.axes))
 
 
 def object_geometry(obj: ObjectSpec, catalog: Catalog) -> ObjectGeometry:
     if obj.primitive is not None:
         return primitive_geometry(obj.primitive)
-    if obj.asset_id not in catalog.entries:
-        raise KeyError(f"scene object {obj.instance_id}: asset {obj.asset_id!r} is not in the catalog")
-    base = load_mesh(catalog.entries[obj.asset_id])
-    return ObjectGeometry(MeshData(base.vertices * obj.scale, base.faces, base.normals))
+    stored = catalog.stored(obj.asset_id)
+    if obj.asset_key is not None and stored.entry.import_key != obj.asset_key:
+        from .assets import AssetError
+
+        raise AssetError(f"scene object {obj.instance_id}: asset {obj.asset_id!r} in {stored.folder} was re-imported "
+                         f"since this scene was made (import key {stored.entry.import_key} != {obj.asset_key})")
+    s = obj.scale
+    m = stored.entry.mass
+    mass = MassProperties(m.mass, m.volume, np.asarray(m.com), np.asarray(m.inertia), np.asarray(m.axes).T)
+    return ObjectGeometry(
+        parts=tuple(replace(p, vertices=p.vertices * s) for p in stored.parts),
+        texture_files=stored.texture_files,
+        hulls=tuple(h * s for h in stored.hulls),
+        mass=scaled_mass(mass, s),
+    )

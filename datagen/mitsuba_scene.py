@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .assets import Catalog, MeshData
+from .assets import Catalog, Part
 from .cameras import mitsuba_to_world
 from .geometry import object_geometry
-from .materials import to_mitsuba
+from .materials import part_class, srgb_to_linear, to_mitsuba
 from .spec import CameraSpec, SceneSpec
 from .transforms import apply
 
@@ -27,20 +27,28 @@ def shape_key(instance_id: int) -> str:
     return f"obj_{instance_id:05d}"
 
 
-def _mesh(name: str, data: MeshData, pose: np.ndarray, bsdf: dict):
+def _mesh(name: str, part: Part, pose: np.ndarray, bsdf: dict):
     import mitsuba as mi
 
     props = mi.Properties()
     props["bsdf"] = mi.load_dict(bsdf)
-    vertices = apply(pose, data.vertices)
-    normals = data.normals.astype(np.float64) @ pose[:3, :3].T   # rigid pose: rotate normals alike
-    mesh = mi.Mesh(name, len(vertices), len(data.faces), props=props, has_vertex_normals=True)
+    vertices = apply(pose, part.vertices)
+    normals = np.asarray(part.normals, dtype=np.float64) @ pose[:3, :3].T   # rigid pose: rotate normals alike
+    mesh = mi.Mesh(name, len(vertices), len(part.faces), props=props, has_vertex_normals=True,
+                   has_vertex_texcoords=part.uv is not None)
     params = mi.traverse(mesh)
+    buffers = [("vertex_positions", vertices, np.float32), ("vertex_normals", normals, np.float32),
+               ("faces", part.faces, np.uint32)]
+    if part.uv is not None:
+        # our uv follow OBJ (origin bottom-left); Mitsuba's bitmap lookup has its origin at the top-left
+        buffers.append(("vertex_texcoords", np.c_[part.uv[:, 0], 1.0 - part.uv[:, 1]], np.float32))
     # the buffers' own types: flat JIT arrays on llvm/cuda, dr.scalar.ArrayX* on scalar variants
-    for key, values, dtype in (("vertex_positions", vertices, np.float32), ("vertex_normals", normals, np.float32),
-                               ("faces", data.faces, np.uint32)):
+    for key, values, dtype in buffers:
         params[key] = type(params[key])(np.ascontiguousarray(values, dtype=dtype).ravel())
     params.update()
+    if part.colors is not None:
+        linear = srgb_to_linear(part.colors)
+        mesh.add_attribute("vertex_color", 3, np.ascontiguousarray(linear, dtype=np.float32).ravel().tolist())
     return mesh
 
 
@@ -96,9 +104,12 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
         if geo.sphere_radius is not None:
             scene[key] = {"type": "sphere", "center": pose[:3, 3].tolist(), "radius": geo.sphere_radius,
                           "bsdf": to_mitsuba(obj.material)}
-        else:
-            scene[key] = _mesh(key, geo.mesh, pose, to_mitsuba(obj.material))
-        labels[key] = Label(obj.instance_id, obj.semantic_id, obj.material_class)
+            labels[key] = Label(obj.instance_id, obj.semantic_id, obj.material_class)
+            continue
+        for k, (part, texture) in enumerate(zip(geo.parts, geo.texture_files)):
+            part_key = key if len(geo.parts) == 1 else f"{key}_p{k}"
+            scene[part_key] = _mesh(part_key, part, pose, to_mitsuba(obj.material, part, texture))
+            labels[part_key] = Label(obj.instance_id, obj.semantic_id, part_class(obj.material, part))
 
     light = spec.lights.sphere
     if light is not None:

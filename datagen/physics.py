@@ -1,20 +1,20 @@
 """settle(spec) -> spec with resting poses: a PyBullet drop on its own DIRECT client, fixed step, deterministic."""
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pybullet as p
 import trimesh
 
-from .assets import Catalog
+from .assets import Catalog, cache_dir
 from .geometry import ObjectGeometry, object_geometry, primitive_geometry
 from .recipe import PhysicsCfg
 from .spec import PhysicsRecord, SceneSpec, matrix
 from .transforms import apply, matrix_to_quat, quat_to_matrix, rigid
-
-DENSITY = 400.0        # kg/m^3: mass only sets how items push each other; contacts do not depend on it much
-MIN_MASS = 0.01
+from .writers.atomic import atomic_write_text
 
 
 class SceneRejected(RuntimeError):
@@ -23,27 +23,60 @@ class SceneRejected(RuntimeError):
 
 @dataclass(frozen=True)
 class Collider:
-    """A dynamic item's collision hull, centred at its centre of mass."""
+    """A dynamic item as PyBullet sees it: convex pieces in its principal frame at the centre of mass, so the
+    inertia tensor is diagonal and exact (not PyBullet's box guess)."""
 
-    hull_vertices: np.ndarray   # (N, 3) in object coordinates
-    com: np.ndarray             # (3,) centre of mass in object coordinates
-    sphere_radius: float | None
+    hulls: tuple[np.ndarray, ...]   # each (N, 3), in object coordinates
+    com: np.ndarray                 # (3,) centre of mass in object coordinates
+    axes: np.ndarray                # (3, 3) columns = principal axes in object coordinates
+    inertia: np.ndarray             # (3,) principal moments
     mass: float
+    sphere_radius: float | None
+
+    @property
+    def body_to_object(self) -> np.ndarray:
+        return rigid(self.axes, self.com)
+
+    @property
+    def hull_vertices(self) -> np.ndarray:
+        return np.vstack(self.hulls)
 
 
 def collider(geo: ObjectGeometry) -> Collider:
-    if geo.sphere_radius is not None:
-        r = geo.sphere_radius
-        return Collider(geo.mesh.vertices, np.zeros(3), r, max(DENSITY * 4 / 3 * np.pi * r**3, MIN_MASS))
-    hull = trimesh.Trimesh(geo.mesh.vertices, geo.mesh.faces, process=False).convex_hull
-    com = np.asarray(hull.center_mass if hull.volume > 1e-12 else hull.vertices.mean(axis=0))
-    return Collider(np.asarray(hull.vertices), com, None, max(DENSITY * float(hull.volume), MIN_MASS))
+    m = geo.mass
+    axes = np.eye(3) if geo.sphere_radius is not None else np.asarray(m.axes)
+    return Collider(tuple(geo.hulls), np.asarray(m.com), axes, np.asarray(m.inertia), float(m.mass), geo.sphere_radius)
 
 
 def _collision_shape(c: Collider, client: int) -> int:
     if c.sphere_radius is not None:
         return p.createCollisionShape(p.GEOM_SPHERE, radius=c.sphere_radius, physicsClientId=client)
-    return p.createCollisionShape(p.GEOM_MESH, vertices=(c.hull_vertices - c.com).tolist(), physicsClientId=client)
+    to_body = np.linalg.inv(c.body_to_object)
+    pieces = [apply(to_body, h) for h in c.hulls]
+    if len(pieces) == 1:
+        return p.createCollisionShape(p.GEOM_MESH, vertices=pieces[0].tolist(), physicsClientId=client)
+    # PyBullet takes a compound of convex pieces only from a file: one OBJ object per hull
+    return p.createCollisionShape(p.GEOM_MESH, fileName=str(_hulls_obj(pieces)), physicsClientId=client)
+
+
+def _hulls_obj(pieces: list[np.ndarray]) -> Path:
+    """An OBJ file with one object per convex piece, cached by content (same item and scale: same file)."""
+    h = hashlib.sha256()
+    for piece in pieces:
+        h.update(np.ascontiguousarray(piece, dtype=np.float64).tobytes() + b"|")
+    path = cache_dir() / "pybullet" / f"{h.hexdigest()[:24]}.obj"
+    if path.is_file():
+        return path
+    lines, base = [], 1
+    for k, piece in enumerate(pieces):
+        hull = trimesh.convex.convex_hull(piece)
+        lines.append(f"o hull{k}")
+        lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in hull.vertices]
+        lines += [f"f {a + base} {b + base} {c + base}" for a, b, c in hull.faces]
+        base += len(hull.vertices)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, "\n".join(lines) + "\n")
+    return path
 
 
 def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tuple[int, Collider]]:
@@ -63,16 +96,18 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
     for obj in spec.items():
         c = collider(object_geometry(obj, catalog))
         pose = np.asarray(obj.pose)
-        body = p.createMultiBody(c.mass, _collision_shape(c, client), basePosition=apply(pose, c.com[None])[0].tolist(),
-                                 baseOrientation=matrix_to_quat(pose[:3, :3]).tolist(), physicsClientId=client)
+        body_pose = pose @ c.body_to_object
+        body = p.createMultiBody(c.mass, _collision_shape(c, client), basePosition=body_pose[:3, 3].tolist(),
+                                 baseOrientation=matrix_to_quat(body_pose[:3, :3]).tolist(), physicsClientId=client)
+        p.changeDynamics(body, -1, localInertiaDiagonal=c.inertia.tolist(), physicsClientId=client)
         bodies[obj.instance_id] = (body, c)
     return bodies
 
 
 def body_pose(body: int, c: Collider, client: int) -> np.ndarray:
-    """Mesh-to-world pose of a body (PyBullet reports its centre-of-mass frame)."""
+    """Mesh-to-world pose of a body (PyBullet reports the body frame: principal axes at the centre of mass)."""
     pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=client)
-    return rigid(quat_to_matrix(quat), pos) @ rigid(None, -c.com)
+    return rigid(quat_to_matrix(quat), pos) @ np.linalg.inv(c.body_to_object)
 
 
 def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:

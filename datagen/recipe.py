@@ -55,9 +55,10 @@ class FloorCfg(Frozen):
 
 class ObjectsCfg(Frozen):
     count: D(lo=1) = Constant(value=5.0)
-    pool: tuple[str, ...] = Field(min_length=1, description="asset ids, 'category:NAME' or '*'")
-    size: D(lo=0, strict_lo=True) = Constant(value=0.08)
-    materials: dict[Literal["diffuse", "metal", "plastic", "glass"], float] = Field(
+    pool: tuple[str, ...] = Field(min_length=1, description="asset ids, 'category:NAME', 'tag:NAME', 'origin:bundled|library|primitive' or '*'")
+    size: D(lo=0, strict_lo=True) = Constant(value=0.08)     # largest extent of analytic primitives (m)
+    scale: D(lo=0, strict_lo=True) = Constant(value=1.0)     # stored assets: 1 = their true, metric size
+    materials: dict[Literal["diffuse", "metal", "plastic", "glass", "asset"], float] = Field(
         default_factory=lambda: {"diffuse": 1.0}, min_length=1)
     drop_gap: float = Field(0.01, ge=0, description="vertical gap between stacked spawn spheres")
 

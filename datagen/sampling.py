@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from . import __version__
-from .assets import Catalog, load_mesh
+from .assets import Catalog
 from .cameras import intrinsics, look_at
 from .materials import diffuse, sample_material
 from .recipe import Recipe
@@ -16,23 +16,25 @@ from .spec import (MATERIAL_CLASSES, CameraSpec, EnvironmentSpec, FloorSpec, Lig
 from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
 
 
-def _item_shape(entry, size: float, rng: np.random.Generator):
-    """(scale, primitive, bbox centre in object coords, bounding radius) of one item of target size `size`."""
-    if entry.source == "procedural":
-        if entry.primitive == "box":
+def _item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng: np.random.Generator):
+    """(scale, primitive, bbox centre in object coords, bounding radius, stored asset or None) of one item.
+
+    Primitives are sized by the recipe's `size`; stored assets keep their metric size times `scale`."""
+    item = catalog.item(asset_id)
+    if item.primitive is not None:
+        if item.primitive == "box":
             dims = (size, size * rng.uniform(0.4, 1.0), size * rng.uniform(0.3, 1.0))
             prim = Primitive(type="box", size=tuple(float(d) for d in dims))
-        elif entry.primitive == "sphere":
+        elif item.primitive == "sphere":
             prim = Primitive(type="sphere", radius=float(size * rng.uniform(0.25, 0.5)))
             dims = (2 * prim.radius,) * 3
         else:
             prim = Primitive(type="cylinder", radius=float(size * rng.uniform(0.2, 0.4)), height=float(size))
             dims = (2 * prim.radius, 2 * prim.radius, prim.height)
-        return 1.0, prim, np.zeros(3), 0.5 * float(np.linalg.norm(dims))
-    mesh = load_mesh(entry)
-    scale = size / mesh.max_extent
-    lo, hi = mesh.bounds * scale
-    return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo))
+        return 1.0, prim, np.zeros(3), 0.5 * float(np.linalg.norm(dims)), None
+    stored = catalog.stored(asset_id)
+    lo, hi = np.asarray(stored.entry.bounds) * scale
+    return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo)), stored
 
 
 def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
@@ -60,8 +62,10 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     z = inner[2] + recipe.objects.drop_gap   # spawn spheres are stacked above the rim: no initial overlap
     count = int(recipe.objects.count.sample(layout))
     for k in range(count):
-        entry = catalog.entries[pool[int(layout.integers(len(pool)))]]
-        scale, prim, centre, radius = _item_shape(entry, float(recipe.objects.size.sample(layout)), layout)
+        asset_id = pool[int(layout.integers(len(pool)))]
+        item = catalog.item(asset_id)
+        scale, prim, centre, radius, stored = _item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
+                                                          float(recipe.objects.scale.sample(layout)), layout)
         margin = np.maximum(np.array(inner[:2]) / 2 - radius, 0.0)
         spot_local = np.array([layout.uniform(-margin[0], margin[0]), layout.uniform(-margin[1], margin[1]), z + radius])
         z += 2 * radius + recipe.objects.drop_gap
@@ -69,10 +73,13 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         spot = apply(tote_pose, spot_local[None])[0]
         pose = rigid(rotation, spot - rotation @ centre)   # bbox centre lands on the spawn point
         family = families[int(mats.choice(len(families), p=weights / weights.sum()))]
-        material = sample_material(family, mats)
-        objects.append(ObjectSpec(instance_id=k + 1, asset_id=entry.asset_id, category=entry.category,
-                                  semantic_id=catalog.semantic_id(entry.category), material_class=material.material_class,
-                                  scale=scale, pose=matrix(pose), material=material, primitive=prim))
+        has_look = stored is not None and any(r.texture or r.vertex_colors for r in stored.entry.parts)
+        material = sample_material(family, mats, has_appearance=has_look,
+                                   default_class=stored.entry.default_material_class if stored else 1)
+        objects.append(ObjectSpec(instance_id=k + 1, asset_id=asset_id, category=item.category,
+                                  semantic_id=catalog.semantic_id(item.category), material_class=material.material_class,
+                                  scale=scale, asset_key=stored.entry.import_key if stored else None,
+                                  pose=matrix(pose), material=material, primitive=prim))
     tote_material = diffuse(recipe.tote.color.sample(mats))
     objects.append(ObjectSpec(instance_id=count + 1, asset_id="tote", category="tote", role="container",
                               semantic_id=catalog.semantic_id("tote"), material_class=tote_material.material_class,

@@ -47,6 +47,7 @@ class ObjectSpec(Spec):
     material_class: int
     role: Literal["item", "container"] = "item"
     scale: float = 1.0                      # applied to the catalog mesh before `pose`
+    asset_key: str | None = None            # import key of the stored asset used (None: primitive)
     pose: Matrix4                           # mesh coordinates (after scale) -> world
     material: MaterialSpec
     primitive: Primitive | None = None

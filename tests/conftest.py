@@ -1,4 +1,6 @@
 import logging
+import os
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -7,6 +9,12 @@ ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"
 ASSETS_REAL = SHARED / "assets-real"
 GTCHECK = SHARED / "tools" / "gtcheck.py"
+
+
+def pytest_configure(config):
+    """Tests never read or write the user's asset library; bundled assets are built once into .cache/ and reused."""
+    os.environ["DATAGEN_ASSET_LIBRARY"] = tempfile.mkdtemp(prefix="datagen-test-library-")
+    os.environ.setdefault("DATAGEN_CACHE", str(ROOT / ".cache" / "test-assets"))
 
 
 @pytest.fixture(scope="session")

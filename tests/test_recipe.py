@@ -37,7 +37,7 @@ def broken(**sections):
     ({"objects__pool": []}, "objects.pool", "at least 1"),
     ({"objects__count": {"uniform": [5, 2]}}, "objects.count", "lo <= hi"),
     ({"objects__count": {"uniform": [1.5, 2.5]}}, "objects.count", "whole numbers"),
-    ({"objects__materials": {"wood": 1.0}}, "objects.materials.wood", "'diffuse', 'metal', 'plastic' or 'glass'"),
+    ({"objects__materials": {"wood": 1.0}}, "objects.materials.wood", "'diffuse', 'metal', 'plastic', 'glass' or 'asset'"),
     ({"render__spp_count": 3}, "render.spp_count", "unknown key; expected one of: exposure, linear_exr, max_depth, spp"),
     ({"camera__fov_deg": 200}, "camera.fov_deg", "less than 180"),
     ({"lighting__environment": {"type": "hdri"}}, "lighting.environment", "needs a path"),

@@ -4,7 +4,6 @@ import pytest
 import trimesh
 
 from datagen import backend
-from datagen.assets import clean_mesh
 from datagen.cameras import intrinsics, invert_rigid, look_at, mitsuba_to_world
 from datagen.imageio import read_exr, read_png, write_depth, write_png
 from datagen.render import to_srgb8
@@ -51,26 +50,6 @@ def test_quaternion_round_trip():
     for _ in range(50):
         r = quat_to_matrix(random_quaternion(rng))
         assert np.allclose(quat_to_matrix(matrix_to_quat(r)), r)
-
-
-def test_clean_mesh_repairs_nan_and_degenerate_input():
-    box = trimesh.creation.box()
-    vertices = np.vstack([box.vertices, [[np.nan, 0, 0]], box.vertices[:1]])   # a NaN vertex, a duplicate
-    faces = np.vstack([box.faces, [[0, 0, 1]], [[8, 1, 2]], [[9, 1, 2]]])       # degenerate, uses NaN, duplicate
-    mesh = trimesh.Trimesh(vertices, faces, process=False)
-    clean = clean_mesh(mesh)
-    assert np.isfinite(clean.vertices).all() and np.isfinite(clean.normals).all()
-    assert np.allclose(np.linalg.norm(clean.normals, axis=1), 1.0, atol=1e-6)
-    assert len(clean.vertices) == 8
-
-
-def test_real_scan_with_nan_normals_loads_clean():
-    path = ASSETS_REAL / "ycb_elpis" / "tuna_fish_can" / "textured.obj"
-    if not path.is_file():
-        pytest.skip(f"real scans not found at {ASSETS_REAL} (../shared/assets-real is absent)")
-    clean = clean_mesh(trimesh.load(path, force="mesh", process=False), "tuna_fish_can")
-    assert np.isfinite(clean.normals).all()
-    assert np.allclose(np.linalg.norm(clean.normals, axis=1), 1.0, atol=1e-5)
 
 
 def test_files_round_trip_exactly(tmp_path):

@@ -1,0 +1,101 @@
+"""Bundled defaults: pybullet_data meshes and procedural warehouse items, imported into the cache on first use.
+
+Nothing generated is committed: each bundled entry is built by the same importer as user files, under
+`cache_dir()/bundled/ID`, and rebuilt only when its definition or the importer changes.
+"""
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+from pathlib import Path
+
+from .catalog import PRIMITIVES, CatalogItem
+from .entry import ImportOptions
+from .errors import AssetError
+from .importer import _sha256_files, import_file, import_source, source_files
+from .storage import cache_dir
+
+PYBULLET_LICENSE = "zlib (pybullet_data, Bullet Physics)"
+GENERATED_LICENSE = "CC0-1.0 (procedural, datagen)"
+
+
+def _pybullet_file(rel: str) -> Path:
+    import pybullet_data
+
+    return Path(pybullet_data.getDataPath()) / rel
+
+
+def _options(asset_id: str, e: dict, where: str, **defaults) -> ImportOptions:
+    known = {"category", "size", "up", "tags", "material_class", "collision", "collision_quality", "density"}
+    unknown = set(e) - known - {"source", "path", "primitive", "kind", "params"}
+    if unknown:
+        raise AssetError(f"{where}: assets.{asset_id}: unknown key(s) {sorted(unknown)}; known: {sorted(known)}")
+    fields = {k: e[k] for k in ("category", "up", "material_class", "collision", "collision_quality", "density") if k in e}
+    if "size" in e:
+        fields["target_size"] = float(e["size"])
+    fields["tags"] = tuple(e.get("tags", ())) + ("bundled",)
+    return ImportOptions(**{**defaults, **fields})
+
+
+def _build_pybullet(asset_id: str, rel: str, options: ImportOptions) -> None:
+    path = _pybullet_file(rel)
+    if not path.is_file():
+        raise AssetError(f"bundled asset {asset_id!r}: {path} is missing from the pybullet_data wheel")
+    import_file(path, options, cache_dir() / "bundled", asset_id=asset_id)
+
+
+def _build_generated(asset_id: str, kind: str, params: dict, options: ImportOptions) -> None:
+    from . import generators
+
+    seed = int(hashlib.sha256(asset_id.encode()).hexdigest()[:8], 16)   # stable per id, independent of order
+    description = json.dumps([kind, params, seed, getattr(generators, "VERSION", "1")], sort_keys=True)
+    sha = hashlib.sha256(description.encode()).hexdigest()
+
+    def read():
+        item = generators.generate(kind, params, seed)
+        return list(item.parts), []
+
+    import_source(read, f"generated:{kind}", sha, options, cache_dir() / "bundled" / asset_id, asset_id)
+
+
+def _once(build):
+    """Materialise at most once per process; the importer itself skips unchanged entries on disk."""
+    return functools.lru_cache(maxsize=None)(build)
+
+
+def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
+    items: dict[str, CatalogItem] = {}
+    folder = cache_dir() / "bundled"
+    for asset_id, e in (data.get("assets") or {}).items():
+        if not isinstance(e, dict) or "category" not in e:
+            raise AssetError(f"{where}: assets.{asset_id}: expected a mapping with at least `source` and `category`")
+        source = e.get("source")
+        tags = tuple(e.get("tags", ())) + ("bundled",)
+        if source == "primitive":
+            if e.get("primitive") not in PRIMITIVES:
+                raise AssetError(f"{where}: assets.{asset_id}.primitive: expected one of {PRIMITIVES}")
+            items[asset_id] = CatalogItem(asset_id, e["category"], tags, "primitive", primitive=e["primitive"])
+        elif source == "pybullet_data":
+            if not e.get("path"):
+                raise AssetError(f"{where}: assets.{asset_id}.path: required for pybullet_data assets")
+            opts = _options(asset_id, e, str(where), license=PYBULLET_LICENSE, units="m", collision_quality="fast")
+            build = _once(functools.partial(_build_pybullet, asset_id, e["path"], opts))
+            items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
+                                          materialise=build)
+        elif source == "generated":
+            from .generators import GENERATORS
+
+            if e.get("kind") not in GENERATORS:
+                raise AssetError(f"{where}: assets.{asset_id}.kind: expected one of {sorted(GENERATORS)}")
+            opts = _options(asset_id, e, str(where), license=GENERATED_LICENSE, units="m", collision="hull")
+            build = _once(functools.partial(_build_generated, asset_id, e["kind"], dict(e.get("params") or {}), opts))
+            items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
+                                          materialise=build)
+        else:
+            raise AssetError(f"{where}: assets.{asset_id}.source: expected primitive, pybullet_data or generated, "
+                             f"got {source!r}")
+    return items
+
+
+__all__ = ["bundled_items", "source_files", "_sha256_files"]
