@@ -17,6 +17,8 @@ RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 @pytest.mark.parametrize("path", RECIPES, ids=[p.stem for p in RECIPES])
 def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
     recipe = load_recipe(path).with_overrides(spp=4, resolution=(96, 96))
+    if recipe.objects.pool == ("origin:library",):
+        pytest.skip(f"{path.name} draws from the user's imported library (test_real_assets.py renders it with real scans)")
     outcomes = run_local(recipe, catalog, 0, [0], tmp_path, {}, progress=False)
     assert outcomes[0].ok, outcomes[0].error
     scene = scene_dir(tmp_path, 0)

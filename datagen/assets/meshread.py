@@ -1,6 +1,7 @@
 """Read a mesh file (OBJ+MTL, PLY, STL, GLB/glTF, OFF) into Parts in file units, as they are: repair comes later."""
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -78,6 +79,46 @@ def _appearance(mesh: trimesh.Trimesh, mtl: dict[str, MtlMaterial], textures: di
     return out
 
 
+def obj_vertex_colors(path: Path) -> dict[tuple, np.ndarray]:
+    """Colours appended to `v` lines (`v x y z r g b`, a common scanner extension), keyed by rounded position.
+
+    trimesh drops them when a mesh also has textures; keyed by position they survive its re-indexing."""
+    colours = {}
+    with path.open("r", errors="replace") as f:
+        for line in f:
+            if line.startswith("v "):
+                values = line.split()[1:]
+                if len(values) >= 6:
+                    xyz = tuple(round(float(v), 6) for v in values[:3])
+                    colours[xyz] = np.array([float(v) for v in values[3:6]])
+    return colours
+
+
+def _is_placeholder(image: np.ndarray) -> bool:
+    """A texture with one flat colour carries no detail (scanners write e.g. an all-black 'occluded' image)."""
+    return bool(np.ptp(image.reshape(-1, 3), axis=0).max() <= 2)
+
+
+def _with_vertex_colors(part: Part, colours: dict[tuple, np.ndarray]) -> Part:
+    found = [colours.get(tuple(round(float(x), 6) for x in v)) for v in part.vertices]
+    if any(c is None for c in found):
+        return part
+    c = np.asarray(found, dtype=np.float64)
+    return replace(part, colors=c / 255.0 if c.max() > 1.0 else c)
+
+
+def _fix_placeholder_texture(part: Part, colours: dict) -> Part:
+    if part.texture is None or not _is_placeholder(part.texture):
+        return part
+    flat = tuple(float(x) / 255.0 for x in part.texture.reshape(-1, 3)[0])
+    coloured = _with_vertex_colors(part, colours) if colours else part
+    if coloured.colors is not None:
+        note = f"texture of {part.name!r} is one flat colour {flat}: per-vertex colours used instead"
+        return replace(coloured, texture=None, uv=None, flags=part.flags + (note,))
+    note = f"texture of {part.name!r} is one flat colour: used as a plain colour"
+    return replace(part, texture=None, uv=None, base_color=flat, flags=part.flags + (note,))
+
+
 def read_parts(path: Path) -> tuple[list[Part], list[str]]:
     """Parts of a mesh file in its own units and axes, and warnings. Raises AssetError if it has no triangles."""
     path = Path(path)
@@ -108,4 +149,9 @@ def read_parts(path: Path) -> tuple[list[Part], list[str]]:
                           flags=tuple(look["flags"])))
     if not parts:
         raise AssetError(f"{path}: no triangles (point cloud or empty file)")
+    colours = obj_vertex_colors(path) if path.suffix.lower() == ".obj" else {}
+    if colours:
+        # untextured parts take the file's vertex colours; textured ones keep their texture
+        parts = [_with_vertex_colors(p, colours) if p.texture is None and p.colors is None else p for p in parts]
+    parts = [_fix_placeholder_texture(p, colours) for p in parts]
     return parts, warnings

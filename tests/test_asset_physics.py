@@ -1,0 +1,55 @@
+"""Decomposed collision models: concave items hold what falls into them, and nothing sinks into anything."""
+import numpy as np
+import pytest
+
+from datagen.materials import diffuse
+from datagen.physics import max_penetration, settle
+from datagen.spec import ObjectSpec, Primitive, matrix
+from datagen.transforms import rigid
+
+from conftest import tiny_recipe
+from scenes_for_tests import analytic_spec, camera
+
+
+def _tote(instance_id):
+    return ObjectSpec(instance_id=instance_id, asset_id="tote", category="tote", semantic_id=2, material_class=1,
+                      role="container", pose=matrix(rigid(None, (0, 0, 0.01))), material=diffuse((0.2, 0.3, 0.5)),
+                      primitive=Primitive(type="tote", inner_size=(0.4, 0.3, 0.15), wall_thickness=0.01))
+
+
+def _mug_and_ball(catalog, ball_radius=0.015):
+    """The bundled mug standing upright on the tote floor, and a ball released above the middle of its opening."""
+    stored = catalog.stored("mug")
+    lo, hi = np.asarray(stored.entry.bounds)
+    v = np.vstack([p.vertices for p in stored.parts])
+    rim = v[v[:, 2] > hi[2] - 0.004]
+    opening = (rim[:, :2].min(axis=0) + rim[:, :2].max(axis=0)) / 2     # the rim ring's centre, not the handle's
+    mug = ObjectSpec(instance_id=1, asset_id="mug", category="mug", semantic_id=catalog.semantic_id("mug"),
+                     material_class=1, asset_key=stored.entry.import_key, pose=matrix(rigid(None, (0, 0, 0.01 - lo[2]))),
+                     material=diffuse((0.8, 0.8, 0.8)))
+    release = (opening[0], opening[1], 0.01 + (hi[2] - lo[2]) + ball_radius + 0.01)
+    ball = ObjectSpec(instance_id=2, asset_id="sphere", category="ball", semantic_id=catalog.semantic_id("ball"),
+                      material_class=1, pose=matrix(rigid(None, release)), material=diffuse((0.8, 0.1, 0.1)),
+                      primitive=Primitive(type="sphere", radius=ball_radius))
+    return mug, ball, 0.01 + (hi[2] - lo[2])
+
+
+def test_ball_falls_into_the_mug_instead_of_resting_on_its_hull(catalog):
+    mug, ball, rim_z = _mug_and_ball(catalog)
+    assert catalog.stored("mug").entry.collision_hulls > 1
+    spec = analytic_spec([camera((0, 0, 0.8), (0, 0, 0))], objects=[mug, ball, _tote(3)])
+    settled = settle(spec, tiny_recipe().physics, catalog)
+    ball_z = np.asarray(next(o for o in settled.objects if o.instance_id == 2).pose)[2, 3]
+    # on the convex hull it would rest at rim_z + r; inside, its centre is well below the rim
+    assert ball_z < rim_z - 0.02, (ball_z, rim_z)
+    assert max_penetration(settled, catalog) < 0.003
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_settled_bundled_items_do_not_sink_into_each_other(catalog, seed):
+    from datagen.sampling import sample_scene
+
+    recipe = tiny_recipe()
+    recipe = recipe.model_copy(update={"objects": recipe.objects.model_copy(update={"pool": ("origin:bundled",)})})
+    spec = settle(sample_scene(recipe, catalog, seed, 0), recipe.physics, catalog)
+    assert max_penetration(spec, catalog) < 0.003

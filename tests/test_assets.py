@@ -1,0 +1,176 @@
+"""Asset import: broken real-world inputs come out clean, in metres, z up, cached, and render as they should."""
+import json
+import time
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from datagen.assets import AssetError, load_catalog
+from datagen.assets.check import check_library
+from datagen.assets.entry import ImportOptions
+from datagen.assets.importer import import_file
+from datagen.assets.storage import load_stored
+from datagen.cli import main
+
+import asset_fixtures as fx
+
+FAST = ImportOptions(collision_quality="fast")
+
+
+def unit_normals(part):
+    return np.isfinite(part.normals).all() and np.allclose(np.linalg.norm(part.normals, axis=1), 1.0, atol=1e-5)
+
+
+def test_broken_cube_is_repaired_rescaled_rotated_and_recentred(tmp_path):
+    path = fx.broken_cube_obj(tmp_path)
+    r = import_file(path, ImportOptions(up="y", collision="hull"), tmp_path / "lib")
+    e, stored = r.entry, load_stored(tmp_path / "lib" / "broken_cube")
+    assert e.units == "mm"                                       # 40 file units -> 4 cm, not 40 m or 40 cm
+    assert np.allclose(e.dimensions, 0.04, atol=1e-9)
+    lo, hi = np.asarray(e.bounds)
+    assert np.allclose((lo + hi) / 2, 0, atol=1e-12)             # recentred
+    t = np.asarray(e.source_to_asset)                            # the recorded transform maps file points exactly
+    corner_file = np.array([1020.0, 20.0, -480.0, 1.0])          # file +y is up: it becomes asset +z
+    assert np.allclose((t @ corner_file)[:3], [0.02, -0.02, 0.02], atol=1e-12)   # file +z becomes -y (right-handed)
+    assert e.repairs["degenerate faces removed"] == 1 and e.repairs["duplicate faces removed"] == 1
+    assert e.repairs["NaN or zero-length normals recomputed"] == 2 and e.repairs["non-unit normals normalised"] > 0
+    assert e.repairs["faces re-wound"] == 1
+    (part,) = stored.parts
+    assert len(part.faces) == 12 and unit_normals(part)
+    # every normal points out of the cube (winding fixed, normals agree with it)
+    assert (np.einsum("ij,ij->i", part.normals, part.vertices) > 0).all()
+    tri = part.vertices[part.faces]
+    face_n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    assert (np.einsum("ij,ij->i", face_n, tri.mean(axis=1)) > 0).all()
+    assert abs(e.mass.volume - 0.04**3) < 1e-9 and e.mass.mass > 0
+
+
+def test_units_override_and_metre_files(tmp_path):
+    path = fx.broken_cube_obj(tmp_path)
+    e = import_file(path, ImportOptions(units="cm", collision="hull"), tmp_path / "lib").entry
+    assert e.units == "cm" and np.allclose(e.dimensions, 0.4)
+    e = import_file(fx.stl_cylinder(tmp_path), ImportOptions(collision="hull"), tmp_path / "lib").entry
+    assert e.units == "m" and np.allclose(e.dimensions, (0.06, 0.06, 0.1), atol=1e-3)
+
+
+def test_two_materials_keep_their_own_textures(tmp_path):
+    e = import_file(fx.two_material_plane(tmp_path), FAST, tmp_path / "lib").entry
+    assert e.units == "cm" and np.allclose(e.dimensions[:2], (0.2, 0.1))
+    assert [p.texture is not None for p in e.parts] == [True, True] and e.flags == ()
+    stored = load_stored(tmp_path / "lib" / "plane")
+    from PIL import Image
+    colours = {p.name: np.asarray(Image.open(f)).reshape(-1, 3).mean(axis=0) for p, f in zip(stored.parts, stored.texture_files)}
+    assert colours["red"][0] > 200 and colours["green"][1] > 200      # the path with spaces was followed
+    xs = {p.name: p.vertices[:, 0].mean() for p in stored.parts}
+    assert xs["red"] < 0 < xs["green"]
+
+
+def test_vertex_colours_glb_bodies_and_stl(tmp_path):
+    lib = tmp_path / "lib"
+    ball = import_file(fx.coloured_ply(tmp_path), FAST, lib)
+    stored = load_stored(lib / "ball")
+    assert ball.entry.parts[0].vertex_colors and stored.parts[0].colors is not None
+    top = stored.parts[0].vertices[:, 2] > 1e-9        # the fixture paints z > 0 red, the rest blue
+    assert (stored.parts[0].colors[top, 0] > 0.9).all() and (stored.parts[0].colors[~top, 2] > 0.9).all()
+    pair = import_file(fx.two_body_glb(tmp_path), ImportOptions(collision="coacd", collision_quality="fast"), lib).entry
+    assert len(pair.parts) == 2 and np.allclose(pair.dimensions, (0.15, 0.05, 0.05), atol=1e-6)
+    assert pair.collision_hulls >= 2          # two separate bodies do not collide as one hull over the gap
+    can = import_file(fx.stl_cylinder(tmp_path), FAST, lib).entry
+    assert can.parts[0].texture is None and load_stored(lib / "can").parts[0].uv is None
+
+
+def test_missing_and_huge_textures(tmp_path):
+    lib = tmp_path / "lib"
+    e = import_file(fx.missing_texture_obj(tmp_path), FAST, lib).entry
+    assert e.parts[0].texture is None and np.allclose(e.parts[0].base_color, (0.2, 0.4, 0.6))
+    assert any("not_there.png" in f for f in e.flags)
+    e = import_file(fx.huge_texture_obj(tmp_path), ImportOptions(texture_cap=256, collision="hull"), lib).entry
+    assert e.parts[0].texture_size == (256, 256) and any("downscaled from 600x600" in f for f in e.flags)
+
+
+def test_open_non_manifold_surface_imports(tmp_path):
+    e = import_file(fx.open_nonmanifold_obj(tmp_path), FAST, tmp_path / "lib").entry
+    assert e.repairs["non-manifold edges"] == 1 and e.repairs["boundary edges"] >= 4
+    assert e.collision_hulls >= 1 and e.mass.mass > 0
+
+
+def test_reimport_is_cached_and_deterministic(tmp_path):
+    path = fx.two_material_plane(tmp_path)
+    first = import_file(path, FAST, tmp_path / "a")
+    t0 = time.perf_counter()
+    again = import_file(path, FAST, tmp_path / "a")
+    assert again.status == "unchanged" and time.perf_counter() - t0 < 0.5
+    other = import_file(path, FAST, tmp_path / "b")      # another library: the same bytes come out
+    assert other.status == "imported" and other.entry == first.entry
+    for name in ("render.npz", "collision.npz", "textures/part0.png"):
+        assert (tmp_path / "a" / "plane" / name).read_bytes() == (tmp_path / "b" / "plane" / name).read_bytes()
+    changed = import_file(path, ImportOptions(collision_quality="fast", category="sign"), tmp_path / "a")
+    assert changed.status == "imported" and changed.entry.category == "sign"
+
+
+def test_unusable_files_are_refused_by_name_and_the_batch_goes_on(tmp_path):
+    (tmp_path / "empty.obj").write_text("# nothing\nv 0 0 0\nv 1 0 0\n")
+    (tmp_path / "garbage.ply").write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 99\nend_header\n\x00")
+    good = fx.stl_cylinder(tmp_path)
+    lib = tmp_path / "lib"
+    result = CliRunner().invoke(main, ["assets", "import", str(tmp_path / "empty.obj"), str(tmp_path / "garbage.ply"),
+                                       str(good), "--library", str(lib), "--collision", "hull"])
+    assert result.exit_code == 1
+    assert f"FAILED {tmp_path / 'empty.obj'}" in result.output and f"FAILED {tmp_path / 'garbage.ply'}" in result.output
+    assert "1 of 3 imported" in result.output and (lib / "can" / "asset.json").is_file()
+    assert not [p for p in lib.iterdir() if p.name.startswith(".")]    # no temp folders left behind
+
+
+def test_check_finds_a_damaged_entry(tmp_path):
+    lib = tmp_path / "lib"
+    import_file(fx.stl_cylinder(tmp_path), ImportOptions(collision="hull"), lib)
+    assert check_library(lib) == {"can": []}
+    assert CliRunner().invoke(main, ["assets", "check", "--library", str(lib)]).exit_code == 0
+    entry = json.loads((lib / "can" / "asset.json").read_text())
+    entry["parts"][0]["triangles"] += 1
+    (lib / "can" / "asset.json").write_text(json.dumps(entry))
+    result = CliRunner().invoke(main, ["assets", "check", "--library", str(lib)])
+    assert result.exit_code == 1 and "parts[0].triangles" in result.output
+    (lib / "can" / "render.npz").write_bytes(b"broken")
+    assert "unreadable" in " ".join(check_library(lib)["can"])
+
+
+def test_recipes_pick_library_assets_by_id_category_and_tag(tmp_path):
+    lib = tmp_path / "lib"
+    import_file(fx.stl_cylinder(tmp_path), ImportOptions(collision="hull", category="tin", tags=("metal",)), lib)
+    catalog = load_catalog(lib)
+    assert catalog.resolve_pool(("can",)) == ("can",)
+    assert catalog.resolve_pool(("category:tin",)) == ("can",) == catalog.resolve_pool(("tag:metal",))
+    assert "tin" in catalog.semantic_classes().values()
+    with pytest.raises(AssetError, match=r"objects.pool\[0\]: no asset matches 'tag:nothing'"):
+        catalog.resolve_pool(("tag:nothing",))
+
+
+def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
+    """Render the two-material plane from above: the left half is red, the right half green."""
+    from datagen.groundtruth import cast
+    from datagen.materials import sample_material
+    from datagen.render import load, render_rgb, to_srgb8
+    from datagen.spec import ObjectSpec, matrix
+    from scenes_for_tests import analytic_spec, camera
+
+    lib = tmp_path / "lib"
+    e = import_file(fx.two_material_plane(tmp_path), FAST, lib).entry
+    catalog = load_catalog(lib)
+    plane = ObjectSpec(instance_id=1, asset_id="plane", category="plane", semantic_id=catalog.semantic_id("plane"),
+                       material_class=1, asset_key=e.import_key, pose=matrix(np.eye(4) + np.diag([0, 0, 0, 0]) + 0),
+                       material=sample_material("diffuse", np.random.default_rng(0), has_appearance=True))
+    plane = plane.model_copy(update={"pose": matrix(np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.05], [0, 0, 0, 1.0]]))})
+    cam = camera(eye=(0.0, 0.0, 0.35), target=(0.0, 0.0, 0.0), width=64, height=32, fov=40.0)
+    spec = analytic_spec([cam], objects=[plane], spp=8)
+    loaded = load(spec, catalog)
+    rgb = to_srgb8(render_rgb(loaded, 0), 1.0).astype(int)
+    gt = cast(loaded, cam)
+    on = gt.instance == 1
+    assert on.mean() > 0.5
+    left, right = on.copy(), on.copy()
+    left[:, 28:] = False
+    right[:, :36] = False
+    assert (rgb[left][:, 0] > rgb[left][:, 1] + 60).mean() > 0.95     # red texture on the red material's faces
+    assert (rgb[right][:, 1] > rgb[right][:, 0] + 60).mean() > 0.95
