@@ -18,3 +18,17 @@ assets:
   box:        {source: primitive, primitive: box,      category: box}
   sphere:     {source: primitive, primitive: sphere,   category: ball}
   cylinder:   {source: primitive, primitive: cylinder, category: can}
+  # procedural warehouse items: `item` is a variant of datagen/assets/generators.py DEFAULT_ITEMS (or give
+  # `kind` and `params`); cartons and cans are convex, so one hull is their exact collider
+  carton_small:     {source: generated, item: carton_small,     category: carton, collision: hull}
+  carton_cereal:    {source: generated, item: carton_cereal,    category: carton, collision: hull}
+  carton_flat:      {source: generated, item: carton_flat,      category: carton, collision: hull}
+  can_soda:         {source: generated, item: can_soda,         category: can,    collision: hull}
+  can_food:         {source: generated, item: can_food,         category: can,    collision: hull}
+  can_tall:         {source: generated, item: can_tall,         category: can,    collision: hull}
+  bottle_water:     {source: generated, item: bottle_water,     category: bottle}
+  bottle_detergent: {source: generated, item: bottle_detergent, category: bottle}
+  pouch_snack:      {source: generated, item: pouch_snack,      category: pouch}
+  pouch_small:      {source: generated, item: pouch_small,      category: pouch}
+  blister_card:     {source: generated, item: blister_card,     category: blister}
+  tube_toothpaste:  {source: generated, item: tube_toothpaste,  category: tube}

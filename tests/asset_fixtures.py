@@ -9,8 +9,11 @@ QUAD_UV = [(0, 0), (1, 0), (1, 1), (0, 1)]
 
 
 def solid_png(path: Path, rgb, size=8) -> Path:
+    """One dominant colour with darker stripes (a perfectly flat image would count as a placeholder)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    Image.new("RGB", (size, size), tuple(rgb)).save(path)
+    img = np.tile(np.asarray(rgb, dtype=np.float64), (size, size, 1))
+    img[::2] *= 0.8
+    Image.fromarray(img.astype(np.uint8)).save(path)
     return path
 
 

@@ -61,7 +61,7 @@ def test_two_materials_keep_their_own_textures(tmp_path):
     stored = load_stored(tmp_path / "lib" / "plane")
     from PIL import Image
     colours = {p.name: np.asarray(Image.open(f)).reshape(-1, 3).mean(axis=0) for p, f in zip(stored.parts, stored.texture_files)}
-    assert colours["red"][0] > 200 and colours["green"][1] > 200      # the path with spaces was followed
+    assert colours["red"][0] > 180 and colours["green"][1] > 180      # the path with spaces was followed
     xs = {p.name: p.vertices[:, 0].mean() for p in stored.parts}
     assert xs["red"] < 0 < xs["green"]
 
@@ -87,6 +87,19 @@ def test_missing_and_huge_textures(tmp_path):
     assert any("not_there.png" in f for f in e.flags)
     e = import_file(fx.huge_texture_obj(tmp_path), ImportOptions(texture_cap=256, collision="hull"), lib).entry
     assert e.parts[0].texture_size == (256, 256) and any("downscaled from 600x600" in f for f in e.flags)
+
+
+def test_flat_placeholder_texture_gives_way_to_vertex_colours(tmp_path):
+    fx.solid_png(tmp_path / "black.png", (0, 0, 0))
+    (tmp_path / "scan.mtl").write_text("newmtl occluded\nmap_Kd black.png\n")
+    lines = ["mtllib scan.mtl", "v 0 0 0 0.9 0.8 0.7", "v 0.1 0 0 0.9 0.8 0.7", "v 0 0.1 0 0.9 0.8 0.7",
+             "v 0 0 0.1 0.9 0.8 0.7", "vt 0 0", "vt 1 0", "vt 0 1", "usemtl occluded",
+             "f 1/1 3/3 2/2", "f 1/1 2/2 4/3", "f 1/1 4/3 3/3", "f 2/2 3/3 4/3"]
+    (tmp_path / "cloth.obj").write_text("\n".join(lines) + "\n")
+    e = import_file(tmp_path / "cloth.obj", FAST, tmp_path / "lib").entry
+    part = load_stored(tmp_path / "lib" / "cloth").parts[0]
+    assert e.parts[0].texture is None and e.parts[0].vertex_colors and any("flat colour" in f for f in e.flags)
+    assert np.allclose(part.colors, (0.9, 0.8, 0.7))
 
 
 def test_open_non_manifold_surface_imports(tmp_path):

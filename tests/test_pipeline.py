@@ -11,7 +11,7 @@ import pytest
 
 from datagen.executors import run_local
 from datagen.imageio import read_exr, read_png
-from datagen.physics import max_penetration, outside_container, settle
+from datagen.physics import SceneRejected, max_penetration, outside_container, settle
 from datagen.sampling import sample_scene
 from datagen.writers.scene_dir import scene_dir
 
@@ -74,14 +74,24 @@ def test_different_index_or_seed_gives_a_different_layout(catalog):
 
 def test_items_rest_inside_the_tote_without_interpenetrating(catalog):
     recipe = tiny_recipe()
+    first_try = 0
     for index in range(6):
-        spec = settle(sample_scene(recipe, catalog, 3, index), recipe.physics, catalog)
+        for attempt in range(recipe.max_attempts):      # as the pipeline does: a rejected layout is redrawn
+            try:
+                spec = settle(sample_scene(recipe, catalog, 3, index, attempt), recipe.physics, catalog)
+                first_try += attempt == 0
+                break
+            except SceneRejected:
+                continue
+        else:
+            raise AssertionError(f"scene {index}: no accepted layout in {recipe.max_attempts} attempts")
         assert outside_container(spec, catalog, recipe.physics.containment_tolerance) == []
         assert max_penetration(spec, catalog) < 0.003, index   # 3 mm
         tote = next(o for o in spec.objects if o.role == "container")
         floor_top = np.asarray(tote.pose)[2, 3]
         for item in spec.items():
             assert np.asarray(item.pose)[2, 3] > floor_top - 0.2     # nothing fell through the floor
+    assert first_try >= 4
 
 
 def test_rerender_reproduces_the_scene(batch, tmp_path):

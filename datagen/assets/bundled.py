@@ -28,7 +28,7 @@ def _pybullet_file(rel: str) -> Path:
 
 def _options(asset_id: str, e: dict, where: str, **defaults) -> ImportOptions:
     known = {"category", "size", "up", "tags", "material_class", "collision", "collision_quality", "density"}
-    unknown = set(e) - known - {"source", "path", "primitive", "kind", "params"}
+    unknown = set(e) - known - {"source", "path", "primitive", "kind", "params", "item"}
     if unknown:
         raise AssetError(f"{where}: assets.{asset_id}: unknown key(s) {sorted(unknown)}; known: {sorted(known)}")
     fields = {k: e[k] for k in ("category", "up", "material_class", "collision", "collision_quality", "density") if k in e}
@@ -84,12 +84,18 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
             items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
                                           materialise=build)
         elif source == "generated":
-            from .generators import GENERATORS
+            from .generators import DEFAULT_ITEMS, GENERATORS
 
-            if e.get("kind") not in GENERATORS:
+            if "item" in e:
+                if e["item"] not in DEFAULT_ITEMS:
+                    raise AssetError(f"{where}: assets.{asset_id}.item: expected one of {sorted(DEFAULT_ITEMS)}")
+                kind, params = DEFAULT_ITEMS[e["item"]]
+            else:
+                kind, params = e.get("kind"), e.get("params") or {}
+            if kind not in GENERATORS:
                 raise AssetError(f"{where}: assets.{asset_id}.kind: expected one of {sorted(GENERATORS)}")
-            opts = _options(asset_id, e, str(where), license=GENERATED_LICENSE, units="m", collision="hull")
-            build = _once(functools.partial(_build_generated, asset_id, e["kind"], dict(e.get("params") or {}), opts))
+            opts = _options(asset_id, e, str(where), license=GENERATED_LICENSE, units="m", collision_quality="fast")
+            build = _once(functools.partial(_build_generated, asset_id, kind, dict(params), opts))
             items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
                                           materialise=build)
         else:

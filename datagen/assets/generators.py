@@ -1,0 +1,1063 @@
+"""Procedural warehouse items (cartons, cans, bottles, pouches, blister cards, tubes) as textured Parts.
+
+Every generator is a pure function of its parameters and seed: geometry comes from the parameters, the printed
+label texture from `numpy.random.default_rng(seed)`; nothing touches global random state. Meshes are metres, z up,
+centred on their bounding box, closed and wound outward; vertices are split where the UVs or a sharp edge need it,
+so merging them by position gives a watertight surface. UVs follow the OBJ convention (origin bottom-left, v up).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from types import MappingProxyType
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from .parts import Part
+
+VERSION = "1"          # bump when any generator's output changes, so cached imports are rebuilt
+TEXTURE_SIZE = 512
+BLISTER_BUBBLE_CLASS = 5   # material class "hard plastic" (datagen.materials)
+
+Number = float | tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class GeneratedItem:
+    """What a generator makes: its Parts (one material each), centred on their joint bounding box."""
+
+    parts: tuple[Part, ...]
+    convex: bool          # the union is (nearly) convex: its convex hull is a faithful collider
+    description: str
+
+    @property
+    def triangles(self) -> int:
+        return sum(p.triangles for p in self.parts)
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """(2, 3) min / max corner of the union of the parts."""
+        v = np.concatenate([p.vertices for p in self.parts])
+        return np.stack([v.min(axis=0), v.max(axis=0)])
+
+
+@dataclass(frozen=True)
+class GeneratorParams:
+    """Validated parameters of one generator call (defaults filled in) and the seed for its texture."""
+
+    kind: str
+    values: Mapping[str, Number]
+    seed: int
+
+    def __getitem__(self, name: str) -> Any:
+        return self.values[name]
+
+    def error(self, name: str, why: str) -> ValueError:
+        return ValueError(f"generator {self.kind!r}: parameter {name!r} {why}")
+
+    def rng(self) -> np.random.Generator:
+        return np.random.default_rng(self.seed)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# Mesh pieces: one UV chart each; pieces sharing a smoothing group get shared (averaged) normals where they touch.
+
+@dataclass(frozen=True)
+class _Piece:
+    vertices: np.ndarray
+    faces: np.ndarray
+    uv: np.ndarray
+    group: int = 0                      # smoothing group, used when normals is None
+    normals: np.ndarray | None = None   # exact normals, when the shape knows them
+
+
+def _compact(vertices: np.ndarray, faces: np.ndarray, *per_vertex: np.ndarray):
+    """Drop vertices no face uses (the spare copies at a ring's poles)."""
+    used = np.zeros(len(vertices), bool)
+    used[faces.ravel()] = True
+    remap = np.cumsum(used) - 1
+    return (vertices[used], remap[faces]) + tuple(a[used] for a in per_vertex)
+
+
+def _weld_keys(vertices: np.ndarray) -> np.ndarray:
+    """Index of each vertex's position class (positions equal to 1e-9 m), for sharing normals across UV seams."""
+    _, inverse = np.unique(np.round(vertices * 1e9).astype(np.int64), axis=0, return_inverse=True)
+    return inverse.ravel()
+
+
+def _smooth_normals(vertices: np.ndarray, faces: np.ndarray, groups: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals, averaged over every face of the same smoothing group at the same position."""
+    tri = vertices[faces]
+    face_n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])      # length = 2 * area: the weight
+    keys = _weld_keys(vertices)
+    # one accumulator per (position, group), so a sharp edge (two groups) keeps two normals
+    _, slot = np.unique(np.stack([keys, groups]), axis=1, return_inverse=True)
+    slot = slot.ravel()
+    acc = np.zeros((slot.max() + 1, 3))
+    for corner in range(3):
+        np.add.at(acc, slot[faces[:, corner]], face_n)
+    n = acc[slot]
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+def _assemble(pieces: list[_Piece]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Concatenate pieces into one (vertices, faces, uv, normals) set."""
+    offsets = np.cumsum([0] + [len(p.vertices) for p in pieces])
+    v = np.concatenate([p.vertices for p in pieces])
+    f = np.concatenate([p.faces + o for p, o in zip(pieces, offsets)])
+    uv = np.concatenate([p.uv for p in pieces])
+    groups = np.concatenate([np.full(len(p.vertices), p.group) for p in pieces])
+    n = _smooth_normals(v, f, groups)
+    for p, o in zip(pieces, offsets):
+        if p.normals is not None:
+            n[o:o + len(p.vertices)] = p.normals
+    return v, f.astype(np.int32), np.clip(uv, 0.0, 1.0), n
+
+
+def _ring_piece(rings: np.ndarray, uv: np.ndarray, group: int = 0) -> _Piece:
+    """Quads between consecutive closed rings (K, n+1, 3), whose last column repeats the first (the UV seam).
+
+    Rings must run counter-clockwise seen from the side the stack advances to, so the quads face outward. A ring
+    shrunk to a point (a pole) turns its quads into a triangle fan instead of zero-area slivers.
+    """
+    k, m = rings.shape[:2]
+    idx = np.arange(k * m).reshape(k, m)
+    pole = np.ptp(rings, axis=1).max(axis=1) < 1e-12
+    a, b, c, d = idx[:-1, :-1], idx[:-1, 1:], idx[1:, 1:], idx[1:, :-1]
+    lower = np.stack([a, b, c], axis=-1)[~pole[:-1]].reshape(-1, 3)
+    upper = np.stack([a, c, d], axis=-1)[~pole[1:]].reshape(-1, 3)
+    faces = np.concatenate([lower, upper])
+    v, f, t = _compact(rings.reshape(-1, 3), faces, uv.reshape(-1, 2))
+    return _Piece(v, f, t, group)
+
+
+def _angles(segments: int) -> tuple[np.ndarray, np.ndarray]:
+    """cos/sin of segments+1 angles around a ring; exact at the seam and quarter turns, so extents are exact."""
+    t = np.linspace(0.0, 2 * np.pi, segments + 1)
+    c, s = np.cos(t), np.sin(t)
+    quarter = t / (np.pi / 2)
+    exact = np.abs(quarter - np.round(quarter)) < 1e-9
+    q = np.round(quarter[exact]).astype(int) % 4
+    c[exact] = np.array([1.0, 0.0, -1.0, 0.0])[q]
+    s[exact] = np.array([0.0, 1.0, 0.0, -1.0])[q]
+    return c, s
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# Surfaces of revolution (a lathe with UVs; trimesh.creation.revolve has none).
+
+def _chain(*segments: np.ndarray) -> tuple[np.ndarray, list[int]]:
+    """Join profile segments that share end points; returns the points and each segment's first index."""
+    points, starts = [np.asarray(segments[0], float)], [0]
+    for seg in segments[1:]:
+        seg = np.asarray(seg, float)
+        if not np.allclose(points[-1][-1], seg[0]):
+            raise AssertionError("profile segments must share their end points")
+        starts.append(sum(len(p) for p in points) - 1)
+        points.append(seg[1:])
+    return np.concatenate(points), starts
+
+
+def _arc(center: tuple[float, float], radius: float, start_deg: float, end_deg: float, steps: int) -> np.ndarray:
+    t = np.radians(np.linspace(start_deg, end_deg, steps + 1))
+    return np.stack([center[0] + radius * np.cos(t), center[1] + radius * np.sin(t)], axis=1)
+
+
+def _lathe_rings(profile: np.ndarray, segments: int) -> np.ndarray:
+    """Revolve an (r, z) profile, listed bottom to top, about the z axis: rings (K, segments+1, 3)."""
+    c, s = _angles(segments)
+    r, z = profile[:, :1], profile[:, 1:]
+    return np.stack([r * c, r * s, np.broadcast_to(z, (len(profile), segments + 1))], axis=-1)
+
+
+def _around_uv(profile: np.ndarray, rect: tuple[float, float, float, float], segments: int) -> np.ndarray:
+    """u around (increasing counter-clockwise, i.e. left to right seen from outside), v by arc length upward."""
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(profile, axis=0), axis=1))])
+    u0, v0, u1, v1 = rect
+    u = u0 + (u1 - u0) * np.linspace(0.0, 1.0, segments + 1)
+    v = v0 + (v1 - v0) * arc / arc[-1]
+    return np.stack(np.broadcast_arrays(u[None, :], v[:, None]), axis=-1)
+
+
+def _disc_uv(profile: np.ndarray, rect: tuple[float, float, float, float], segments: int,
+             from_below: bool) -> np.ndarray:
+    """Planar projection of a lid onto a disc inscribed in rect; mirrored for a bottom lid so print reads right."""
+    c, s = _angles(segments)
+    rho = profile[:, :1] / profile[:, 0].max()
+    u0, v0, u1, v1 = rect
+    sign = -1.0 if from_below else 1.0
+    u = (u0 + u1) / 2 + sign * (u1 - u0) / 2 * rho * c
+    v = (v0 + v1) / 2 + (v1 - v0) / 2 * rho * s
+    return np.stack([u, v], axis=-1)
+
+
+@dataclass(frozen=True)
+class _LatheLayout:
+    """Atlas for a lathed part: the unrolled side on top, bottom and top lids side by side below it."""
+
+    side: tuple[float, float, float, float]
+    bottom: tuple[float, float, float, float]
+    top: tuple[float, float, float, float]
+    side_size: tuple[float, float]       # metres covered by the side rect
+    lid_size: tuple[float, float]
+
+
+def _lathe_layout(radius: float, side_length: float, lid_radius: float) -> _LatheLayout:
+    # one scale for all charts, so print has the same density on the side and the lids
+    w_side, d = 2 * np.pi * radius, 2 * lid_radius
+    width, height = max(w_side, 2 * d), side_length + d
+    k = 0.98 / max(width, height)
+    m = 0.01
+    return _LatheLayout(side=(m, m + k * d, m + k * w_side, m + k * height),
+                        bottom=(m, m, m + k * d, m + k * d),
+                        top=(m + k * d, m, m + 2 * k * d, m + k * d),
+                        side_size=(w_side, side_length), lid_size=(d, d))
+
+
+def _lathe_part_pieces(profile: np.ndarray, bottom_end: int, top_start: int, layout: _LatheLayout,
+                       segments: int, sharp: tuple[int, ...] = ()) -> list[_Piece]:
+    """Pieces of a lathed solid: bottom lid rows [0, bottom_end], side, top lid rows [top_start, K-1].
+
+    Lids join the side smoothly unless their index is in `sharp`; other indices in `sharp` crease the side there
+    (the UVs stay continuous across such a crease).
+    """
+    rings = _lathe_rings(profile, segments)
+    cuts = [bottom_end] + sorted(k for k in sharp if bottom_end < k < top_start) + [top_start]
+    bottom_group = 1 if bottom_end in sharp else 10                     # else: the first side band's group
+    top_group = 2 if top_start in sharp else 10 + len(cuts) - 2         # else: the last side band's group
+    pieces = [_ring_piece(rings[:bottom_end + 1], _disc_uv(profile[:bottom_end + 1], layout.bottom, segments, True),
+                          bottom_group),
+              _ring_piece(rings[top_start:], _disc_uv(profile[top_start:], layout.top, segments, False), top_group)]
+    side_uv = _around_uv(profile[bottom_end:top_start + 1], layout.side, segments)
+    for i, (k0, k1) in enumerate(zip(cuts[:-1], cuts[1:])):
+        pieces.append(_ring_piece(rings[k0:k1 + 1], side_uv[k0 - bottom_end:k1 - bottom_end + 1], 10 + i))
+    return pieces
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# Printed-label textures (numpy only).
+
+@dataclass(frozen=True)
+class _Panel:
+    rect: tuple[float, float, float, float]   # u0, v0, u1, v1 in the texture (OBJ convention, v up)
+    size: tuple[float, float]                 # metres of the item's surface that rect covers (width, height)
+    role: str                                 # what is printed there (see _ROLES)
+
+
+class _Canvas:
+    """Draws into one panel of the image in the panel's physical coordinates (metres, origin bottom-left)."""
+
+    def __init__(self, image: np.ndarray, panel: _Panel):
+        n = image.shape[0]
+        u0, v0, u1, v1 = panel.rect
+        self.image, (self.w, self.h) = image, panel.size
+        self.cols = (u0 * n, u1 * n)
+        self.rows = ((1.0 - v1) * n, (1.0 - v0) * n)        # image row 0 is v = 1
+        self.clip = (int(round(self.rows[0])), int(round(self.rows[1])),
+                     int(round(self.cols[0])), int(round(self.cols[1])))
+
+    def _px(self, x: float, y: float) -> tuple[float, float]:
+        col = self.cols[0] + (self.cols[1] - self.cols[0]) * x / self.w
+        row = self.rows[1] - (self.rows[1] - self.rows[0]) * y / self.h
+        return row, col
+
+    def rect(self, x0: float, y0: float, x1: float, y1: float, color) -> None:
+        r0, c0 = self._px(x0, y1)
+        r1, c1 = self._px(x1, y0)
+        r0, r1, c0, c1 = int(round(r0)), int(round(r1)), int(round(c0)), int(round(c1))
+        r1, c1 = max(r1, r0 + 1), max(c1, c0 + 1)         # keep hairlines visible
+        rt, rb, cl, cr = self.clip
+        r0, r1, c0, c1 = max(r0, rt), min(r1, rb), max(c0, cl), min(c1, cr)
+        if r1 > r0 and c1 > c0:
+            self.image[r0:r1, c0:c1] = color
+
+    def fill(self, color) -> None:
+        self.rect(0.0, 0.0, self.w, self.h, color)
+
+    def ellipse(self, cx: float, cy: float, rx: float, ry: float, color) -> None:
+        rt, rb, cl, cr = self.clip
+        r_a, c_a = self._px(cx - rx, cy + ry)
+        r_b, c_b = self._px(cx + rx, cy - ry)
+        r0, r1 = max(int(np.floor(r_a)), rt), min(int(np.ceil(r_b)) + 1, rb)
+        c0, c1 = max(int(np.floor(c_a)), cl), min(int(np.ceil(c_b)) + 1, cr)
+        if r1 <= r0 or c1 <= c0:
+            return
+        rc, cc = self._px(cx, cy)
+        hr, hc = max((r_b - r_a) / 2, 0.5), max((c_b - c_a) / 2, 0.5)
+        rr, cc_ = np.mgrid[r0:r1, c0:c1]
+        inside = ((rr + 0.5 - rc) / hr) ** 2 + ((cc_ + 0.5 - cc) / hc) ** 2 <= 1.0
+        self.image[r0:r1, c0:c1][inside] = color
+
+
+_GROUNDS = np.array([(246, 244, 238), (250, 250, 250), (196, 158, 112), (200, 32, 44), (28, 68, 156),
+                     (248, 196, 36), (36, 128, 72), (236, 116, 28), (112, 40, 120), (24, 24, 30)], np.uint8)
+_ACCENTS = np.array([(220, 30, 40), (20, 90, 200), (250, 210, 40), (30, 150, 80), (250, 250, 250),
+                     (20, 20, 20), (240, 120, 20), (0, 160, 200), (160, 20, 100)], np.uint8)
+
+
+@dataclass(frozen=True)
+class _Palette:
+    ground: np.ndarray
+    accent: np.ndarray
+    accent2: np.ndarray
+    ink: np.ndarray
+
+
+def _luma(c: np.ndarray) -> float:
+    return float(np.dot(c, (0.299, 0.587, 0.114)) / 255.0)
+
+
+def _palette(rng: np.random.Generator, grounds: np.ndarray = _GROUNDS) -> _Palette:
+    ground = grounds[rng.integers(len(grounds))]
+    # accents must stand out from the ground, or bands vanish
+    far = [a for a in _ACCENTS if np.abs(a.astype(int) - ground.astype(int)).sum() > 160]
+    a1, a2 = (far[i] for i in rng.choice(len(far), 2, replace=False))
+    ink = np.array((20, 20, 24) if _luma(ground) > 0.55 else (245, 245, 245), np.uint8)
+    return _Palette(ground, a1, a2, ink)
+
+
+def _text(cv: _Canvas, rng: np.random.Generator, box: tuple[float, float, float, float], char_h: float,
+          color, max_lines: int = 40) -> None:
+    """Lines of 'words' (small blocks) filling box = (x0, y0, x1, y1), top to bottom, ragged right."""
+    x0, y0, x1, y1 = box
+    y = y1 - char_h
+    for _ in range(max_lines):
+        if y < y0:
+            break
+        x = x0
+        while True:
+            w = rng.integers(2, 10) * 0.6 * char_h
+            if x + w > x1:
+                break
+            cv.rect(x, y, x + w, y + 0.7 * char_h, color)
+            x += w + 0.5 * char_h
+        y -= 1.6 * char_h
+
+
+def _barcode(cv: _Canvas, rng: np.random.Generator, x: float, y: float, w: float, h: float) -> None:
+    cv.rect(x - 0.08 * w, y - 0.15 * h, x + 1.08 * w, y + 1.05 * h, (252, 252, 252))
+    module, pos = w / 95.0, x
+    while pos < x + w:
+        bar = rng.integers(1, 4) * module
+        cv.rect(pos, y, min(pos + bar, x + w), y + h, (15, 15, 15))
+        pos += bar + rng.integers(1, 4) * module
+    _text(cv, rng, (x, y - 0.14 * h, x + w, y - 0.02 * h), 0.1 * h, (15, 15, 15), max_lines=1)
+
+
+def _on(color: np.ndarray) -> tuple[int, int, int]:
+    """Ink that reads on a given colour."""
+    return (20, 20, 24) if _luma(color) > 0.55 else (250, 250, 250)
+
+
+def _wordmark(cv: _Canvas, rng: np.random.Generator, box: tuple[float, float, float, float], color,
+              hole_color) -> None:
+    """A brand name: a row of letter-sized blocks, some with counters (holes) like o, a, e, centred in box."""
+    x0, y0, x1, y1 = box
+    h = y1 - y0
+    widths = rng.uniform(0.45, 0.8, rng.integers(4, 9)) * h
+    gap = 0.14 * h
+    k = min(1.0, (x1 - x0) / (widths.sum() + gap * (len(widths) - 1)))     # squeeze long names into the box
+    x = (x0 + x1) / 2 - k * (widths.sum() + gap * (len(widths) - 1)) / 2
+    for w in widths * k:
+        top = y1 if rng.random() < 0.75 else y0 + 0.72 * h                  # some lower-case letters
+        cv.rect(x, y0, x + w, top, color)
+        if rng.random() < 0.45:
+            cv.rect(x + 0.3 * w, y0 + 0.22 * h, x + 0.7 * w, top - 0.22 * h, hole_color)
+        x += w + gap * k
+
+
+def _brand_block(cv: _Canvas, rng: np.random.Generator, pal: _Palette, x0: float, x1: float, y: float,
+                 height: float) -> None:
+    cv.rect(x0, y - 0.3 * height, x1, y + 1.3 * height, pal.accent)
+    _wordmark(cv, rng, (x0 + 0.06 * (x1 - x0), y, x1 - 0.06 * (x1 - x0), y + height), _on(pal.accent), pal.accent)
+
+
+def _paint_front(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    for _ in range(rng.integers(1, 4)):                        # full-width colour bands
+        y, bh = rng.uniform(0.0, 0.9) * h, rng.uniform(0.02, 0.12) * h
+        cv.rect(0.0, y, w, y + bh, pal.accent2 if rng.random() < 0.5 else pal.accent)
+    brand_h = min(0.1 * h, 0.16 * w)
+    _brand_block(cv, rng, pal, 0.08 * w, 0.92 * w, rng.uniform(0.62, 0.78) * h, brand_h)
+    cx, cy, r = rng.uniform(0.35, 0.65) * w, rng.uniform(0.3, 0.45) * h, min(0.22 * w, 0.16 * h)
+    cv.ellipse(cx, cy, r, r, pal.accent2)                      # the 'product photo'
+    cv.ellipse(cx + 0.3 * r, cy + 0.3 * r, 0.35 * r, 0.35 * r, (250, 250, 250))
+    char = float(np.clip(0.02 * h, 0.0015, 0.004))
+    _text(cv, rng, (0.08 * w, 0.04 * h, 0.7 * w, 0.16 * h), char, pal.ink, max_lines=4)
+
+
+def _paint_blister_front(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Hang tab with the brand on top, the product's picture where the bubble sits, small print at the foot."""
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    cv.rect(0.0, 0.82 * h, w, h, pal.accent2)
+    _wordmark(cv, rng, (0.12 * w, 0.86 * h, 0.88 * w, 0.95 * h), _on(pal.accent2), pal.accent2)
+    cv.ellipse(0.5 * w, 0.975 * h, 0.07 * w, 0.012 * h, (30, 30, 34))          # printed hang-hole outline
+    cv.ellipse(0.5 * w, 0.975 * h, 0.06 * w, 0.008 * h, pal.accent2)
+    cv.rect(0.2 * w, 0.25 * h, 0.8 * w, 0.7 * h, pal.accent)
+    cv.ellipse(0.5 * w, 0.47 * h, 0.2 * w, 0.14 * h, _on(pal.accent))
+    char = float(np.clip(0.015 * h, 0.0012, 0.003))
+    _text(cv, rng, (0.06 * w, 0.02 * h, 0.94 * w, 0.08 * h), char, pal.ink, max_lines=3)
+
+
+def _paint_back(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    cv.rect(0.0, 0.88 * h, w, 0.96 * h, pal.accent)
+    char = float(np.clip(0.018 * h, 0.0012, 0.0035))
+    _text(cv, rng, (0.07 * w, 0.45 * h, 0.93 * w, 0.84 * h), char, pal.ink)
+    table = (0.07 * w, 0.1 * h, 0.5 * w, 0.4 * h)               # a nutrition-table-like grid
+    cv.rect(*table, (250, 250, 250))
+    for i in range(8):
+        y = table[1] + (i + 0.5) * (table[3] - table[1]) / 8
+        cv.rect(table[0] + 0.02 * w, y, table[2] - 0.02 * w, y + 0.3 * char, (30, 30, 30))
+    bw = min(0.32 * w, 0.04)
+    _barcode(cv, rng, 0.6 * w, 0.12 * h, bw, min(0.6 * bw, 0.25 * h))
+
+
+def _paint_side(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    cv.rect(0.0, 0.8 * h, w, 0.86 * h, pal.accent)
+    cv.rect(0.0, 0.1 * h, w, 0.13 * h, pal.accent2)
+    char = float(np.clip(0.03 * w, 0.0012, 0.003))
+    _text(cv, rng, (0.1 * w, 0.2 * h, 0.9 * w, 0.75 * h), char, pal.ink, max_lines=12)
+
+
+def _paint_end(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    cv.rect(0.0, 0.0, w, 0.2 * h, pal.accent)
+    char = float(np.clip(0.06 * h, 0.0012, 0.003))
+    _text(cv, rng, (0.06 * w, 0.3 * h, 0.6 * w, 0.9 * h), char, pal.ink, max_lines=4)
+
+
+def _paint_barcode_end(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    _paint_end(cv, rng, pal)
+    bh = 0.5 * cv.h
+    _barcode(cv, rng, 0.65 * cv.w, 0.35 * cv.h, min(0.3 * cv.w, 1.6 * bh), bh)
+
+
+_TIN = np.array((188, 190, 196), np.uint8)
+
+
+def _paint_metal(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    cv.fill(_TIN)
+
+
+def _paint_lid(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Tin-plate lid: metal with embossed rings (printed as shades)."""
+    w, h = cv.w, cv.h
+    cv.fill(_TIN)
+    for k, shade in ((0.98, 150), (0.9, 205), (0.84, 170), (0.6, 182)):
+        cv.ellipse(w / 2, h / 2, k * w / 2, k * h / 2, (shade, shade, shade + 6))
+    if rng.random() < 0.5:                                     # a pull tab
+        cv.rect(0.42 * w, 0.55 * h, 0.58 * w, 0.8 * h, (150, 152, 160))
+        cv.ellipse(0.5 * w, 0.72 * h, 0.04 * w, 0.04 * h, (120, 120, 128))
+
+
+def _paint_plain(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    cv.fill(pal.ground)
+
+
+def _paint_ribs(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A cap's knurled side: fine vertical ribs in a darker shade."""
+    cv.fill(pal.ground)
+    dark = (pal.ground.astype(float) * 0.75).astype(np.uint8)
+    pitch = 0.0012
+    for i in range(int(cv.w / pitch)):
+        cv.rect(i * pitch, 0.1 * cv.h, i * pitch + 0.4 * pitch, 0.9 * cv.h, dark)
+
+
+def _paint_seal(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Crimped seal: the film's ground with fine crimp lines across."""
+    cv.fill(pal.ground)
+    dark = (pal.ground.astype(float) * 0.8).astype(np.uint8)
+    pitch = 0.0012
+    for i in range(int(cv.h / pitch)):
+        cv.rect(0.0, i * pitch, cv.w, i * pitch + 0.35 * pitch, dark)
+
+
+_ROLES: dict[str, Callable[[_Canvas, np.random.Generator, _Palette], None]] = {
+    "front": _paint_front, "blister_front": _paint_blister_front, "back": _paint_back, "side": _paint_side,
+    "end": _paint_end, "barcode_end": _paint_barcode_end, "lid": _paint_lid, "metal": _paint_metal,
+    "plain": _paint_plain, "ribs": _paint_ribs, "seal": _paint_seal,
+}
+
+
+def _texture(rng: np.random.Generator, *layers: tuple[_Palette, list[_Panel]]) -> np.ndarray:
+    """A 512x512 print: the first palette's ground everywhere, then each layer's panels painted by role in that
+    layer's palette (so a label can differ from the plastic under it), plus faint print noise."""
+    image = np.empty((TEXTURE_SIZE, TEXTURE_SIZE, 3), np.uint8)
+    image[:] = layers[0][0].ground
+    for pal, panels in layers:
+        for panel in panels:
+            _ROLES[panel.role](_Canvas(image, panel), rng, pal)
+    noise = rng.integers(-2, 3, size=image.shape[:2] + (1,))
+    return np.clip(image.astype(np.int16) + noise, 0, 255).astype(np.uint8)
+
+
+def _split_wrap(rect: tuple[float, float, float, float], size: tuple[float, float],
+                v_range: tuple[float, float] = (0.0, 1.0)) -> list[_Panel]:
+    """A label wrapped around a side: back on the first half of u (facing +y), front on the second (facing -y)."""
+    u0, v0, u1, v1 = rect
+    um = (u0 + u1) / 2
+    va, vb = v0 + (v1 - v0) * v_range[0], v0 + (v1 - v0) * v_range[1]
+    w, h = size[0] / 2, size[1] * (v_range[1] - v_range[0])
+    return [_Panel((u0, va, um, vb), (w, h), "back"), _Panel((um, va, u1, vb), (w, h), "front")]
+
+
+def _srgb(color: np.ndarray) -> tuple[float, float, float]:
+    return tuple(float(c) / 255.0 for c in color)
+
+
+def _part(name: str, pieces: list[_Piece], texture: np.ndarray, base_color, **extra) -> Part:
+    v, f, uv, n = _assemble(pieces)
+    return Part(name=name, vertices=v, faces=f, normals=n, uv=uv, texture=texture,
+                base_color=tuple(float(c) for c in base_color), **extra)
+
+
+def _centre(parts: list[Part]) -> tuple[Part, ...]:
+    """Shift all parts together so the union's bounding box is centred at the origin."""
+    v = np.concatenate([p.vertices for p in parts])
+    mid = (v.min(axis=0) + v.max(axis=0)) / 2
+    return tuple(replace(p, vertices=p.vertices - mid) for p in parts)
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# carton
+
+# face: outward normal, then its 'right' and 'up' directions as seen from outside, so print reads correctly
+# (right x up = outward, which also makes the grid's quads wind outward)
+_BOX_FACES = (
+    ("front", (0, -1, 0), (1, 0, 0), (0, 0, 1)),
+    ("right", (1, 0, 0), (0, 1, 0), (0, 0, 1)),
+    ("back", (0, 1, 0), (-1, 0, 0), (0, 0, 1)),
+    ("left", (-1, 0, 0), (0, -1, 0), (0, 0, 1)),
+    ("top", (0, 0, 1), (1, 0, 0), (0, 1, 0)),
+    ("bottom", (0, 0, -1), (1, 0, 0), (0, -1, 0)),
+)
+
+
+def _box_layout(size: tuple[float, float, float]) -> tuple[dict[str, tuple[float, float]], float, np.ndarray]:
+    """Unfolded carton die-line (left|front|right|back in a row, top above and bottom below the front).
+
+    Returns each face's lower-left corner in metres, the uv-per-metre scale and the uv offset, so every face has
+    its own region at one print density, and neighbouring regions meet where the faces meet on the box.
+    """
+    x, y, z = size
+    corners = {"left": (0.0, y), "front": (y, y), "right": (y + x, y), "back": (2 * y + x, y),
+               "top": (y, y + z), "bottom": (y, 0.0)}
+    width, height = 2 * (x + y), z + 2 * y
+    scale = 0.98 / max(width, height)
+    offset = (1.0 - scale * np.array([width, height])) / 2
+    return corners, scale, offset
+
+
+def _axis_nodes(half: float, bevel: float, steps: int) -> np.ndarray:
+    """Sample positions along one box axis: two nodes across the flat part, `steps` per bevel band.
+
+    Band nodes sit at equal angles on the rounded edge (tan spacing), since each face covers 45 degrees of it.
+    """
+    inner = half - bevel
+    band = inner + bevel * np.tan(np.linspace(0.0, np.pi / 4, steps + 1))
+    band[-1] = half
+    return np.concatenate([-band[::-1], band])
+
+
+def _rounded_box(size: tuple[float, float, float], bevel: float, steps: int) -> tuple[list[_Piece], dict]:
+    """A box with edges rounded to `bevel`: each face a grid on the outer box pushed onto the rounded surface.
+
+    A point q of the outer box maps to c + bevel * normalize(q - c), c being q clamped to the inner box; points on
+    shared face borders are the same q, so faces meet exactly, and the normal is exact.
+    """
+    half = np.asarray(size, float) / 2
+    inner = half - bevel
+    nodes = [_axis_nodes(h, bevel, steps) for h in half]
+    corners, scale, offset = _box_layout(size)
+    pieces, rects = [], {}
+    for name, normal, right, up in _BOX_FACES:
+        normal, right, up = (np.asarray(a, float) for a in (normal, right, up))
+        ir, iu = int(np.argmax(np.abs(right))), int(np.argmax(np.abs(up)))
+        a, b = np.meshgrid(nodes[ir], nodes[iu], indexing="ij")
+        q = normal * half + a[..., None] * right + b[..., None] * up
+        c = np.clip(q, -inner, inner)
+        n = (q - c) / np.linalg.norm(q - c, axis=-1, keepdims=True)
+        p = c + bevel * n
+        corner = np.asarray(corners[name])
+        extent = np.array([2 * half[ir], 2 * half[iu]])
+        uv = offset + scale * (corner + np.stack([a + half[ir], b + half[iu]], axis=-1))
+        na, nb = a.shape
+        idx = np.arange(na * nb).reshape(na, nb)
+        q00, q10, q11, q01 = idx[:-1, :-1], idx[1:, :-1], idx[1:, 1:], idx[:-1, 1:]
+        faces = np.concatenate([np.stack([q00, q10, q11], -1).reshape(-1, 3),
+                                np.stack([q00, q11, q01], -1).reshape(-1, 3)])
+        pieces.append(_Piece(p.reshape(-1, 3), faces, uv.reshape(-1, 2), normals=n.reshape(-1, 3)))
+        lo = offset + scale * corner
+        rects[name] = (_panel_rect(lo, lo + scale * extent), tuple(extent))
+    return pieces, rects
+
+
+def _panel_rect(lo, hi) -> tuple[float, float, float, float]:
+    return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+
+_CARTON_ROLES = {"front": "front", "back": "back", "left": "side", "right": "side", "top": "end",
+                 "bottom": "barcode_end"}
+
+
+def carton(p: GeneratorParams) -> GeneratedItem:
+    size, bevel = p["size"], p["bevel"]
+    if bevel >= min(size) / 2:
+        raise p.error("bevel", f"must be below half the smallest side ({min(size) / 2:g} m), got {bevel:g}")
+    rng = p.rng()
+    pal = _palette(rng)
+    pieces, rects = _rounded_box(size, bevel, steps=4)
+    panels = [_Panel(rect, extent, _CARTON_ROLES[name]) for name, (rect, extent) in rects.items()]
+    part = _part("carton", pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
+    x, y, z = size
+    return GeneratedItem(_centre([part]), convex=True,
+                         description=f"carton {x * 1e3:.0f} x {y * 1e3:.0f} x {z * 1e3:.0f} mm, "
+                                     f"edges rounded {bevel * 1e3:.1f} mm")
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# can
+
+def can(p: GeneratorParams) -> GeneratedItem:
+    radius, height, rim = p["radius"], p["height"], p["rim_radius"]
+    if rim >= min(radius, height / 2):
+        raise p.error("rim_radius", f"must be below the radius and half the height, got {rim:g}")
+    segments, z0, z1 = 64, -height / 2, height / 2
+    profile, starts = _chain([(0.0, z0), (radius - rim, z0)],
+                             _arc((radius - rim, z0 + rim), rim, -90, 0, 6),
+                             [(radius, z0 + rim), (radius, z1 - rim)],
+                             _arc((radius - rim, z1 - rim), rim, 0, 90, 6),
+                             [(radius - rim, z1), (0.0, z1)])
+    bottom_end, top_start = starts[1], starts[4]
+    side_len = float(np.linalg.norm(np.diff(profile[bottom_end:top_start + 1], axis=0), axis=1).sum())
+    layout = _lathe_layout(radius, side_len, radius - rim)
+    pieces = _lathe_part_pieces(profile, bottom_end, top_start, layout, segments)
+    rng = p.rng()
+    pal = _palette(rng)
+    rim_share = rim * np.pi / 2 / side_len        # the rolled rims stay bare metal
+    u0, v0, u1, v1 = layout.side
+    rim_v = rim_share * (v1 - v0)
+    rim_size = (layout.side_size[0], rim * np.pi / 2)
+    panels = [_Panel((u0, v0, u1, v0 + rim_v), rim_size, "metal"), _Panel((u0, v1 - rim_v, u1, v1), rim_size, "metal"),
+              *_split_wrap(layout.side, layout.side_size, (rim_share, 1 - rim_share)),
+              _Panel(layout.bottom, layout.lid_size, "lid"), _Panel(layout.top, layout.lid_size, "lid")]
+    part = _part("can", pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
+    return GeneratedItem(_centre([part]), convex=True,
+                         description=f"can d {2 * radius * 1e3:.0f} x {height * 1e3:.0f} mm")
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# bottle
+
+_BOTTLE_COLOURS = np.array([(205, 228, 240), (245, 245, 242), (40, 120, 60), (236, 110, 24), (30, 80, 170),
+                            (200, 30, 40)], np.uint8)
+_CAP_COLOURS = np.array([(30, 90, 200), (250, 250, 250), (220, 40, 40), (30, 30, 30), (40, 160, 70)], np.uint8)
+
+
+def _bottle_profile(radius: float, height: float, neck_r: float, neck_h: float, cap_h: float):
+    """Body profile: base, heel, straight wall, S-shaped shoulder, neck with a support ring, neck top (under the
+    cap). Returns it with the bottom lid's end, the top lid's start, the creases and the wall's index range."""
+    z0, top = -height / 2, height / 2
+    neck_top = top - 0.3 * cap_h                      # hidden under the cap
+    neck_base = neck_top - neck_h
+    shoulder_h = min(1.6 * (radius - neck_r), 0.45 * (neck_base - z0))
+    shoulder_z = neck_base - shoulder_h
+    heel = 0.12 * radius
+    t = np.linspace(0.0, 1.0, 13)                     # cosine S-curve: vertical tangents at both ends, so smooth
+    shoulder = np.stack([neck_r + (radius - neck_r) * (1 + np.cos(np.pi * t)) / 2, shoulder_z + shoulder_h * t], 1)
+    visible = (top - cap_h) - neck_base               # neck between shoulder and cap (> 0, checked by bottle())
+    zr, ring_w, ring_r = neck_base + 0.45 * visible, 0.12 * visible, 1.14 * neck_r   # the PET support ring
+    profile, starts = _chain([(0.0, z0), (radius - heel, z0)],
+                             _arc((radius - heel, z0 + heel), heel, -90, 0, 5),
+                             [(radius, z0 + heel), (radius, shoulder_z)],
+                             shoulder,
+                             [(neck_r, neck_base), (neck_r, zr)],
+                             [(neck_r, zr), (ring_r, zr)],
+                             [(ring_r, zr), (ring_r, zr + ring_w)],
+                             [(ring_r, zr + ring_w), (neck_r, zr + ring_w)],
+                             [(neck_r, zr + ring_w), (neck_r, neck_top)],
+                             [(neck_r, neck_top), (0.0, neck_top)])
+    creases = tuple(starts[5:10])                     # the ring's four corners and the neck's top edge
+    return profile, starts[1], starts[9], creases, (starts[2], starts[3])
+
+
+def _cap_profile(cap_r: float, z_bottom: float, z_top: float):
+    round_r = min(0.15 * cap_r, 0.3 * (z_top - z_bottom))
+    profile, starts = _chain([(0.0, z_bottom), (cap_r, z_bottom)], [(cap_r, z_bottom), (cap_r, z_top - round_r)],
+                             _arc((cap_r - round_r, z_top - round_r), round_r, 0, 90, 4),
+                             [(cap_r - round_r, z_top), (0.0, z_top)])
+    return profile, starts[1], starts[3]
+
+
+def bottle(p: GeneratorParams) -> GeneratedItem:
+    radius, height = p["radius"], p["height"]
+    neck_r, neck_h, cap_h = p["neck_radius"], p["neck_height"], p["cap_height"]
+    if neck_r > 0.8 * radius:
+        raise p.error("neck_radius", f"must be at most 0.8 * radius ({0.8 * radius:g} m), got {neck_r:g}")
+    if neck_h <= 0.7 * cap_h:
+        raise p.error("neck_height", f"must exceed 0.7 * cap_height ({0.7 * cap_h:g} m) so the neck shows, "
+                                     f"got {neck_h:g}")
+    if neck_h + cap_h > 0.6 * height:
+        raise p.error("height", f"leaves no body under a {neck_h + cap_h:g} m neck and cap, got {height:g}")
+    cap_r = min(neck_r * 1.1 + 0.0015, radius)
+    segments = 48
+    rng = p.rng()
+
+    profile, bottom_end, top_start, sharp, wall = _bottle_profile(radius, height, neck_r, neck_h, cap_h)
+    side_len = float(np.linalg.norm(np.diff(profile[bottom_end:top_start + 1], axis=0), axis=1).sum())
+    layout = _lathe_layout(radius, side_len, radius)
+    pieces = _lathe_part_pieces(profile, bottom_end, top_start, layout, segments, sharp=sharp)
+    pal = _palette(rng, _BOTTLE_COLOURS)
+    # label band over the straight wall, as fractions of the side's arc length (the side's v)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(profile[bottom_end:], axis=0), axis=1))])
+    lo, hi = arc[wall[0] - bottom_end] / side_len, arc[wall[1] - bottom_end] / side_len
+    band = (lo + 0.12 * (hi - lo), hi - 0.1 * (hi - lo))
+    label_pal = _palette(rng)
+    plastic = [_Panel(layout.side, layout.side_size, "plain"), _Panel(layout.bottom, layout.lid_size, "plain"),
+               _Panel(layout.top, layout.lid_size, "plain")]
+    body_tex = _texture(rng, (pal, plastic), (label_pal, _split_wrap(layout.side, layout.side_size, band)))
+    body = _part("bottle_body", pieces, body_tex, _srgb(pal.ground))
+
+    cap_prof, cap_bottom_end, cap_top_start = _cap_profile(cap_r, height / 2 - cap_h, height / 2)
+    cap_side = float(np.linalg.norm(np.diff(cap_prof[cap_bottom_end:cap_top_start + 1], axis=0), axis=1).sum())
+    cap_layout = _lathe_layout(cap_r, cap_side, cap_r)
+    cap_pieces = _lathe_part_pieces(cap_prof, cap_bottom_end, cap_top_start, cap_layout, segments,
+                                    sharp=(cap_bottom_end,))
+    cap_pal = _palette(rng, _CAP_COLOURS)
+    cap_tex = _texture(rng, (cap_pal, [_Panel(cap_layout.side, cap_layout.side_size, "ribs"),
+                                       _Panel(cap_layout.bottom, cap_layout.lid_size, "plain"),
+                                       _Panel(cap_layout.top, cap_layout.lid_size, "plain")]))
+    cap = _part("bottle_cap", cap_pieces, cap_tex, _srgb(cap_pal.ground))
+    return GeneratedItem(_centre([body, cap]), convex=False,
+                         description=f"bottle d {2 * radius * 1e3:.0f} x {height * 1e3:.0f} mm with cap")
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# pouch and tube: stacks of lens-shaped cross-sections along z, flattening into a crimped seal
+
+def _lens_rings(a: np.ndarray, b: np.ndarray, pinch: np.ndarray, z: np.ndarray, segments: int) -> np.ndarray:
+    """Cross-sections x = a cos t, y = b sin t |sin t|^pinch at heights z: pinch 0 is an ellipse, larger values
+    pinch the sides into the fold where front and back film meet."""
+    c, s = _angles(segments)
+    x = a[:, None] * c
+    y = b[:, None] * s * np.abs(s) ** pinch[:, None]
+    return np.stack([x, y, np.broadcast_to(z[:, None], x.shape)], axis=-1)
+
+
+def _perimeter(rings: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(np.diff(rings[..., :2], axis=1), axis=2).sum(axis=1)
+
+
+def _conserve_film(b: np.ndarray, pinch: np.ndarray, target: float, segments: int) -> np.ndarray:
+    """Half-widths a that keep each cross-section's perimeter at `target`: film does not stretch, so a puffed-up
+    section is narrower than a flat one."""
+    a = np.full_like(b, target / 4)
+    zeros = np.zeros_like(b)
+    for _ in range(60):
+        a = a * target / _perimeter(_lens_rings(a, b, pinch, zeros, segments))
+    return a
+
+
+def _crimp(n_rows: int, amplitude: float) -> np.ndarray:
+    """Extra half-thickness of a crimped seal's rows: alternating ribs, starting flush with the body. (Ribs rather
+    than a sideways zigzag, which would shear the thin fold edge into inside-out slivers.)"""
+    return amplitude * (np.arange(n_rows) % 2)
+
+
+def _pole(ring: np.ndarray) -> np.ndarray:
+    """A ring collapsed onto its centre: closes a stack with a flat fan."""
+    return np.broadcast_to(ring.mean(axis=0), ring.shape)
+
+
+def _stack_uv(z: np.ndarray, segments: int) -> np.ndarray:
+    v = (z - z[0]) / (z[-1] - z[0])
+    u = np.linspace(0.0, 1.0, segments + 1)
+    return np.stack(np.broadcast_arrays(u[None, :], v[:, None]), axis=-1)
+
+
+def _close_stack(rings: np.ndarray, uv: np.ndarray, breaks: list[int], folded: list[bool]) -> list[_Piece]:
+    """Pieces of a stack closed by flat caps at both ends.
+
+    `breaks` are ring indices where a crease splits the normals; `folded[i]` says whether the i-th band between
+    breaks is flat film whose sides are a fold, shaded as a crease (front and back halves get their own normals;
+    averaged across a knife edge they would point anywhere).
+    """
+    stack = np.concatenate([_pole(rings[0])[None], rings, _pole(rings[-1])[None]])
+    uv = np.concatenate([uv[:1], uv, uv[-1:]])
+    cuts = [1] + [k + 1 for k in breaks] + [len(stack) - 2]
+    half = (rings.shape[1] - 1) // 2
+    pieces = [_ring_piece(stack[:2], uv[:2], group=100), _ring_piece(stack[-2:], uv[-2:], group=101)]
+    for i, (k0, k1) in enumerate(zip(cuts[:-1], cuts[1:])):
+        rows = slice(k0, k1 + 1)
+        if folded[i]:
+            pieces.append(_ring_piece(stack[rows, :half + 1], uv[rows, :half + 1], group=2 * i))
+            pieces.append(_ring_piece(stack[rows, half:], uv[rows, half:], group=2 * i + 1))
+        else:
+            pieces.append(_ring_piece(stack[rows], uv[rows], group=2 * i))
+    return pieces
+
+
+_FILM_SEAL = 0.0006            # two layers of film welded together (m)
+
+
+def pouch(p: GeneratorParams) -> GeneratedItem:
+    width, height, thick = p["width"], p["height"], p["thickness"]
+    if thick > 0.6 * width:
+        raise p.error("thickness", f"must be at most 0.6 * width for a pillow pouch, got {thick:g}")
+    segments = 48
+    seal = min(0.012, 0.06 * height)
+    pitch = 0.0024
+    n_seal = max(int(round(seal / (pitch / 2))), 2) + 1
+    zb = height / 2 - seal
+    # body rows denser near the seals, where the pillow pinches fastest
+    zt = zb * np.sin(np.linspace(-np.pi / 2, np.pi / 2, 27))
+    puff = (1.0 - (zt / zb) ** 2) ** 0.7
+    b_body = _FILM_SEAL / 2 + (thick / 2 - _FILM_SEAL / 2) * puff
+    pinch_body = np.full_like(zt, 0.5)
+    flat = _lens_rings(np.array([width / 2]), np.array([_FILM_SEAL / 2]), np.array([0.5]), np.zeros(1), segments)
+    a_body = _conserve_film(b_body, pinch_body, float(_perimeter(flat)[0]), segments)
+    a_body[[0, -1]] = width / 2
+    z_seal_lo = np.linspace(-height / 2, -zb, n_seal)
+    z_seal_hi = np.linspace(zb, height / 2, n_seal)
+    crimp = _FILM_SEAL / 2 + _crimp(n_seal, 0.0003)
+    z = np.concatenate([z_seal_lo, zt[1:-1], z_seal_hi])
+    a = np.concatenate([np.full(n_seal, width / 2), a_body[1:-1], np.full(n_seal, width / 2)])
+    b = np.concatenate([crimp[::-1], b_body[1:-1], crimp])
+    pinch = np.full_like(z, 0.5)
+    rings = _lens_rings(a, b, pinch, z, segments)
+    pieces = _close_stack(rings, _stack_uv(z, segments), breaks=[n_seal - 1, len(z) - n_seal],
+                          folded=[True, True, True])
+
+    rng = p.rng()
+    pal = _palette(rng)
+    s = seal / height
+    panels = [*_split_wrap((0.0, 0.0, 1.0, 1.0), (2 * width, height), (s, 1 - s)),
+              _Panel((0.0, 0.0, 1.0, s), (2 * width, seal), "seal"),
+              _Panel((0.0, 1 - s, 1.0, 1.0), (2 * width, seal), "seal")]
+    part = _part("pouch", pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
+    return GeneratedItem(_centre([part]), convex=False,
+                         description=f"pillow pouch {width * 1e3:.0f} x {height * 1e3:.0f} mm, "
+                                     f"{thick * 1e3:.0f} mm thick")
+
+
+def tube(p: GeneratorParams) -> GeneratedItem:
+    """Squeeze tube standing on its cap (axis z): round shoulder, flattening into a crimped seal on top."""
+    radius, length = p["radius"], p["length"]
+    if length < 5 * radius:
+        raise p.error("length", f"must be at least 5 * radius ({5 * radius:g} m), got {length:g}")
+    segments = 48
+    cap_len, cap_r = min(radius, 0.15 * length), 0.8 * radius
+    z_cap0 = -length / 2
+    z_cap1 = z_cap0 + cap_len
+    nozzle_r = 0.4 * radius
+    z_noz0, z_noz1 = z_cap1 - 0.5 * cap_len, z_cap1 + min(0.0015, 0.02 * length)
+    shoulder_h = 0.45 * (radius - nozzle_r)
+    seal = min(0.01, 0.06 * length)
+    z_body0, z_seal0 = z_noz1 + shoulder_h, length / 2 - seal
+
+    t = np.linspace(0.0, 1.0, 7)[1:]
+    z_sh = z_noz1 + shoulder_h * (1 - np.cos(t * np.pi / 2))
+    r_sh = nozzle_r + (radius - nozzle_r) * np.sin(t * np.pi / 2)
+    s = np.linspace(0.0, 1.0, 25)[1:]
+    flatten = 3 * s ** 2 - 2 * s ** 3                         # round near the cap, flat near the seal
+    b_body = _FILM_SEAL / 2 + (radius - _FILM_SEAL / 2) * (1 - flatten)
+    pinch_body = 0.6 * flatten
+    circle = _lens_rings(np.array([radius]), np.array([radius]), np.zeros(1), np.zeros(1), segments)
+    a_body = _conserve_film(b_body, pinch_body, float(_perimeter(circle)[0]), segments)
+    z_body = z_body0 + (z_seal0 - z_body0) * s
+    n_seal = int(round(seal / 0.0012)) + 1
+    z_seal = np.linspace(z_seal0, length / 2, n_seal)[1:]
+
+    z = np.concatenate([[z_noz0, z_noz1], z_sh, z_body, z_seal])
+    a = np.concatenate([[nozzle_r, nozzle_r], r_sh, a_body, np.full(n_seal - 1, a_body[-1])])
+    b = np.concatenate([[nozzle_r, nozzle_r], r_sh, b_body, b_body[-1] + _crimp(n_seal, 0.0003)[1:]])
+    pinch = np.concatenate([np.zeros(2 + len(r_sh)), pinch_body, np.full(n_seal - 1, pinch_body[-1])])
+    rings = _lens_rings(a, b, pinch, z, segments)
+    seal_start = len(z) - n_seal
+    # crease at the nozzle; the body is shaded round until it has flattened halfway, then as a folded film
+    half_flat = 2 + len(r_sh) + int(np.argmax(flatten > 0.5))
+    pieces = _close_stack(rings, _stack_uv(z, segments), breaks=[1, half_flat, seal_start],
+                          folded=[False, False, True, True])
+
+    rng = p.rng()
+    pal = _palette(rng, _GROUNDS[:2])                           # tubes are mostly white
+    label_v = ((z_body0 - z_noz0) / (length / 2 - z_noz0), (z_seal0 - z_noz0) / (length / 2 - z_noz0))
+    seal_v = label_v[1]
+    panels = [*_split_wrap((0.0, 0.0, 1.0, 1.0), (np.pi * radius * 2, length / 2 - z_noz0), label_v),
+              _Panel((0.0, seal_v, 1.0, 1.0), (np.pi * radius * 2, seal), "seal")]
+    body = _part("tube_body", pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
+
+    cap_prof, cb, ct = _tube_cap_profile(cap_r, z_cap0, z_cap1)
+    side_len = float(np.linalg.norm(np.diff(cap_prof[cb:ct + 1], axis=0), axis=1).sum())
+    layout = _lathe_layout(cap_r, side_len, cap_r)
+    cap_pieces = _lathe_part_pieces(cap_prof, cb, ct, layout, segments, sharp=(ct,))
+    cap_pal = _palette(rng, _CAP_COLOURS)
+    cap_tex = _texture(rng, (cap_pal, [_Panel(layout.side, layout.side_size, "ribs"),
+                                       _Panel(layout.bottom, layout.lid_size, "plain"),
+                                       _Panel(layout.top, layout.lid_size, "plain")]))
+    cap = _part("tube_cap", cap_pieces, cap_tex, _srgb(cap_pal.ground))
+    return GeneratedItem(_centre([body, cap]), convex=False,
+                         description=f"squeeze tube d {2 * radius * 1e3:.0f} x {length * 1e3:.0f} mm with cap")
+
+
+def _tube_cap_profile(cap_r: float, z_bottom: float, z_top: float):
+    """A flip-top cap standing on its flat end: rounded bottom edge, sharp top edge against the shoulder."""
+    round_r = min(0.2 * cap_r, 0.3 * (z_top - z_bottom))
+    profile, starts = _chain([(0.0, z_bottom), (cap_r - round_r, z_bottom)],
+                             _arc((cap_r - round_r, z_bottom + round_r), round_r, -90, 0, 4),
+                             [(cap_r, z_bottom + round_r), (cap_r, z_top)], [(cap_r, z_top), (0.0, z_top)])
+    return profile, starts[1], starts[3]
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# blister card
+
+def _superellipse(segments: int, exponent: float) -> tuple[np.ndarray, np.ndarray]:
+    """Unit rounded-rectangle outline (|x|^e + |y|^e = 1), counter-clockwise."""
+    c, s = _angles(segments)
+    k = 2.0 / exponent
+    return np.sign(c) * np.abs(c) ** k, np.sign(s) * np.abs(s) ** k
+
+
+def _bubble_pieces(half_w: float, half_h: float, depth: float, y_base: float, z_mid: float,
+                   card_w: float, card_h: float) -> list[_Piece]:
+    """A domed bubble standing out of the card towards -y, closed by a flat back sitting inside the card."""
+    segments = 64
+    ux, uz = _superellipse(segments, 5.0)
+    t = np.linspace(0.0, np.pi / 2, 11)
+    rho = np.cos(t) ** 0.5                              # |rho|^4 + |h|^4 = 1: flat top, steep walls
+    h = depth * np.sin(t) ** 0.5
+    rho[-1] = 0.0
+    # rings run counter-clockwise seen from -y (x = cos, z = sin) and advance towards -y, so they face outward
+    dome = np.stack([rho[:, None] * half_w * ux, np.broadcast_to((y_base - h)[:, None], (len(t), segments + 1)),
+                     z_mid + rho[:, None] * half_h * uz], axis=-1)
+    centre = np.broadcast_to(np.array([0.0, y_base, z_mid]), dome[0].shape)
+    back = np.stack([centre, dome[0]])
+
+    def uv(r, mirror):   # projected like the card's face it sits on, mirrored for the back so it reads right
+        return np.stack([0.5 + mirror * r[..., 0] / card_w, 0.5 + r[..., 2] / card_h], axis=-1)
+
+    return [_ring_piece(back, uv(back, -1.0), group=1), _ring_piece(dome, uv(dome, 1.0), group=0)]
+
+
+def blister(p: GeneratorParams) -> GeneratedItem:
+    cw, ch, ct = p["card_width"], p["card_height"], p["card_thickness"]
+    bw, bh, bd = p["bubble_width"], p["bubble_height"], p["bubble_depth"]
+    if bw > 0.94 * cw:
+        raise p.error("bubble_width", f"must leave a card border (at most {0.94 * cw:g} m), got {bw:g}")
+    if bh > 0.8 * ch:
+        raise p.error("bubble_height", f"must leave room for the hang tab (at most {0.8 * ch:g} m), got {bh:g}")
+    if ct > 0.01:
+        raise p.error("card_thickness", f"must be at most 0.01 m for a card, got {ct:g}")
+    # card occupies y in [front, front + ct]; the bubble stands out by bd in front (-y): centre the union
+    front = (bd - ct) / 2
+    card_pieces, rects = _rounded_box((cw, ct, ch), 0.4 * ct, steps=2)
+    card_pieces = [_Piece(pc.vertices + [0.0, front + ct / 2, 0.0], pc.faces, pc.uv, pc.group, pc.normals)
+                   for pc in card_pieces]
+    z_mid = -0.09 * ch        # centred below the hang tab (the top 18 % of the card)
+    rng = p.rng()
+    pal = _palette(rng)
+    roles = {"front": "blister_front", "back": "back"}
+    panels = [_Panel(rect, extent, roles.get(name, "plain")) for name, (rect, extent) in rects.items()]
+    card = _part("blister_card", card_pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
+    embed = 0.3 * ct                                    # the bubble's flange is glued into the card face
+    bubble_pieces = _bubble_pieces(bw / 2, bh / 2, bd + embed, front + embed, z_mid, cw, ch)
+    clear = _palette(rng, np.array([(236, 240, 244)], np.uint8))
+    bubble = _part("blister_bubble", bubble_pieces, _texture(rng, (clear, [])), _srgb(clear.ground),
+                   opacity=0.25, material_class=BLISTER_BUBBLE_CLASS)
+    return GeneratedItem(_centre([card, bubble]), convex=False,
+                         description=f"blister card {cw * 1e3:.0f} x {ch * 1e3:.0f} mm, bubble "
+                                     f"{bw * 1e3:.0f} x {bh * 1e3:.0f} x {bd * 1e3:.0f} mm")
+
+
+# ----------------------------------------------------------------------------------------------------------------
+# registry
+
+GENERATORS: dict[str, Callable[[GeneratorParams], GeneratedItem]] = {
+    "carton": carton, "can": can, "bottle": bottle, "pouch": pouch, "blister": blister, "tube": tube,
+}
+
+# every parameter of each kind with its default; a tuple default means a vector of that length
+PARAMETERS: Mapping[str, Mapping[str, Number]] = MappingProxyType({
+    "carton": {"size": (0.2, 0.15, 0.1), "bevel": 0.002},
+    "can": {"radius": 0.033, "height": 0.122, "rim_radius": 0.004},
+    "bottle": {"radius": 0.0325, "height": 0.205, "neck_radius": 0.0135, "neck_height": 0.02, "cap_height": 0.012},
+    "pouch": {"width": 0.22, "height": 0.3, "thickness": 0.07},
+    "blister": {"card_width": 0.12, "card_height": 0.2, "card_thickness": 0.0008, "bubble_width": 0.07,
+                "bubble_height": 0.11, "bubble_depth": 0.025},
+    "tube": {"radius": 0.0175, "length": 0.19},
+})
+
+DEFAULT_ITEMS: dict[str, tuple[str, dict[str, Number]]] = {
+    "carton_small": ("carton", {"size": (0.12, 0.08, 0.05), "bevel": 0.0015}),
+    "carton_cereal": ("carton", {"size": (0.19, 0.07, 0.27), "bevel": 0.002}),
+    "carton_flat": ("carton", {"size": (0.2, 0.14, 0.03), "bevel": 0.0015}),
+    "can_soda": ("can", {"radius": 0.033, "height": 0.122, "rim_radius": 0.004}),
+    "can_food": ("can", {"radius": 0.0365, "height": 0.11, "rim_radius": 0.003}),
+    "can_tall": ("can", {"radius": 0.033, "height": 0.168, "rim_radius": 0.004}),
+    "bottle_water": ("bottle", {"radius": 0.0325, "height": 0.205, "neck_radius": 0.0135, "neck_height": 0.022,
+                                "cap_height": 0.012}),
+    "bottle_detergent": ("bottle", {"radius": 0.045, "height": 0.26, "neck_radius": 0.017, "neck_height": 0.03,
+                                    "cap_height": 0.03}),
+    "pouch_snack": ("pouch", {"width": 0.22, "height": 0.3, "thickness": 0.07}),
+    "pouch_small": ("pouch", {"width": 0.13, "height": 0.18, "thickness": 0.035}),
+    "blister_card": ("blister", {"card_width": 0.12, "card_height": 0.2, "card_thickness": 0.0008,
+                                 "bubble_width": 0.07, "bubble_height": 0.11, "bubble_depth": 0.025}),
+    "tube_toothpaste": ("tube", {"radius": 0.0175, "length": 0.19}),
+}
+
+DEFAULT_CATEGORIES: dict[str, str] = {item: kind for item, (kind, _) in DEFAULT_ITEMS.items()}
+
+
+def _coerce(kind: str, name: str, value: Any, default: Number) -> Number:
+    """One parameter as float (or tuple of floats shaped like its default), finite and positive."""
+    shape = (len(default),) if isinstance(default, tuple) else ()
+    bad = ValueError(f"generator {kind!r}: parameter {name!r} must be "
+                     f"{f'{shape[0]} positive numbers' if shape else 'a positive number'} (metres), got {value!r}")
+    if isinstance(value, (str, bytes, bool)):
+        raise bad
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise bad from None
+    if arr.shape != shape or not np.all(np.isfinite(arr)) or not np.all(arr > 0):
+        raise bad
+    return tuple(float(x) for x in arr) if shape else float(arr)
+
+
+def make_params(kind: str, params: Mapping[str, Any] | None, seed: int) -> GeneratorParams:
+    """Validate a kind's parameters against its defaults; ValueError names the unknown kind or parameter."""
+    if kind not in GENERATORS:
+        raise ValueError(f"unknown generator kind {kind!r}; known: {', '.join(sorted(GENERATORS))}")
+    defaults = PARAMETERS[kind]
+    params = dict(params or {})
+    unknown = sorted(set(params) - set(defaults))
+    if unknown:
+        raise ValueError(f"generator {kind!r}: unknown parameter {unknown[0]!r}; known: {', '.join(defaults)}")
+    values = {name: _coerce(kind, name, params.get(name, default), default) for name, default in defaults.items()}
+    return GeneratorParams(kind, MappingProxyType(values), int(seed))
+
+
+def generate(kind: str, params: Mapping[str, Any] | None, seed: int) -> GeneratedItem:
+    """Build one item of `kind` (see GENERATORS / PARAMETERS); the same arguments give identical arrays."""
+    p = make_params(kind, params, seed)
+    return GENERATORS[kind](p)
+
+
+def generate_default(item_id: str, seed: int = 0) -> GeneratedItem:
+    """One of DEFAULT_ITEMS by id."""
+    if item_id not in DEFAULT_ITEMS:
+        raise ValueError(f"unknown default item {item_id!r}; known: {', '.join(sorted(DEFAULT_ITEMS))}")
+    kind, params = DEFAULT_ITEMS[item_id]
+    return generate(kind, params, seed)
+
+
+__all__ = ["DEFAULT_CATEGORIES", "DEFAULT_ITEMS", "GENERATORS", "PARAMETERS", "TEXTURE_SIZE", "VERSION",
+           "GeneratedItem", "GeneratorParams", "generate", "generate_default", "make_params"]
