@@ -30,6 +30,7 @@ def main() -> None:
     w, h = (int(v) for v in args.resolution.split("x"))
     recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=args.spp, resolution=(w, h))
     catalog = load_catalog()
+    catalog.prepare(catalog.resolve_pool(recipe.objects.pool))   # bundled assets are built once, not timed
     with tempfile.TemporaryDirectory() as tmp:
         run_local(recipe, catalog, 999, [0], Path(tmp) / "warm", {}, progress=False)   # JIT kernels compile once
         t0 = time.perf_counter()
