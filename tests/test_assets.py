@@ -166,15 +166,15 @@ def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
     from datagen.materials import sample_material
     from datagen.render import load, render_rgb, to_srgb8
     from datagen.spec import ObjectSpec, matrix
+    from datagen.transforms import rigid
     from scenes_for_tests import analytic_spec, camera
 
     lib = tmp_path / "lib"
     e = import_file(fx.two_material_plane(tmp_path), FAST, lib).entry
     catalog = load_catalog(lib)
     plane = ObjectSpec(instance_id=1, asset_id="plane", category="plane", semantic_id=catalog.semantic_id("plane"),
-                       material_class=1, asset_key=e.import_key, pose=matrix(np.eye(4) + np.diag([0, 0, 0, 0]) + 0),
+                       material_class=1, asset_key=e.import_key, pose=matrix(rigid(None, (0.0, 0.0, 0.05))),
                        material=sample_material("diffuse", np.random.default_rng(0), has_appearance=True))
-    plane = plane.model_copy(update={"pose": matrix(np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.05], [0, 0, 0, 1.0]]))})
     cam = camera(eye=(0.0, 0.0, 0.35), target=(0.0, 0.0, 0.0), width=64, height=32, fov=40.0)
     spec = analytic_spec([cam], objects=[plane], spp=8)
     loaded = load(spec, catalog)

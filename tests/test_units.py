@@ -1,7 +1,6 @@
 """Small pure pieces: seeding, backend choice, cameras, mesh cleaning, writers."""
 import numpy as np
 import pytest
-import trimesh
 
 from datagen import backend
 from datagen.cameras import intrinsics, invert_rigid, look_at, mitsuba_to_world
@@ -10,7 +9,6 @@ from datagen.render import to_srgb8
 from datagen.seeding import STREAMS, stream
 from datagen.transforms import matrix_to_quat, quat_to_matrix, random_quaternion
 
-from conftest import ASSETS_REAL
 
 
 def test_streams_are_reproducible_and_independent():

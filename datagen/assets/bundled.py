@@ -13,7 +13,7 @@ from pathlib import Path
 from .catalog import PRIMITIVES, CatalogItem
 from .entry import ImportOptions
 from .errors import AssetError
-from .importer import _sha256_files, import_file, import_source, source_files
+from .importer import import_file, import_source
 from .storage import cache_dir
 
 PYBULLET_LICENSE = "zlib (pybullet_data, Bullet Physics)"
@@ -103,5 +103,3 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
                              f"got {source!r}")
     return items
 
-
-__all__ = ["bundled_items", "source_files", "_sha256_files"]

@@ -20,7 +20,7 @@ from .inertia import density_for, mass_properties
 from .meshread import read_parts
 from .mtl import referenced_files, safe_name
 from .parts import Part
-from .repair import _fix_normals, position_index, repair_part, topology_report
+from .repair import fix_normals, position_index, repair_part, topology_report
 from .storage import ENTRY_FILE, cache_dir, read_entry, write_entry
 from .units import UNIT_SCALE, detect_units, up_rotation
 
@@ -131,7 +131,7 @@ def import_source(read, source: str, sha: str, options: ImportOptions, folder: P
     for p in parts:
         budget = max(int(options.triangle_budget * p.triangles / total), 12)
         d = decimate_part(p, budget)
-        decimated.append(_fix_normals(d, Counter()) if d is not p else p)
+        decimated.append(fix_normals(d, Counter()) if d is not p else p)
     parts = decimated
 
     textures, records = {}, []

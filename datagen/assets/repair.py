@@ -72,7 +72,7 @@ def repair_part(part: Part, counts: Counter) -> Part | None:
     part = _select_vertices(replace(part, vertices=v), used, f)
     part = _weld_duplicates(part, counts)
     part = _fix_winding(part, counts)
-    return _fix_normals(part, counts)
+    return fix_normals(part, counts)
 
 
 def _weld_duplicates(part: Part, counts: Counter) -> Part:
@@ -111,7 +111,7 @@ def _fix_winding(part: Part, counts: Counter) -> Part:
     return replace(part, faces=faces)
 
 
-def _fix_normals(part: Part, counts: Counter) -> Part:
+def fix_normals(part: Part, counts: Counter) -> Part:
     computed = _smooth_normals(part.vertices, part.faces)
     if part.normals is None:
         counts["parts with normals computed"] += 1
