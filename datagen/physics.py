@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pybullet as p
 import trimesh
 
 from .assets import Catalog, cache_dir
@@ -13,10 +14,7 @@ from .geometry import ObjectGeometry, object_geometry, primitive_geometry
 from .recipe import PhysicsCfg
 from .spec import PhysicsRecord, SceneSpec, matrix
 from .transforms import apply, matrix_to_quat, quat_to_matrix, rigid
-from .quiet_pybullet import import_pybullet
 from .writers.atomic import atomic_write_text
-
-p = import_pybullet()
 
 
 class SceneRejected(RuntimeError):
