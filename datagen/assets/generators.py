@@ -726,15 +726,8 @@ def bottle(p: GeneratorParams) -> GeneratedItem:
     body = _part("bottle_body", pieces, body_tex, _srgb(pal.ground))
 
     cap_prof, cap_bottom_end, cap_top_start = _cap_profile(cap_r, height / 2 - cap_h, height / 2)
-    cap_side = float(np.linalg.norm(np.diff(cap_prof[cap_bottom_end:cap_top_start + 1], axis=0), axis=1).sum())
-    cap_layout = _lathe_layout(cap_r, cap_side, cap_r)
-    cap_pieces = _lathe_part_pieces(cap_prof, cap_bottom_end, cap_top_start, cap_layout, segments,
-                                    sharp=(cap_bottom_end,))
-    cap_pal = _palette(rng, _CAP_COLOURS)
-    cap_tex = _texture(rng, (cap_pal, [_Panel(cap_layout.side, cap_layout.side_size, "ribs"),
-                                       _Panel(cap_layout.bottom, cap_layout.lid_size, "plain"),
-                                       _Panel(cap_layout.top, cap_layout.lid_size, "plain")]))
-    cap = _part("bottle_cap", cap_pieces, cap_tex, _srgb(cap_pal.ground))
+    cap = _ribbed_cap("bottle_cap", cap_prof, cap_bottom_end, cap_top_start, cap_r, segments,
+                      sharp=(cap_bottom_end,), rng=rng)
     return GeneratedItem(_centre([body, cap]), convex=False,
                          description=f"bottle d {2 * radius * 1e3:.0f} x {height * 1e3:.0f} mm with cap")
 
@@ -895,16 +888,22 @@ def tube(p: GeneratorParams) -> GeneratedItem:
     body = _part("tube_body", pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
 
     cap_prof, cb, ct = _tube_cap_profile(cap_r, z_cap0, z_cap1)
-    side_len = float(np.linalg.norm(np.diff(cap_prof[cb:ct + 1], axis=0), axis=1).sum())
-    layout = _lathe_layout(cap_r, side_len, cap_r)
-    cap_pieces = _lathe_part_pieces(cap_prof, cb, ct, layout, segments, sharp=(ct,))
-    cap_pal = _palette(rng, _CAP_COLOURS)
-    cap_tex = _texture(rng, (cap_pal, [_Panel(layout.side, layout.side_size, "ribs"),
-                                       _Panel(layout.bottom, layout.lid_size, "plain"),
-                                       _Panel(layout.top, layout.lid_size, "plain")]))
-    cap = _part("tube_cap", cap_pieces, cap_tex, _srgb(cap_pal.ground))
+    cap = _ribbed_cap("tube_cap", cap_prof, cb, ct, cap_r, segments, sharp=(ct,), rng=rng)
     return GeneratedItem(_centre([body, cap]), convex=False,
                          description=f"squeeze tube d {2 * radius * 1e3:.0f} x {length * 1e3:.0f} mm with cap")
+
+
+def _ribbed_cap(name: str, profile, bottom_end: int, top_start: int, cap_r: float, segments: int,
+                sharp: tuple[int, ...], rng) -> Part:
+    """A screw cap from its lathe profile: ribbed side, plain lids, its own cap colour."""
+    side = float(np.linalg.norm(np.diff(profile[bottom_end:top_start + 1], axis=0), axis=1).sum())
+    layout = _lathe_layout(cap_r, side, cap_r)
+    pieces = _lathe_part_pieces(profile, bottom_end, top_start, layout, segments, sharp=sharp)
+    pal = _palette(rng, _CAP_COLOURS)
+    tex = _texture(rng, (pal, [_Panel(layout.side, layout.side_size, "ribs"),
+                               _Panel(layout.bottom, layout.lid_size, "plain"),
+                               _Panel(layout.top, layout.lid_size, "plain")]))
+    return _part(name, pieces, tex, _srgb(pal.ground))
 
 
 def _tube_cap_profile(cap_r: float, z_bottom: float, z_top: float):
