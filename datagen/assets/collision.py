@@ -39,13 +39,13 @@ def _hull(points: np.ndarray) -> np.ndarray:
 
 
 def convex_hulls(vertices: np.ndarray, faces: np.ndarray, method: str, quality: str, cache_dir: Path | None
-                 ) -> tuple[list[np.ndarray], bool]:
-    """Hull vertex arrays covering the mesh, and whether they came from the cache.
+                 ) -> list[np.ndarray]:
+    """Hull vertex arrays covering the mesh (CoACD results are read from `cache_dir` when already computed).
 
     method "hull": one convex hull (exact for convex items); "coacd": approximate convex decomposition.
     """
     if method == "hull":
-        return [_hull(vertices)], False
+        return [_hull(vertices)]
     if method != "coacd":
         raise ValueError(f"collision method must be 'coacd' or 'hull', got {method!r}")
     if quality not in QUALITY:
@@ -54,7 +54,7 @@ def convex_hulls(vertices: np.ndarray, faces: np.ndarray, method: str, quality: 
     cached = cache_dir / f"{key}.npz" if cache_dir is not None else None
     if cached is not None and cached.is_file():
         with np.load(cached) as data:
-            return [data[k] for k in sorted(data.files, key=lambda s: int(s[4:]))], True
+            return [data[k] for k in sorted(data.files, key=lambda s: int(s[4:]))]
     import coacd
 
     coacd.set_log_level("error")
@@ -73,4 +73,4 @@ def convex_hulls(vertices: np.ndarray, faces: np.ndarray, method: str, quality: 
         with open(tmp, "wb") as f:
             np.savez(f, **{f"hull{k}": h for k, h in enumerate(hulls)})
         tmp.replace(cached)
-    return hulls, False
+    return hulls

@@ -166,7 +166,7 @@ def import_source(read, source: str, sha: str, options: ImportOptions, folder: P
         collision_method=options.collision, collision_hulls=len(hulls),
         mass=MassRecord(mass=mp.mass, density=density, volume=mp.volume, com=tuple(map(float, mp.com)),
                         inertia=tuple(map(float, mp.inertia)), axes=tuple(tuple(map(float, r)) for r in mp.axes.T)),
-        default_material_class=_material_class(options, category, source, parts),
+        default_material_class=_material_class(options, category, parts),
         repairs={k: int(v) for k, v in sorted(counts.items()) if v}, flags=tuple(flags), importer_version=IMPORTER_VERSION,
     )
     write_entry(folder, entry, parts, textures, hulls)
@@ -197,15 +197,15 @@ def _collision(parts: list[Part], options: ImportOptions, source: str, flags: li
     welded = np.zeros((pos.max() + 1, 3))
     welded[pos] = vertices
     try:
-        hulls, _ = convex_hulls(welded, pos[faces], options.collision, options.collision_quality, cache_dir() / "collision")
+        hulls = convex_hulls(welded, pos[faces], options.collision, options.collision_quality, cache_dir() / "collision")
     except Exception as e:  # noqa: BLE001 - decomposition failure: fall back, and say so in the entry
         flags.append(f"convex decomposition failed ({type(e).__name__}: {e}); one convex hull used")
         log.warning("%s: convex decomposition failed (%s); using its convex hull", source, e)
-        hulls, _ = convex_hulls(welded, pos[faces], "hull", options.collision_quality, None)
+        hulls = convex_hulls(welded, pos[faces], "hull", options.collision_quality, None)
     return hulls
 
 
-def _material_class(options: ImportOptions, category: str, source: str, parts: list[Part]) -> int:
+def _material_class(options: ImportOptions, category: str, parts: list[Part]) -> int:
     if options.material_class != "auto":
         return MATERIAL_CLASS_NAMES[options.material_class]
     hint = material_hint(f"{category} {' '.join(options.tags)}")

@@ -51,5 +51,6 @@ def mass_properties(hulls: list[np.ndarray], density: float) -> MassProperties:
     if np.linalg.det(axes) < 0:
         axes[:, 2] *= -1
     mass = max(density * volume, MIN_MASS)
+    # moments follow the mass when MIN_MASS lifts it above density x volume
     moments = np.maximum(moments * mass / max(density * volume, 1e-30), 1e-9)
     return MassProperties(mass, volume, com, moments, axes)
