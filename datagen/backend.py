@@ -100,4 +100,7 @@ def activate(requested: str | None = None) -> Backend:
     backend = choose(requested)
     mi.set_variant(backend.variant)
     log.info("mitsuba variant %s (%s)", backend.variant, backend.reason)
+    if "spectral" not in backend.variant:
+        log.info("%s is an RGB variant: black-body and illuminant lights are rendered as their linear sRGB colour, "
+                 "and render.camera_response falls back to CIE", backend.variant)
     return backend

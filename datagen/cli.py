@@ -9,6 +9,7 @@ import click
 
 from . import __version__
 from .cli_assets import LIBRARY_OPTION, assets
+from .cli_materials import materials
 
 
 def _resolution(ctx, param, value):
@@ -89,7 +90,7 @@ def rerender(scene_json, out, variant, library):
 
     from .assets import AssetError, load_catalog
     from .pipeline import render_spec
-    from .recipe import format_errors
+    from .validation import format_errors
     from .spec import SceneSpec
     from .writers.scene_dir import write_scene
 
@@ -124,6 +125,7 @@ def preview(directory):
 
 
 main.add_command(assets)
+main.add_command(materials)
 
 if __name__ == "__main__":
     main()

@@ -2,15 +2,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-
 import numpy as np
 
 from .assets import Catalog, Part
 from .cameras import mitsuba_to_world
 from .geometry import object_geometry
-from .materials import part_class, srgb_to_linear, to_mitsuba
-from .spec import CameraSpec, SceneSpec
+from .emitters import emission_dict, environment_dict, film_dict, panel_dict
+from .materials import part_class, to_mitsuba
+from .spec import CameraSpec, RenderSpec, SceneSpec
+from .textures import srgb_to_linear
 from .transforms import apply
 
 
@@ -52,29 +52,15 @@ def _mesh(name: str, part: Part, pose: np.ndarray, bsdf: dict):
     return mesh
 
 
-def sensor_dict(camera: CameraSpec) -> dict:
+def sensor_dict(camera: CameraSpec, render: RenderSpec) -> dict:
     import mitsuba as mi
 
     return {
         "type": "perspective", "fov": camera.fov_x_deg, "fov_axis": "x", "near_clip": 0.01, "far_clip": 1000.0,
         "to_world": mi.ScalarTransform4f(mitsuba_to_world(np.asarray(camera.world_to_camera)).tolist()),
-        "film": {"type": "hdrfilm", "width": camera.width, "height": camera.height, "pixel_format": "rgb"},
+        "film": film_dict(render, camera.width, camera.height),
         "sampler": {"type": "independent"},
     }
-
-
-def environment_dict(spec: SceneSpec) -> dict | None:
-    """The environment emitter, or None when its radiance is 0 (Mitsuba refuses an emitter with no energy)."""
-    import mitsuba as mi
-
-    env = spec.lights.environment
-    if env.radiance <= 0:
-        return None
-    if env.type == "hdri":
-        # Mitsuba's envmap has +y up; our world is z up
-        to_world = mi.ScalarTransform4f().rotate([0, 0, 1], env.rotation_deg).rotate([1, 0, 0], 90)
-        return {"type": "envmap", "filename": str(Path(env.path).resolve()), "scale": env.radiance, "to_world": to_world}
-    return {"type": "constant", "radiance": {"type": "rgb", "value": [env.radiance] * 3}}
 
 
 def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str, Label]]:
@@ -85,8 +71,8 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
                    "integrator": {"type": "path", "max_depth": spec.render.max_depth, "rr_depth": 8}}
     labels: dict[str, Label] = {}
     for camera in spec.cameras:
-        scene[f"sensor_{camera.name}"] = sensor_dict(camera)
-    environment = environment_dict(spec)
+        scene[f"sensor_{camera.name}"] = sensor_dict(camera, spec.render)
+    environment = environment_dict(spec.lights.environment)
     if environment is not None:
         scene["environment"] = environment
 
@@ -114,8 +100,11 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     light = spec.lights.sphere
     if light is not None:
         scene["light"] = {"type": "sphere", "center": list(light.position), "radius": light.radius,
-                          "emitter": {"type": "area", "radiance": {"type": "rgb", "value": list(light.radiance)}}}
+                          "emitter": {"type": "area", "radiance": emission_dict(light.emission)}}
         labels["light"] = Label(0, int(_class_id(spec, "light")), 0)
+    for k, panel in enumerate(spec.lights.panels):
+        scene[f"light_panel_{k}"] = panel_dict(panel)
+        labels[f"light_panel_{k}"] = Label(0, int(_class_id(spec, "light")), 0)
     return scene, labels
 
 

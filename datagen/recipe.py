@@ -11,9 +11,12 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import AfterValidator, BeforeValidator, Field, ValidationError, field_validator, model_validator
 
-from .distributions import Constant, Dist, Frozen, Uniform, check_dist, parse_dist
+from . import spectra
+from .distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
+from .material_families import FamilyCfg, load_family
+from .validation import format_errors
 
-MATERIAL_FAMILIES = ("diffuse", "metal", "plastic", "glass")
+HDRI_SUFFIXES = (".hdr", ".exr")
 
 
 class RecipeError(ValueError):
@@ -31,6 +34,15 @@ class RenderCfg(Frozen):
     max_depth: int = Field(16, ge=1, description="path length; glass needs 12+")
     exposure: float = Field(1.0, gt=0)
     linear_exr: bool = False
+    camera_response: str = Field("cie", description="cie, or a sensor of materials/cameras.yaml")
+
+    @field_validator("camera_response")
+    @classmethod
+    def _known_camera(cls, v):
+        known = ("cie", *sorted(spectra.camera_responses()))
+        if v not in known:
+            raise ValueError(f"unknown camera response {v!r}; expected one of {', '.join(known)}")
+        return v
 
 
 class CameraCfg(Frozen):
@@ -58,8 +70,9 @@ class ObjectsCfg(Frozen):
     pool: tuple[str, ...] = Field(min_length=1, description="asset ids, 'category:NAME', 'tag:NAME', 'origin:bundled|library|primitive' or '*'")
     size: D(lo=0, strict_lo=True) = Constant(value=0.08)     # largest extent of analytic primitives (m)
     scale: D(lo=0, strict_lo=True) = Constant(value=1.0)     # stored assets: 1 = their true, metric size
-    materials: dict[Literal["diffuse", "metal", "plastic", "glass", "asset"], float] = Field(
-        default_factory=lambda: {"diffuse": 1.0}, min_length=1)
+    materials: dict[str, float] = Field(default_factory=lambda: {"diffuse": 1.0}, min_length=1, description=
+                                        "weights of material families (materials/*.yaml), FAMILY/VARIANT or 'asset'")
+    textureless: bool = Field(False, description="no texture or colour on non-transparent items (textureless ToteMVS)")
     drop_gap: float = Field(0.01, ge=0, description="vertical gap between stacked spawn spheres")
 
     @field_validator("materials")
@@ -78,30 +91,67 @@ class ObjectsCfg(Frozen):
         return v
 
 
+def _spectrum(value: Any) -> Any:
+    """A light's spectrum: one name or a choice of names among rgb, blackbody and materials/illuminants.yaml."""
+    names = value["choice"] if isinstance(value, dict) and "choice" in value else [value]
+    known = spectra.spectrum_kinds()
+    for name in names:
+        if name not in known:
+            raise ValueError(f"unknown spectrum {name!r}; expected one of {', '.join(known)}")
+    return Choice.model_validate(value) if isinstance(value, dict) else value
+
+
+Spectrum = Annotated[Any, BeforeValidator(_spectrum)]
+
+
 class EnvironmentCfg(Frozen):
-    type: Literal["constant", "hdri"] = "constant"
+    type: Literal["constant", "hdri", "sky", "studio"] = "constant"
     radiance: D(lo=0) = Constant(value=0.8)
-    path: str | None = None
+    path: str | None = Field(None, description="hdri: an .hdr/.exr file, or a folder of them (one drawn per scene)")
     rotation_deg: D() = Constant(value=0.0)
 
     @model_validator(mode="after")
     def _path_given(self):
         if self.type == "hdri" and not self.path:
-            raise ValueError("an hdri environment needs a path (the .hdr/.exr file)")
+            raise ValueError("an hdri environment needs a path (an .hdr/.exr file or a folder of them)")
         return self
 
 
-class SphereLightCfg(Frozen):
+class EmitterCfg(Frozen):
+    radiance: D(lo=0, strict_lo=True) = Constant(value=30.0)   # luminance of the emitting surface
+    spectrum: Spectrum = "rgb"           # rgb (radiance x color), blackbody, or an illuminant
+    temperature_k: D(lo=1000, hi=40000) = Constant(value=6500.0)   # blackbody only
+    color: D(lo=0, hi=1, size=3) = Constant(value=(1.0, 1.0, 1.0))  # rgb only
+
+
+class SphereLightCfg(EmitterCfg):
     radius: D(lo=0, strict_lo=True) = Constant(value=0.05)
     height: D(lo=0, strict_lo=True) = Constant(value=1.2)
     offset_xy: D(size=2) = Constant(value=(0.3, 0.2))
-    radiance: D(lo=0, strict_lo=True) = Constant(value=30.0)   # no light wanted: `sphere: null`
-    color: D(lo=0, hi=1, size=3) = Constant(value=(1.0, 1.0, 1.0))
+
+
+class PanelsCfg(EmitterCfg):
+    """Ceiling light panels facing down, centres drawn in [-spread, spread] around the scene's origin."""
+
+    count: D(lo=0) = Constant(value=2.0)
+    size: D(lo=0, strict_lo=True, size=2) = Constant(value=(1.2, 0.3))
+    height: D(lo=0, strict_lo=True) = Constant(value=2.5)
+    spread_xy: D(lo=0, size=2) = Constant(value=(1.0, 1.0))
+    yaw_deg: D() = Constant(value=0.0)
+
+    @field_validator("count")
+    @classmethod
+    def _integer_count(cls, v):
+        low, high = v.bounds()
+        if isinstance(v, Uniform) or any(x != math.floor(x) for x in (*low, *high)):
+            raise ValueError("panel count must be whole numbers: use randint, choice or a constant")
+        return v
 
 
 class LightingCfg(Frozen):
     environment: EnvironmentCfg = EnvironmentCfg()
-    sphere: SphereLightCfg | None = SphereLightCfg()
+    sphere: SphereLightCfg | None = SphereLightCfg()    # no light wanted: `sphere: null`
+    panels: PanelsCfg | None = None
 
 
 class PhysicsCfg(Frozen):
@@ -124,6 +174,8 @@ class Recipe(Frozen):
     lighting: LightingCfg = LightingCfg()
     physics: PhysicsCfg = PhysicsCfg()
     max_attempts: int = Field(4, ge=1, description="tries per scene, each with a derived sub-seed")
+    material_families: dict[str, FamilyCfg] = Field(default_factory=dict, description=
+                                                    "families defined in the recipe; others come from materials/")
 
     def with_overrides(self, *, spp: int | None = None, resolution: tuple[int, int] | None = None) -> "Recipe":
         render = self.render if spp is None else self.render.model_copy(update={"spp": spp})
@@ -136,46 +188,41 @@ class Recipe(Frozen):
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _allowed_keys(model: type[Frozen], loc: tuple) -> list[str] | None:
-    """Field names of the model found by walking `loc` (best effort, for 'unknown key' messages)."""
-    for part in loc:
-        field = model.model_fields.get(part) if isinstance(part, str) else None
-        if field is None:
-            return None
-        ann = field.annotation
-        candidates = [ann, *getattr(ann, "__args__", ())]
-        nxt = next((c for c in candidates if isinstance(c, type) and issubclass(c, Frozen)), None)
-        if nxt is None:
-            return None
-        model = nxt
-    return sorted(model.model_fields)
-
-
-def format_errors(path: Path | str, err: ValidationError, root: type[Frozen] = Recipe) -> str:
-    lines = []
-    for e in err.errors():
-        loc = tuple(p for p in e["loc"] if p != "[key]")   # pydantic marks bad dict keys with "[key]"
-        key = ".".join(str(p) if isinstance(p, str) else f"[{p}]" for p in loc).replace(".[", "[") or "(top level)"
-        if e["type"] == "extra_forbidden":
-            allowed = _allowed_keys(root, loc[:-1])
-            msg = "unknown key" + (f"; expected one of: {', '.join(allowed)}" if allowed else "")
-        elif e["type"] == "missing":
-            msg = "required key is missing"
-        else:
-            msg = e["msg"].removeprefix("Value error, ")
-            if "input" in e and e["type"] != "value_error":
-                msg += f" (got {e['input']!r})"
-        lines.append(f"{path}: {key}: {msg}")
-    return "\n".join(lines)
+def _with_families(recipe: Recipe, source: str) -> Recipe:
+    """The recipe with every family its objects.materials names, so the recipe hash covers their ranges."""
+    families = dict(recipe.material_families)
+    for key in recipe.objects.materials:
+        if key == "asset":
+            continue
+        name, _, variant = key.partition("/")
+        if name not in families:
+            try:
+                families[name] = load_family(name)
+            except ValueError as e:
+                raise RecipeError(f"{source}: objects.materials.{key}: {e}") from None
+        if variant and variant not in families[name].variants:
+            raise RecipeError(f"{source}: objects.materials.{key}: family {name!r} has no variant {variant!r}; "
+                              f"variants: {', '.join(sorted(families[name].variants))}")
+    return recipe.model_copy(update={"material_families": dict(sorted(families.items()))})
 
 
 def parse_recipe(data: Any, source: str = "<recipe>") -> Recipe:
     if not isinstance(data, dict):
         raise RecipeError(f"{source}: (top level): expected a mapping of recipe keys, got {type(data).__name__}")
     try:
-        return Recipe.model_validate(data)
+        recipe = Recipe.model_validate(data)
     except ValidationError as e:
-        raise RecipeError(format_errors(source, e)) from None
+        raise RecipeError(format_errors(source, e, Recipe)) from None
+    return _with_families(recipe, source)
+
+
+def hdri_files(path: str) -> list[str]:
+    """The HDRIs an environment path names: the file itself, or a folder's .hdr/.exr files in name order (each
+    as the path written in the recipe joined with the file name)."""
+    folder = Path(path)
+    if not folder.resolve().is_dir():
+        return [path] if folder.resolve().is_file() else []
+    return [str(folder / p.name) for p in sorted(folder.resolve().iterdir()) if p.suffix.lower() in HDRI_SUFFIXES]
 
 
 def load_recipe(path: str | Path) -> Recipe:
@@ -190,8 +237,7 @@ def load_recipe(path: str | Path) -> Recipe:
         raise RecipeError(f"{path}: not valid YAML: {e}") from None
     recipe = parse_recipe(data, str(path))
     env = recipe.lighting.environment
-    if env.type == "hdri":
-        hdri = Path(env.path).resolve()
-        if not hdri.is_file():
-            raise RecipeError(f"{path}: lighting.environment.path: HDRI file {env.path!r} not found (looked at {hdri})")
+    if env.type == "hdri" and not hdri_files(env.path):
+        raise RecipeError(f"{path}: lighting.environment.path: no HDRI at {env.path!r} (looked for a file, or a folder "
+                          f"of {'/'.join(HDRI_SUFFIXES)} files, at {Path(env.path).resolve()})")
     return recipe

@@ -8,11 +8,12 @@ import numpy as np
 from . import __version__
 from .assets import Catalog
 from .cameras import intrinsics, look_at
-from .materials import diffuse, sample_material
+from .lighting import sample_lights
+from .material_families import sample_family
+from .materials import asset_material, diffuse
 from .recipe import Recipe
 from .seeding import render_seed, stream
-from .spec import (MATERIAL_CLASSES, CameraSpec, EnvironmentSpec, FloorSpec, LightsSpec, ObjectSpec, Primitive,
-                   RenderSpec, SceneSpec, SphereLightSpec, matrix)
+from .spec import MATERIAL_CLASSES, CameraSpec, FloorSpec, MaterialSpec, ObjectSpec, Primitive, RenderSpec, SceneSpec, matrix
 from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
 
 
@@ -35,6 +36,16 @@ def _item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng:
     stored = catalog.stored(asset_id)
     lo, hi = np.asarray(stored.entry.bounds) * scale
     return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo)), stored
+
+
+def _material(recipe: Recipe, key: str, rng: np.random.Generator, has_look: bool, default_class: int) -> MaterialSpec:
+    """One item's material from a recipe key: a family, FAMILY/VARIANT, or "asset" (the asset's own look)."""
+    textureless = recipe.objects.textureless
+    if key == "asset":
+        return asset_material(rng, has_look, default_class, textureless)
+    name, _, variant = key.partition("/")
+    return sample_family(recipe.material_families[name], rng, variant=variant or None, has_appearance=has_look,
+                         textureless=textureless)
 
 
 def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
@@ -74,8 +85,9 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         pose = rigid(rotation, spot - rotation @ centre)   # bbox centre lands on the spawn point
         family = families[int(mats.choice(len(families), p=weights / weights.sum()))]
         has_look = stored is not None and any(r.texture or r.vertex_colors for r in stored.entry.parts)
-        material = sample_material(family, mats, has_appearance=has_look,
-                                   default_class=stored.entry.default_material_class if stored else 1)
+        # each item's material has its own generator: one family's draws never shift another item's material
+        item_rng = np.random.default_rng(int(mats.integers(0, 2**63 - 1)))
+        material = _material(recipe, family, item_rng, has_look, stored.entry.default_material_class if stored else 1)
         objects.append(ObjectSpec(instance_id=k + 1, asset_id=asset_id, category=item.category,
                                   semantic_id=catalog.semantic_id(item.category), material_class=material.material_class,
                                   scale=scale, asset_key=stored.entry.import_key if stored else None,
@@ -87,17 +99,6 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                               primitive=Primitive(type="tote", inner_size=inner, wall_thickness=wall)))
     floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
                       material=diffuse(recipe.floor.color.sample(mats)))
-
-    env_cfg = recipe.lighting.environment
-    environment = EnvironmentSpec(type=env_cfg.type, radiance=float(env_cfg.radiance.sample(lighting)),
-                                  path=env_cfg.path, rotation_deg=float(env_cfg.rotation_deg.sample(lighting)))
-    sphere = None
-    if recipe.lighting.sphere is not None:
-        s = recipe.lighting.sphere
-        offset = s.offset_xy.sample(lighting)
-        radiance = float(s.radiance.sample(lighting)) * np.asarray(s.color.sample(lighting))
-        sphere = SphereLightSpec(position=(float(offset[0]), float(offset[1]), float(s.height.sample(lighting))),
-                                 radius=float(s.radius.sample(lighting)), radiance=tuple(float(v) for v in radiance))
 
     cam = recipe.camera
     width, height = cam.resolution
@@ -112,8 +113,9 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
         dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=("cam0",),
         render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
-                          seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr),
-        floor=floor, objects=tuple(objects), lights=LightsSpec(environment=environment, sphere=sphere),
+                          seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
+                          camera_response=recipe.render.camera_response),
+        floor=floor, objects=tuple(objects), lights=sample_lights(recipe.lighting, lighting),
         cameras=(camera,),
         classes=dataset_classes(catalog),
     )

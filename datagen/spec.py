@@ -24,10 +24,36 @@ def matrix(a: np.ndarray) -> tuple:
     return tuple(tuple(float(x) for x in row) for row in np.asarray(a, dtype=np.float64))
 
 
+class TextureSpec(Spec):
+    """A procedural texture (datagen/textures.py): rebuilt from kind, parameters and seed."""
+
+    kind: str                   # noise, stripes, checks, label
+    seed: int
+    resolution: int             # pixels per side
+    uv_scale: float             # tiles per unit of uv
+    params: dict[str, Any]      # colours (sRGB) and the kind's shape parameters
+
+
+class BumpSpec(Spec):
+    """A bump: a tileable noise height field, shaded as a normal map whose normals tilt by `tilt_deg` (RMS)."""
+
+    seed: int
+    resolution: int
+    uv_scale: float
+    tilt_deg: float
+    params: dict[str, Any]      # frequency, roughness
+
+
 class MaterialSpec(Spec):
-    family: str                 # recipe family: diffuse, metal, plastic, glass
+    family: str                 # materials/<family>.yaml, or "asset" / "fixed" for built-in looks
+    variant: str | None = None  # the family's variant that was drawn
     material_class: int         # 0..5, see MATERIAL_CLASSES
-    bsdf: dict[str, Any]        # Mitsuba plugin type and its parameters, JSON values only
+    bsdf: dict[str, Any]        # Mitsuba plugin type and its parameters, JSON values only; a colour is an RGB
+                                # list, "asset" (the object's own look) or "texture" (`texture` below)
+    texture: TextureSpec | None = None
+    bump: BumpSpec | None = None
+    haze: float | None = None   # soft films: weight of the rough-dielectric lobe blended in
+    haze_alpha: float | None = None
 
 
 class Primitive(Spec):
@@ -65,21 +91,44 @@ class FloorSpec(Spec):
 
 
 class EnvironmentSpec(Spec):
-    type: Literal["constant", "hdri"]
-    radiance: float = 1.0       # constant: uniform radiance; hdri: scale
-    path: str | None = None
-    rotation_deg: float = 0.0
+    type: Literal["constant", "hdri", "sky", "studio"]
+    radiance: float = 1.0       # constant: uniform radiance; hdri: scale; sky / studio: mean radiance
+    path: str | None = None     # hdri: the file drawn (as written in the recipe, joined with its folder)
+    rotation_deg: float = 0.0   # about world z
+    seed: int | None = None     # sky / studio: the procedural map's seed (datagen/textures.py)
+    params: dict[str, Any] = {}  # sky / studio: the sampled look
+
+
+class EmissionSpec(Spec):
+    """What a light emits: an RGB colour, a black body or a named illuminant (materials/illuminants.yaml).
+
+    Spectral kinds are scaled so the emitted luminance Y equals `radiance`; "rgb" emits radiance x color."""
+
+    spectrum: str
+    radiance: float
+    temperature_k: float | None = None
+    color: Vec3 = (1.0, 1.0, 1.0)
 
 
 class SphereLightSpec(Spec):
     position: Vec3
     radius: float
-    radiance: Vec3              # linear RGB radiance of the emitting surface
+    emission: EmissionSpec
+
+
+class PanelLightSpec(Spec):
+    """A rectangular ceiling panel facing straight down."""
+
+    center: Vec3
+    size: tuple[float, float]   # x, y extents (m) before yaw
+    yaw_deg: float
+    emission: EmissionSpec
 
 
 class LightsSpec(Spec):
     environment: EnvironmentSpec
     sphere: SphereLightSpec | None = None
+    panels: tuple[PanelLightSpec, ...] = ()
 
 
 class CameraSpec(Spec):
@@ -97,6 +146,7 @@ class RenderSpec(Spec):
     exposure: float
     seed: int
     linear_exr: bool = False
+    camera_response: str = "cie"    # "cie" (CIE 1931 -> sRGB) or a sensor in materials/cameras.yaml
 
 
 class PhysicsRecord(Spec):

@@ -12,4 +12,4 @@ objects:
   count: 2
   pool: [box, sphere, cylinder]
   size: 0.08
-  materials: {diffuse: 0.5, glass: 0.5}
+  materials: {diffuse: 0.5, transparent: 0.5}

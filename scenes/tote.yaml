@@ -1,4 +1,7 @@
-# A tote on a floor with a handful of items dropped into it, one camera looking down.
+# A tote on a floor with a handful of items dropped into it, one camera looking down. Like ToteMVS, each item's
+# material class is drawn uniformly from diffuse / specular / transparent, with random texture, bump and
+# roughness (materials/*.yaml); a procedural studio environment and a black-body sphere light of random colour
+# temperature light it.
 name: tote
 render:
   spp: 64
@@ -21,14 +24,16 @@ objects:
   count: {randint: [3, 6]}
   pool: ["*"]
   size: {uniform: [0.06, 0.11]}            # largest extent after scaling (m)
-  materials: {diffuse: 0.4, metal: 0.2, plastic: 0.2, glass: 0.2}
+  materials: {diffuse: 1, specular: 1, transparent: 1}
 lighting:
-  environment: {type: constant, radiance: {uniform: [0.4, 0.9]}}
+  environment: {type: studio, radiance: {uniform: [0.4, 0.9]}, rotation_deg: {uniform: [0, 360]}}
   sphere:
     radius: {uniform: [0.04, 0.08]}
     height: {uniform: [1.0, 1.4]}
     offset_xy: {uniform: [[-0.5, -0.5], [0.5, 0.5]]}
-    radiance: {uniform: [20, 60]}
+    radiance: {uniform: [20, 60]}                  # luminance of the bulb's surface
+    spectrum: blackbody
+    temperature_k: {uniform: [2700, 6500]}
 physics:
   max_steps: 4800
 max_attempts: 4

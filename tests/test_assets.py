@@ -163,7 +163,7 @@ def test_recipes_pick_library_assets_by_id_category_and_tag(tmp_path):
 def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
     """Render the two-material plane from above: the left half is red, the right half green."""
     from datagen.groundtruth import cast
-    from datagen.materials import sample_material
+    from datagen.materials import asset_material
     from datagen.render import load, render_rgb, to_srgb8
     from datagen.spec import ObjectSpec, matrix
     from datagen.transforms import rigid
@@ -174,7 +174,7 @@ def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
     catalog = load_catalog(lib)
     plane = ObjectSpec(instance_id=1, asset_id="plane", category="plane", semantic_id=catalog.semantic_id("plane"),
                        material_class=1, asset_key=e.import_key, pose=matrix(rigid(None, (0.0, 0.0, 0.05))),
-                       material=sample_material("diffuse", np.random.default_rng(0), has_appearance=True))
+                       material=asset_material(np.random.default_rng(0), has_appearance=True, default_class=1))
     cam = camera(eye=(0.0, 0.0, 0.35), target=(0.0, 0.0, 0.0), width=64, height=32, fov=40.0)
     spec = analytic_spec([cam], objects=[plane], spp=8)
     loaded = load(spec, catalog)

@@ -37,8 +37,15 @@ def broken(**sections):
     ({"objects__pool": []}, "objects.pool", "at least 1"),
     ({"objects__count": {"uniform": [5, 2]}}, "objects.count", "lo <= hi"),
     ({"objects__count": {"uniform": [1.5, 2.5]}}, "objects.count", "whole numbers"),
-    ({"objects__materials": {"wood": 1.0}}, "objects.materials.wood", "'diffuse', 'metal', 'plastic', 'glass' or 'asset'"),
-    ({"render__spp_count": 3}, "render.spp_count", "unknown key; expected one of: exposure, linear_exr, max_depth, spp"),
+    ({"objects__materials": {"wood": 1.0}}, "objects.materials.wood", "unknown material family 'wood'; families in"),
+    ({"objects__materials": {"specular/brass": 1.0}}, "objects.materials.specular/brass",
+     "has no variant 'brass'; variants: conductor, glossy_plastic"),
+    ({"render__spp_count": 3}, "render.spp_count",
+     "unknown key; expected one of: camera_response, exposure, linear_exr, max_depth, spp"),
+    ({"render__camera_response": "webcam"}, "render.camera_response", "expected one of cie, industrial_rgb"),
+    ({"lighting__sphere__spectrum": "sodium"}, "lighting.sphere.spectrum", "unknown spectrum 'sodium'"),
+    ({"lighting__sphere__temperature_k": 500}, "lighting.sphere.temperature_k", ">= 1000"),
+    ({"lighting__panels__count": {"uniform": [1, 3]}}, "lighting.panels.count", "whole numbers"),
     ({"camera__fov_deg": 200}, "camera.fov_deg", "less than 180"),
     ({"lighting__environment": {"type": "hdri"}}, "lighting.environment", "needs a path"),
     ({"floor__color": [0.2, 0.2]}, "floor.color", "expected 3 value(s)"),
@@ -75,7 +82,7 @@ def test_unknown_asset_in_pool_names_the_entry(tmp_path):
 
 def test_missing_hdri_is_reported_before_rendering(tmp_path):
     data = broken(lighting__environment={"type": "hdri", "path": "missing.hdr"})
-    with pytest.raises(RecipeError, match="lighting.environment.path: HDRI file 'missing.hdr' not found"):
+    with pytest.raises(RecipeError, match="lighting.environment.path: no HDRI at 'missing.hdr'"):
         load_recipe(write(tmp_path, data))
 
 

@@ -8,7 +8,7 @@ from datagen.executors import run_local
 from datagen.recipe import load_recipe
 from datagen.writers.scene_dir import scene_dir
 
-from conftest import GTCHECK, ROOT
+from conftest import ASSETS_REAL, GTCHECK, ROOT
 
 RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 
@@ -16,6 +16,8 @@ RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 @pytest.mark.smoke
 @pytest.mark.parametrize("path", RECIPES, ids=[p.stem for p in RECIPES])
 def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
+    if path.stem == "tote_hdri" and not (ASSETS_REAL / "hdri").is_dir():
+        pytest.skip(f"{path.name} lights scenes with the shared HDRIs, absent in this checkout")
     recipe = load_recipe(path).with_overrides(spp=4, resolution=(96, 96))
     if recipe.objects.pool == ("origin:library",):
         pytest.skip(f"{path.name} draws from the user's imported library (test_real_assets.py renders it with real scans)")
