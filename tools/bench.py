@@ -1,4 +1,5 @@
-"""`make bench`: seconds per tote scene at 256x256 and 64 spp (the foundation issue's figure), per stage.
+"""`make bench`: seconds per tote scene at 256x256 and 64 spp (the foundation issue's figure), per stage; then
+the render time of each material family relative to diffuse (every item of the same scenes in one family).
 
 Prints figures only; nothing here asserts a time. Usage: python tools/bench.py [--scenes N] [--variant V]
 """
@@ -14,9 +15,10 @@ from pathlib import Path
 from datagen import backend
 from datagen.assets import load_catalog
 from datagen.executors import run_local
-from datagen.recipe import load_recipe
+from datagen.recipe import load_recipe, parse_recipe
 
 ROOT = Path(__file__).resolve().parent.parent
+FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")
 
 
 def main() -> None:
@@ -25,6 +27,7 @@ def main() -> None:
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--resolution", default="256x256")
     ap.add_argument("--variant", default=None)
+    ap.add_argument("--no-families", action="store_true", help="skip the per-family render cost")
     args = ap.parse_args()
     chosen = backend.activate(args.variant)
     w, h = (int(v) for v in args.resolution.split("x"))
@@ -45,6 +48,25 @@ def main() -> None:
         values = [o.seconds.get(stage, 0.0) for o in ok]
         print(f"  {stage:<14} mean {statistics.mean(values):7.3f} s   max {max(values):7.3f} s")
     print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB")
+    if not args.no_families:
+        family_costs(recipe, catalog, args.scenes)
+
+
+def family_costs(recipe, catalog, scenes: int) -> None:
+    """Render seconds per scene with every item in one family; same layouts (the layout stream does not depend
+    on materials), same spp, kernels compiled before timing."""
+    base = None
+    print(f"render cost per material family (same {scenes} scenes, every item in the family):")
+    for family in FAMILIES:
+        objects = recipe.objects.model_copy(update={"materials": {family: 1.0}})
+        one = parse_recipe({**recipe.model_dump(mode="json", exclude={"material_families"}),
+                            "objects": objects.model_dump(mode="json")})
+        with tempfile.TemporaryDirectory() as tmp:
+            run_local(one, catalog, 999, [0], Path(tmp) / "warm", {}, progress=False)
+            outcomes = run_local(one, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False)
+        render = statistics.mean(sum(v for k, v in o.seconds.items() if k.startswith("render")) for o in outcomes if o.ok)
+        base = base or render
+        print(f"  {family:<14} render {render:6.2f} s/scene   x{render / base:4.2f} of diffuse")
 
 
 if __name__ == "__main__":
