@@ -29,7 +29,8 @@ def _sky(rng: np.random.Generator) -> dict:
             "horizon": [float(x) for x in rng.uniform([0.6, 0.6, 0.6], [1.0, 0.95, 0.9])],
             "ground": [float(x) for x in rng.uniform([0.08, 0.07, 0.05], [0.3, 0.27, 0.22])],
             "sun_elevation_deg": float(rng.uniform(10, 75)), "sun_azimuth_deg": float(rng.uniform(0, 360)),
-            "sun_size_deg": float(rng.uniform(1.5, 3.0)), "sun_strength": float(rng.uniform(50, 600) * clear)}
+            "sun_size_deg": float(rng.uniform(1.5, 3.0)), "sun_strength": float(rng.uniform(50, 600) * clear),
+            "cloud_cover": float(rng.uniform(0.0, 0.6) * (1 - clear))}
 
 
 def _studio(rng: np.random.Generator) -> dict:

@@ -146,9 +146,15 @@ def environment_image(kind: str, params: dict, seed: int, height: int = 128) -> 
         angle = np.arccos(np.clip(cos_angle, -1, 1))
         sun = params["sun_strength"] * np.exp(-0.5 * (angle / np.radians(params["sun_size_deg"])) ** 2)
         img = img + sun[..., None] * np.array([1.0, 0.95, 0.85], dtype=np.float32)
+        # clouds: the seed's noise field, thresholded at the cover, whitens the upper hemisphere
+        noise = fractal_noise(rng, width, 6.0)[:height]
+        cover = float(params.get("cloud_cover", 0.0))
+        cloud = _smoothstep(1.05 - cover, 1.25 - cover, noise + 0.25) * (elevation > 0)
+        img = _mix(img.reshape(-1, 3), horizon * 1.1, (0.85 * cloud).ravel()).reshape(height, width, 3)
     elif kind == "studio":
         base = float(params["backdrop"])
-        img = np.full((height, width, 3), base, dtype=np.float32) * (0.6 + 0.4 * np.clip(elevation + 0.5, 0, 1))[..., None]
+        mottle = 0.85 + 0.3 * fractal_noise(rng, width, 4.0)[:height]       # an uneven backdrop, from the seed
+        img = np.full((height, width, 3), base, dtype=np.float32) * (mottle * (0.6 + 0.4 * np.clip(elevation + 0.5, 0, 1)))[..., None]
         for box in params["softboxes"]:
             el, az = np.radians(box["elevation_deg"]), np.radians(box["azimuth_deg"])
             d_az = np.angle(np.exp(1j * (phi - az)))
