@@ -9,6 +9,7 @@ import click
 
 from . import __version__
 from .cli_assets import LIBRARY_OPTION, assets
+from .cli_export import export
 from .cli_materials import materials
 
 
@@ -126,6 +127,7 @@ def preview(directory):
 
 main.add_command(assets)
 main.add_command(materials)
+main.add_command(export)
 
 if __name__ == "__main__":
     main()

@@ -63,6 +63,21 @@ def sensor_dict(camera: CameraSpec, render: RenderSpec) -> dict:
     }
 
 
+def batchable(spec: SceneSpec) -> bool:
+    """Several views of one size render in one pass through Mitsuba's batch sensor."""
+    return len(spec.cameras) > 1 and len({(c.width, c.height) for c in spec.cameras}) == 1
+
+
+def batch_sensor_dict(spec: SceneSpec) -> dict:
+    """All views side by side on one film (view k in columns k*W .. (k+1)*W), one kernel, one pass."""
+    first = spec.cameras[0]
+    batch = {"type": "batch", "film": film_dict(spec.render, first.width * len(spec.cameras), first.height),
+             "sampler": {"type": "independent"}}
+    for k, camera in enumerate(spec.cameras):
+        batch[f"view_{k:03d}"] = sensor_dict(camera, spec.render)
+    return batch
+
+
 def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str, Label]]:
     """The Mitsuba dict of a scene (one sensor per camera, in order) and the label of every shape key."""
     import mitsuba as mi
@@ -72,6 +87,8 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     labels: dict[str, Label] = {}
     for camera in spec.cameras:
         scene[f"sensor_{camera.name}"] = sensor_dict(camera, spec.render)
+    if batchable(spec):
+        scene["sensor_batch"] = batch_sensor_dict(spec)
     environment = environment_dict(spec.lights.environment)
     if environment is not None:
         scene["environment"] = environment

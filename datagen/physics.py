@@ -111,14 +111,15 @@ def body_pose(body: int, c: Collider, client: int) -> np.ndarray:
 
 
 def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
-    """Drop the items until every one is at rest; reject a scene whose items keep moving or leave the tote."""
+    """Drop the items until every one is at rest; reject a scene whose items keep moving, leave the tote or (when
+    they need not be in one) roll away."""
     client = p.connect(p.DIRECT)
     try:
         p.setPhysicsEngineParameter(fixedTimeStep=cfg.time_step, deterministicOverlappingPairs=1, physicsClientId=client)
         bodies = build_world(spec, catalog, client)
         for body, _ in bodies.values():
-            p.changeDynamics(body, -1, lateralFriction=cfg.friction, rollingFriction=1e-4, spinningFriction=1e-4,
-                             physicsClientId=client)
+            p.changeDynamics(body, -1, lateralFriction=cfg.friction, rollingFriction=cfg.rolling_friction,
+                             spinningFriction=cfg.rolling_friction, physicsClientId=client)
         min_steps = int(0.25 / cfg.time_step)   # items start at rest in the air: do not call that settled
         settled, step = False, 0
         while step < cfg.max_steps:
@@ -135,9 +136,14 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
     objects = tuple(o.model_copy(update={"pose": matrix(poses[o.instance_id])}) if o.instance_id in poses else o
                     for o in spec.objects)
     settled_spec = spec.model_copy(update={"objects": objects, "physics": PhysicsRecord(steps=step, settled=True)})
-    outside = outside_container(settled_spec, catalog, cfg.containment_tolerance)
-    if outside:
-        raise SceneRejected(f"items {outside} ended outside the tote")
+    if cfg.require_inside and any(o.role == "container" for o in spec.objects):
+        outside = outside_container(settled_spec, catalog, cfg.containment_tolerance)
+        if outside:
+            raise SceneRejected(f"items {outside} ended outside the tote")
+    else:
+        strays = scattered(settled_spec, catalog, cfg.scatter_limit)
+        if strays:
+            raise SceneRejected(f"items {strays} rolled more than {cfg.scatter_limit} m from the centre")
     return settled_spec
 
 
@@ -167,6 +173,16 @@ def outside_container(spec: SceneSpec, catalog: Catalog, tolerance: float) -> li
         inside = (np.all(np.abs(lo[:2]) <= inner[:2] / 2 + tolerance) and np.all(np.abs(hi[:2]) <= inner[:2] / 2 + tolerance)
                   and lo[2] >= -tolerance and com[2] <= inner[2])
         if not inside:
+            bad.append(obj.instance_id)
+    return bad
+
+
+def scattered(spec: SceneSpec, catalog: Catalog, limit: float) -> list[int]:
+    """Items whose centre of mass ended more than `limit` from the vertical axis through the scene's centre."""
+    bad = []
+    for obj in spec.items():
+        com = apply(np.asarray(obj.pose), collider(object_geometry(obj, catalog)).com[None])[0]
+        if np.hypot(com[0], com[1]) > limit:
             bad.append(obj.instance_id)
     return bad
 

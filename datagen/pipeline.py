@@ -12,7 +12,7 @@ from .assets import Catalog
 from .groundtruth import cast
 from .physics import settle
 from .recipe import Recipe
-from .render import load, render_rgb
+from .render import load, render_views
 from .sample import Sample, ViewSample
 from .sampling import sample_scene
 from .spec import SceneSpec
@@ -42,10 +42,10 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
     spec = SceneSpec.from_json(spec.to_json())
     with timer.stage("scene_build"):
         loaded = load(spec, catalog)
+    with timer.stage("render"):
+        images = render_views(loaded)
     views = []
-    for k, camera in enumerate(spec.cameras):
-        with timer.stage(f"render_{camera.name}"):
-            rgb = render_rgb(loaded, k)
+    for camera, rgb in zip(spec.cameras, images):
         with timer.stage("ground_truth"):
             gt = cast(loaded, camera)
         views.append(ViewSample(camera, rgb, gt))

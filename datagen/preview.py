@@ -51,8 +51,14 @@ def contact_sheet(scene: Path) -> Image.Image:
                  MATERIAL_COLOURS[np.clip(read_png(vdir / "material.png"), 0, 5)]]
         rows.append(np.concatenate(tiles, axis=1))
     sheet = np.concatenate(rows, axis=0)
-    scale = max(1, 256 // rows[0].shape[0])   # tiny test renders are enlarged to ~256 px per row
-    image = Image.fromarray(sheet).resize((sheet.shape[1] * scale, sheet.shape[0] * scale), Image.NEAREST)
+    image = Image.fromarray(sheet)
+    row_height = rows[0].shape[0]
+    if row_height < 256:     # tiny test renders are enlarged to ~256 px per row
+        scale = 256 // row_height
+        image = image.resize((sheet.shape[1] * scale, sheet.shape[0] * scale), Image.NEAREST)
+    elif row_height > 384:   # large multi-view renders shrink to ~384 px per row
+        shrink = -(-row_height // 384)
+        image = image.resize((sheet.shape[1] // shrink, sheet.shape[0] // shrink), Image.BOX)
     draw = ImageDraw.Draw(image)
     tile_w = image.width // 4
     for k, name in enumerate(("rgb", "depth (near=bright)", "instance", "material")):

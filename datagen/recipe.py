@@ -45,12 +45,25 @@ class RenderCfg(Frozen):
         return v
 
 
+class RigCfg(Frozen):
+    """Several cameras looking at the tote's centre: evenly spaced on a horizontal ring, or at given positions."""
+
+    count: int = Field(6, ge=2, le=64, description="ring views (ignored when `positions` is given)")
+    radius: D(lo=0, strict_lo=True) = Constant(value=0.45)      # m from the vertical through the target
+    height: D(lo=0, strict_lo=True) = Constant(value=0.65)      # m above the floor
+    start_deg: D() = Constant(value=0.0)                        # azimuth of view0; the others follow anticlockwise
+    jitter: D(size=3) = Constant(value=(0.0, 0.0, 0.0))         # per view position offset (m), drawn per view
+    positions: tuple[tuple[float, float, float], ...] | None = Field(None, min_length=2, description=
+                                                                     "explicit camera positions (m), instead of a ring")
+
+
 class CameraCfg(Frozen):
     resolution: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (256, 256)
     fov_deg: float = Field(55.0, gt=0, lt=180, description="horizontal field of view")
     height: D(lo=0, strict_lo=True) = Constant(value=0.85)
     xy_jitter: D(size=2) = Constant(value=(0.0, 0.0))
     target_jitter: D(size=3) = Constant(value=(0.0, 0.0, 0.0))
+    rig: RigCfg | None = Field(None, description="a multi-view rig (views view0..); replaces the single cam0")
 
 
 class ToteCfg(Frozen):
@@ -58,6 +71,7 @@ class ToteCfg(Frozen):
     wall_thickness: D(lo=0, strict_lo=True) = Constant(value=0.01)
     color: D(lo=0, hi=1, size=3) = Constant(value=(0.2, 0.3, 0.5))
     yaw_deg: D() = Constant(value=0.0)
+    probability: float = Field(1.0, ge=0, le=1, description="share of scenes that have a tote (else items land on the floor)")
 
 
 class FloorCfg(Frozen):
@@ -74,6 +88,7 @@ class ObjectsCfg(Frozen):
                                         "weights of material families (materials/*.yaml), FAMILY/VARIANT or 'asset'")
     textureless: bool = Field(False, description="no texture or colour on non-transparent items (textureless ToteMVS)")
     drop_gap: float = Field(0.01, ge=0, description="vertical gap between stacked spawn spheres")
+    drop_height: float | None = Field(None, gt=0, description="m above the floor of the lowest spawn; default: just above the rim")
 
     @field_validator("materials")
     @classmethod
@@ -161,7 +176,11 @@ class PhysicsCfg(Frozen):
     linear_threshold: float = Field(0.005, gt=0, description="m/s below which a body counts as at rest")
     angular_threshold: float = Field(0.05, gt=0, description="rad/s")
     friction: float = Field(0.6, ge=0)
+    rolling_friction: float = Field(1e-4, ge=0, description="rolling and spinning resistance of items (Bullet units: m)")
     containment_tolerance: float = Field(0.005, ge=0, description="m an object may reach past the tote's inner walls")
+    require_inside: bool = Field(True, description="reject a scene when an item ends outside its tote")
+    scatter_limit: float = Field(0.35, gt=0, description="m from the centre an item's centre may end up when it "
+                                                         "need not be in a tote")
 
 
 class Recipe(Frozen):

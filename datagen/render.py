@@ -34,6 +34,22 @@ def render_rgb(loaded: LoadedScene, view_index: int) -> np.ndarray:
     return np.array(image, dtype=np.float32)[..., :3]
 
 
+def render_views(loaded: LoadedScene) -> list[np.ndarray]:
+    """Every view's linear RGB: in one pass through the batch sensor when the scene has one (it follows the
+    per-view sensors), else view by view."""
+    import mitsuba as mi
+
+    spec = loaded.spec
+    n = len(spec.cameras)
+    sensors = loaded.scene.sensors()
+    if len(sensors) == n + 1:
+        image = mi.render(loaded.scene, sensor=n, spp=spec.render.spp, seed=spec.render.seed)
+        image = np.array(image, dtype=np.float32)[..., :3]
+        width = spec.cameras[0].width
+        return [image[:, k * width:(k + 1) * width].copy() for k in range(n)]
+    return [render_rgb(loaded, k) for k in range(n)]
+
+
 def to_srgb8(linear: np.ndarray, exposure: float) -> np.ndarray:
     """PNG pixels = sRGB(clip(exposure * linear)), 8-bit."""
     x = np.clip(np.nan_to_num(linear * exposure, nan=0.0, posinf=1.0), 0.0, 1.0)

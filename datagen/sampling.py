@@ -11,7 +11,7 @@ from .cameras import intrinsics, look_at
 from .lighting import sample_lights
 from .material_families import sample_family
 from .materials import asset_material, diffuse
-from .recipe import Recipe
+from .recipe import CameraCfg, Recipe
 from .seeding import render_seed, stream
 from .spec import MATERIAL_CLASSES, CameraSpec, FloorSpec, MaterialSpec, ObjectSpec, Primitive, RenderSpec, SceneSpec, matrix
 from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
@@ -48,6 +48,59 @@ def _material(recipe: Recipe, key: str, rng: np.random.Generator, has_look: bool
                          textureless=textureless)
 
 
+def _spawn_points(radii: np.ndarray, footprint, z0: float, gap: float, rng: np.random.Generator,
+                  tries: int = 40) -> np.ndarray:
+    """Spawn centres (tote frame) for bounding spheres of `radii`, in layers from z0 up: each sphere takes a random
+    spot over the footprint that clears the spheres already in its layer, else opens the next layer. Layers
+    never overlap, so nothing starts interpenetrating, and a layer holds as many items as fit side by side."""
+    half = np.asarray(footprint, dtype=np.float64) / 2
+    points, layer, layer_z, layer_r = [], [], z0, 0.0
+    for r in radii:
+        slack = np.maximum(half - r, 0.0)
+        spot = None
+        for _ in range(tries):
+            xy = rng.uniform(-slack, slack)
+            if all(np.hypot(*(xy - q)) >= r + rq + gap for q, rq in layer):
+                spot = xy
+                break
+        if spot is None:                       # the layer is full: start the next one above it
+            layer_z += 2 * layer_r + gap
+            layer, layer_r = [], 0.0
+            spot = rng.uniform(-slack, slack)
+        layer.append((spot, r))
+        layer_r = max(layer_r, r)
+        points.append((spot, r, layer_z))
+    # every sphere of a layer sits on the layer's floor
+    return np.array([[*xy, z + r] for xy, r, z in points])
+
+
+def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tuple[CameraSpec, ...]:
+    """cam0 above the tote looking down, or the rig's views view0.. all looking at the (jittered) target."""
+    width, height = cfg.resolution
+    K = matrix(intrinsics(width, height, cfg.fov_deg))
+    target = target + np.asarray(cfg.target_jitter.sample(rng))
+    if cfg.rig is None:
+        jitter = np.asarray(cfg.xy_jitter.sample(rng))
+        eye = (float(jitter[0]), float(jitter[1]), float(cfg.height.sample(rng)))
+        w2c = look_at(eye, target, up=(0.0, 1.0, 0.0))
+        return (CameraSpec(name="cam0", width=width, height=height, fov_x_deg=cfg.fov_deg, K=K, world_to_camera=matrix(w2c)),)
+    rig = cfg.rig
+    radius, elevation = float(rig.radius.sample(rng)), float(rig.height.sample(rng))
+    start = math.radians(float(rig.start_deg.sample(rng)))
+    if rig.positions is not None:
+        eyes = [np.asarray(p, dtype=np.float64) for p in rig.positions]
+    else:
+        angles = start + 2 * math.pi * np.arange(rig.count) / rig.count
+        eyes = [np.array([target[0] + radius * math.cos(a), target[1] + radius * math.sin(a), elevation]) for a in angles]
+    views = []
+    for k, eye in enumerate(eyes):
+        eye = eye + np.asarray(rig.jitter.sample(rng))
+        w2c = look_at(eye, target, up=(0.0, 0.0, 1.0))   # image up = world up: the horizon stays level
+        views.append(CameraSpec(name=f"view{k}", width=width, height=height, fov_x_deg=cfg.fov_deg, K=K,
+                                world_to_camera=matrix(w2c)))
+    return tuple(views)
+
+
 def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
     """classes.json of a dataset: semantic ids from the catalog, the fixed material classes."""
     return {"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}}
@@ -65,22 +118,25 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     wall = float(recipe.tote.wall_thickness.sample(layout))
     yaw = math.radians(float(recipe.tote.yaw_deg.sample(layout)))
     tote_pose = rigid(rot_z(yaw), (0.0, 0.0, wall))
+    has_tote = bool(layout.uniform() < recipe.tote.probability)   # else the items land on the floor, same footprint
     pool = catalog.resolve_pool(recipe.objects.pool)
     families = sorted(recipe.objects.materials)
     weights = np.array([recipe.objects.materials[f] for f in families], dtype=np.float64)
 
-    objects = []
-    z = inner[2] + recipe.objects.drop_gap   # spawn spheres are stacked above the rim: no initial overlap
     count = int(recipe.objects.count.sample(layout))
-    for k in range(count):
+    shapes = []
+    for _ in range(count):
         asset_id = pool[int(layout.integers(len(pool)))]
+        shapes.append((asset_id, *_item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
+                                              float(recipe.objects.scale.sample(layout)), layout),
+                       quat_to_matrix(random_quaternion(layout))))
+    drop = recipe.objects.drop_height
+    floor_z = (drop - wall) if drop is not None else inner[2] + recipe.objects.drop_gap
+    spots = _spawn_points(np.array([s[4] for s in shapes]), inner[:2], floor_z, recipe.objects.drop_gap, layout)
+
+    objects = []
+    for k, ((asset_id, scale, prim, centre, radius, stored, rotation), spot_local) in enumerate(zip(shapes, spots)):
         item = catalog.item(asset_id)
-        scale, prim, centre, radius, stored = _item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
-                                                          float(recipe.objects.scale.sample(layout)), layout)
-        margin = np.maximum(np.array(inner[:2]) / 2 - radius, 0.0)
-        spot_local = np.array([layout.uniform(-margin[0], margin[0]), layout.uniform(-margin[1], margin[1]), z + radius])
-        z += 2 * radius + recipe.objects.drop_gap
-        rotation = quat_to_matrix(random_quaternion(layout))
         spot = apply(tote_pose, spot_local[None])[0]
         pose = rigid(rotation, spot - rotation @ centre)   # bbox centre lands on the spawn point
         family = families[int(mats.choice(len(families), p=weights / weights.sum()))]
@@ -93,29 +149,22 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                                   scale=scale, asset_key=stored.entry.import_key if stored else None,
                                   pose=matrix(pose), material=material, primitive=prim))
     tote_material = diffuse(recipe.tote.color.sample(mats))
-    objects.append(ObjectSpec(instance_id=count + 1, asset_id="tote", category="tote", role="container",
-                              semantic_id=catalog.semantic_id("tote"), material_class=tote_material.material_class,
-                              pose=matrix(tote_pose), material=tote_material,
-                              primitive=Primitive(type="tote", inner_size=inner, wall_thickness=wall)))
+    if has_tote:
+        objects.append(ObjectSpec(instance_id=count + 1, asset_id="tote", category="tote", role="container",
+                                  semantic_id=catalog.semantic_id("tote"), material_class=tote_material.material_class,
+                                  pose=matrix(tote_pose), material=tote_material,
+                                  primitive=Primitive(type="tote", inner_size=inner, wall_thickness=wall)))
     floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
                       material=diffuse(recipe.floor.color.sample(mats)))
 
-    cam = recipe.camera
-    width, height = cam.resolution
-    jitter = np.asarray(cam.xy_jitter.sample(cams))
-    eye = (float(jitter[0]), float(jitter[1]), float(cam.height.sample(cams)))
-    target = np.array([0.0, 0.0, wall]) + np.asarray(cam.target_jitter.sample(cams))
-    w2c = look_at(eye, target, up=(0.0, 1.0, 0.0))
-    camera = CameraSpec(name="cam0", width=width, height=height, fov_x_deg=cam.fov_deg,
-                        K=matrix(intrinsics(width, height, cam.fov_deg)), world_to_camera=matrix(w2c))
-
+    cameras = _cameras(recipe.camera, cams, target=np.array([0.0, 0.0, wall]))
     return SceneSpec(
         code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
-        dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=("cam0",),
+        dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
         render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
                           camera_response=recipe.render.camera_response),
         floor=floor, objects=tuple(objects), lights=sample_lights(recipe.lighting, lighting),
-        cameras=(camera,),
+        cameras=cameras,
         classes=dataset_classes(catalog),
     )

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from datagen.materials import diffuse
-from datagen.physics import max_penetration, settle
+from datagen.physics import SceneRejected, max_penetration, settle
 from datagen.spec import ObjectSpec, Primitive, matrix
 from datagen.transforms import rigid
 
@@ -51,5 +51,12 @@ def test_settled_bundled_items_do_not_sink_into_each_other(catalog, seed):
 
     recipe = tiny_recipe()
     recipe = recipe.model_copy(update={"objects": recipe.objects.model_copy(update={"pool": ("origin:bundled",)})})
-    spec = settle(sample_scene(recipe, catalog, seed, 0), recipe.physics, catalog)
+    for attempt in range(recipe.max_attempts):   # as the pipeline does: a rejected layout is retried
+        try:
+            spec = settle(sample_scene(recipe, catalog, seed, 0, attempt), recipe.physics, catalog)
+            break
+        except SceneRejected:
+            continue
+    else:
+        pytest.fail(f"no attempt of seed {seed} settled inside the tote")
     assert max_penetration(spec, catalog) < 0.003

@@ -3,6 +3,7 @@ import subprocess
 import sys
 
 import pytest
+import yaml
 
 from datagen.executors import run_local
 from datagen.recipe import load_recipe
@@ -16,7 +17,8 @@ RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 @pytest.mark.smoke
 @pytest.mark.parametrize("path", RECIPES, ids=[p.stem for p in RECIPES])
 def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
-    if path.stem == "tote_hdri" and not (ASSETS_REAL / "hdri").is_dir():
+    env = (yaml.safe_load(path.read_text()).get("lighting") or {}).get("environment") or {}
+    if env.get("type") == "hdri" and str(env.get("path", "")).startswith("../shared") and not (ASSETS_REAL / "hdri").is_dir():
         pytest.skip(f"{path.name} lights scenes with the shared HDRIs, absent in this checkout")
     recipe = load_recipe(path).with_overrides(spp=4, resolution=(96, 96))
     if recipe.objects.pool == ("origin:library",):

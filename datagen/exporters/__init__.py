@@ -1,0 +1,1 @@
+"""Exporters: scene directories -> the layouts other people's training code reads (see ../shared/FORMATS.md)."""
