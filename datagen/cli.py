@@ -9,6 +9,7 @@ import click
 
 from . import __version__
 from .cli_assets import LIBRARY_OPTION, assets
+from .cli_check import stats, verify
 from .cli_export import export
 from .cli_materials import materials
 
@@ -128,6 +129,8 @@ def preview(directory):
 main.add_command(assets)
 main.add_command(materials)
 main.add_command(export)
+main.add_command(verify)
+main.add_command(stats)
 
 if __name__ == "__main__":
     main()

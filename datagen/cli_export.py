@@ -55,3 +55,17 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
         click.echo(f"skipped {line}", err=True)
     counts = ", ".join(f"{k} {len(v)}" for k, v in summary.splits.items())
     click.echo(f"{len(summary.scans)} scan(s) exported to {out} ({layout}; {counts})")
+
+
+@export.command("pointcloud")
+@click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("out", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--stride", type=click.IntRange(min=1), default=1, show_default=True, help="keep every N-th pixel")
+def pointcloud(directory, out, stride):
+    """One labelled PLY per scene: visible points (depth) and object back surfaces (depth_back) in world frame."""
+    from .exporters.pointcloud import export_pointclouds
+
+    paths = export_pointclouds(directory, out, stride)
+    if not paths:
+        raise click.ClickException(f"{directory}: no complete scene directories")
+    click.echo(f"{len(paths)} point cloud(s) in {out}")

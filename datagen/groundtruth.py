@@ -17,6 +17,7 @@ class GroundTruth:
     semantic: np.ndarray   # H x W uint16
     material: np.ndarray   # H x W uint8
     normal: np.ndarray     # H x W x 3 float32, unit, OpenCV camera frame, facing the camera; 0 where no hit
+    depth_back: np.ndarray | None = None   # H x W float32 z where the ray leaves the first-hit object
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,8 @@ class Hits:
 
 
 def intersect(scene, origin: np.ndarray, directions: np.ndarray) -> Hits:
-    """First hits of rays from one origin; vectorised on JIT variants, a loop on scalar ones."""
+    """First hits of rays from one origin (3,) or one origin per ray (N, 3); vectorised on JIT variants, a loop
+    on scalar ones."""
     import drjit as dr
     import mitsuba as mi
 
@@ -54,9 +56,9 @@ def intersect(scene, origin: np.ndarray, directions: np.ndarray) -> Hits:
     points = np.zeros((n, 3))
     normals = np.zeros((n, 3))
     shape = np.full(n, -1, dtype=np.int64)
-    o = mi.Point3f(*origin.tolist())
+    origins = np.broadcast_to(origin, (n, 3))
     for k in range(n):
-        si = scene.ray_intersect(mi.Ray3f(o, mi.Vector3f(*unit[k].tolist())))
+        si = scene.ray_intersect(mi.Ray3f(mi.Point3f(*origins[k].tolist()), mi.Vector3f(*unit[k].tolist())))
         if si.is_valid():
             valid[k] = True
             points[k] = (si.p[0], si.p[1], si.p[2])
@@ -65,7 +67,51 @@ def intersect(scene, origin: np.ndarray, directions: np.ndarray) -> Hits:
     return Hits(valid, points, normals, shape)
 
 
-def cast(loaded: LoadedScene, camera: CameraSpec) -> GroundTruth:
+MAX_CROSSINGS = 8           # surfaces of its own object a continued ray may pass before depth_back gives up
+STEP_OFF = 1e-5             # m: continued rays start this far past the surface they left
+
+
+def object_scene(loaded: LoadedScene, instance: int, shape_indices: np.ndarray):
+    """A Mitsuba scene holding only one object's shapes (shared, not copied), built once per loaded scene: rays
+    continued inside an object meet only its own surfaces, so a contact with the floor or a neighbour never
+    hides its exit."""
+    import mitsuba as mi
+
+    if instance not in loaded.object_scenes:
+        shapes = loaded.scene.shapes()
+        loaded.object_scenes[instance] = mi.load_dict({"type": "scene", **{f"part{k}": shapes[int(i)]
+                                                                           for k, i in enumerate(shape_indices)}})
+    return loaded.object_scenes[instance]
+
+
+def exit_depth(loaded: LoadedScene, instance_of: np.ndarray, origin: np.ndarray, directions: np.ndarray,
+               first: Hits, forward: np.ndarray) -> np.ndarray:
+    """z where each ray leaves the object it first hit: continuing the ray against that object's own shapes
+    only, the first crossing outward (geometric normal along the ray); crossings inward (a concave part met
+    again) are passed. Rules where there is no such exit: a first hit seen from behind (the inside of an open
+    scan), an open surface (the floor, a single sheet) or more than MAX_CROSSINGS crossings give
+    depth_back = depth."""
+    unit = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    n_shapes = len(loaded.scene.shapes())
+    back = np.where(first.valid, (first.points - origin) @ forward, 0.0)
+    target = np.where(first.valid, instance_of[np.where(first.shape >= 0, first.shape, -1)], -1)
+    entering = first.valid & (np.sum(first.normals * unit, axis=1) < 0)
+    for instance in np.unique(target[entering & (target > 0)]):
+        own = object_scene(loaded, int(instance), np.nonzero(instance_of[:n_shapes] == instance)[0])
+        active = np.nonzero(entering & (target == instance))[0]
+        points = first.points[active]
+        for _ in range(MAX_CROSSINGS):
+            if active.size == 0:
+                break
+            hits = intersect(own, points + STEP_OFF * unit[active], unit[active])
+            leaving = hits.valid & (np.sum(hits.normals * unit[active], axis=1) > 0)
+            back[active[leaving]] = (hits.points[leaving] - origin) @ forward
+            keep = hits.valid & ~leaving
+            active, points = active[keep], hits.points[keep]
+    return back
+
+
+def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> GroundTruth:
     H, W = camera.height, camera.width
     K = np.asarray(camera.K)
     w2c = np.asarray(camera.world_to_camera)
@@ -90,7 +136,14 @@ def cast(loaded: LoadedScene, camera: CameraSpec) -> GroundTruth:
     p_cam = (hits.points - origin) @ w2c[:3, :3].T
     facing = np.sum(n_cam * p_cam, axis=1) > 0
     n_cam[facing] *= -1
+    back = None
+    if depth_back:
+        instance_of = table[:, 0].copy()     # shape index -> instance; the last row (index -1) is "no hit"
+        instance_of[-1] = -1
+        back = exit_depth(loaded, instance_of, origin, directions, hits, forward)
+        back = np.where(valid, np.maximum(back, z), 0.0).astype(np.float32).reshape(H, W)
     return GroundTruth(
+        depth_back=back,
         depth=np.where(valid, z, 0.0).astype(np.float32).reshape(H, W),
         instance=np.where(valid, labels[:, 0], 0).astype(np.uint16).reshape(H, W),
         semantic=np.where(valid, labels[:, 1], 0).astype(np.uint16).reshape(H, W),

@@ -104,6 +104,12 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
     return bodies
 
 
+def set_friction(bodies, friction: float, rolling_friction: float, client: int) -> None:
+    for body, _ in bodies.values():
+        p.changeDynamics(body, -1, lateralFriction=friction, rollingFriction=rolling_friction,
+                         spinningFriction=rolling_friction, physicsClientId=client)
+
+
 def body_pose(body: int, c: Collider, client: int) -> np.ndarray:
     """Mesh-to-world pose of a body (PyBullet reports the body frame: principal axes at the centre of mass)."""
     pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=client)
@@ -117,9 +123,7 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
     try:
         p.setPhysicsEngineParameter(fixedTimeStep=cfg.time_step, deterministicOverlappingPairs=1, physicsClientId=client)
         bodies = build_world(spec, catalog, client)
-        for body, _ in bodies.values():
-            p.changeDynamics(body, -1, lateralFriction=cfg.friction, rollingFriction=cfg.rolling_friction,
-                             spinningFriction=cfg.rolling_friction, physicsClientId=client)
+        set_friction(bodies, cfg.friction, cfg.rolling_friction, client)
         min_steps = int(0.25 / cfg.time_step)   # items start at rest in the air: do not call that settled
         settled, step = False, 0
         while step < cfg.max_steps:
@@ -135,7 +139,9 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
         p.disconnect(client)
     objects = tuple(o.model_copy(update={"pose": matrix(poses[o.instance_id])}) if o.instance_id in poses else o
                     for o in spec.objects)
-    settled_spec = spec.model_copy(update={"objects": objects, "physics": PhysicsRecord(steps=step, settled=True)})
+    settled_spec = spec.model_copy(update={"objects": objects, "physics": PhysicsRecord(
+        steps=step, settled=True, require_inside=cfg.require_inside, time_step=cfg.time_step, friction=cfg.friction,
+        rolling_friction=cfg.rolling_friction)})
     if cfg.require_inside and any(o.role == "container" for o in spec.objects):
         outside = outside_container(settled_spec, catalog, cfg.containment_tolerance)
         if outside:

@@ -15,6 +15,7 @@ from .recipe import Recipe
 from .render import load, render_views
 from .sample import Sample, ViewSample
 from .sampling import sample_scene
+from .sensor_depth import sensor_depth
 from .spec import SceneSpec
 from .writers.scene_dir import write_scene
 
@@ -45,10 +46,14 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
     with timer.stage("render"):
         images = render_views(loaded)
     views = []
-    for camera, rgb in zip(spec.cameras, images):
+    for k, (camera, rgb) in enumerate(zip(spec.cameras, images)):
         with timer.stage("ground_truth"):
-            gt = cast(loaded, camera)
-        views.append(ViewSample(camera, rgb, gt))
+            gt = cast(loaded, camera, depth_back=spec.render.depth_back)
+        sensor = None
+        if spec.sensor is not None:
+            with timer.stage("sensor_depth"):
+                sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
+        views.append(ViewSample(camera, rgb, gt, sensor))
     return Sample(spec, tuple(views))
 
 

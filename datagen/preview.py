@@ -15,12 +15,14 @@ MATERIAL_COLOURS = np.array([[0, 0, 0], [200, 200, 200], [230, 160, 40], [60, 16
                              [80, 220, 120]], dtype=np.uint8)   # none, diffuse, specular, transparent, soft, hard
 
 
-def colour_depth(depth: np.ndarray) -> np.ndarray:
+def colour_depth(depth: np.ndarray, reference: np.ndarray | None = None) -> np.ndarray:
+    """Viridis colours, near = bright; `reference` (e.g. the exact depth) sets the range so two maps compare."""
     valid = depth > 0
     out = np.zeros(depth.shape + (3,), dtype=np.uint8)
     if not valid.any():
         return out
-    lo, hi = np.percentile(depth[valid], [1, 99])
+    ref = depth[valid] if reference is None or not (reference > 0).any() else reference[reference > 0]
+    lo, hi = np.percentile(ref, [1, 99])
     t = 1.0 - np.clip((depth - lo) / max(hi - lo, 1e-9), 0, 1)     # near = bright
     x = t * (len(_VIRIDIS) - 1)
     k = np.clip(np.floor(x).astype(int), 0, len(_VIRIDIS) - 2)
@@ -49,6 +51,8 @@ def contact_sheet(scene: Path) -> Image.Image:
         depth = read_exr(vdir / "depth.exr")["Z"]
         tiles = [rgb, colour_depth(depth), colour_ids(read_png(vdir / "instance.png")),
                  MATERIAL_COLOURS[np.clip(read_png(vdir / "material.png"), 0, 5)]]
+        if (vdir / "depth_sensor.exr").is_file():   # holes (black) where a real sensor would have none
+            tiles.append(colour_depth(read_exr(vdir / "depth_sensor.exr")["Z"], reference=depth))
         rows.append(np.concatenate(tiles, axis=1))
     sheet = np.concatenate(rows, axis=0)
     image = Image.fromarray(sheet)
@@ -60,8 +64,11 @@ def contact_sheet(scene: Path) -> Image.Image:
         shrink = -(-row_height // 384)
         image = image.resize((sheet.shape[1] // shrink, sheet.shape[0] // shrink), Image.BOX)
     draw = ImageDraw.Draw(image)
-    tile_w = image.width // 4
-    for k, name in enumerate(("rgb", "depth (near=bright)", "instance", "material")):
+    names = ["rgb", "depth (near=bright)", "instance", "material"]
+    if len(tiles) == 5:
+        names.append("sensor depth (holes black)")
+    tile_w = image.width // len(names)
+    for k, name in enumerate(names):
         draw.text((k * tile_w + 4, 4), name, fill=(255, 255, 255))
     return image
 

@@ -35,6 +35,7 @@ class RenderCfg(Frozen):
     exposure: float = Field(1.0, gt=0)
     linear_exr: bool = False
     camera_response: str = Field("cie", description="cie, or a sensor of materials/cameras.yaml")
+    depth_back: bool = Field(False, description="write depth_back.exr / object_depth.exr (object thickness per pixel)")
 
     @field_validator("camera_response")
     @classmethod
@@ -183,6 +184,32 @@ class PhysicsCfg(Frozen):
                                                          "need not be in a tote")
 
 
+class ActiveStereoCfg(Frozen):
+    baseline: float = Field(0.05, gt=0, description="m between the IR cameras")
+    spp: int = Field(16, gt=0)
+    dot_density: float = Field(0.1, gt=0, le=1)
+    dot_resolution: int = Field(640, ge=16, le=8192)
+    projector_power: float = Field(4.0, gt=0)
+    projector_fov_deg: float = Field(70.0, gt=0, lt=180)
+    ambient: float = Field(0.03, ge=0)
+    block_size: int = Field(5, ge=1, le=11)
+    min_depth: float = Field(0.3, gt=0, description="m: nearest depth the matcher searches (sets its disparity range)")
+
+
+class NoiseCfg(Frozen):
+    sigma_per_m2: float = Field(0.0015, ge=0, description="sigma of Gaussian depth noise = this x z^2 (m)")
+    edge_dropout: float = Field(0.5, ge=0, le=1)
+    edge_px: int = Field(1, ge=0, le=16)
+    dropout: float = Field(0.0, ge=0, le=1)
+
+
+class SensorDepthCfg(Frozen):
+    """Sensor-like depth (depth_sensor.exr): active stereo, a noise model on top of it (or on the exact depth)."""
+
+    active_stereo: ActiveStereoCfg | None = None
+    noise: NoiseCfg | None = None
+
+
 class Recipe(Frozen):
     name: str
     render: RenderCfg = RenderCfg()
@@ -192,6 +219,7 @@ class Recipe(Frozen):
     objects: ObjectsCfg
     lighting: LightingCfg = LightingCfg()
     physics: PhysicsCfg = PhysicsCfg()
+    sensor_depth: SensorDepthCfg | None = Field(None, description="off by default: exact depth only")
     max_attempts: int = Field(4, ge=1, description="tries per scene, each with a derived sub-seed")
     material_families: dict[str, FamilyCfg] = Field(default_factory=dict, description=
                                                     "families defined in the recipe; others come from materials/")

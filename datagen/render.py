@@ -1,7 +1,7 @@
 """Load a SceneSpec into Mitsuba and path-trace RGB. The variant must be active (datagen.backend.activate)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,6 +15,7 @@ class LoadedScene:
     scene: object                 # mi.Scene
     labels: dict[str, Label]      # shape id -> ground-truth labels
     spec: SceneSpec
+    object_scenes: dict = field(default_factory=dict)   # instance -> scene of its shapes alone (groundtruth)
 
 
 def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .groundtruth import GroundTruth
+from .sensor_depth import SensorDepth
 from .spec import CameraSpec, SceneSpec
 
 
@@ -14,6 +15,7 @@ class ViewSample:
     camera: CameraSpec
     rgb: np.ndarray          # H x W x 3 float32 linear radiance
     gt: GroundTruth
+    sensor: SensorDepth | None = None   # sensor-like depth, when the spec asks for it
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,9 @@ from .lighting import sample_lights
 from .material_families import sample_family
 from .materials import asset_material, diffuse
 from .recipe import CameraCfg, Recipe
-from .seeding import render_seed, stream
-from .spec import MATERIAL_CLASSES, CameraSpec, FloorSpec, MaterialSpec, ObjectSpec, Primitive, RenderSpec, SceneSpec, matrix
+from .seeding import render_seed, sensor_seed, stream
+from .spec import (MATERIAL_CLASSES, ActiveStereoSpec, CameraSpec, FloorSpec, MaterialSpec, NoiseSpec, ObjectSpec, Primitive,
+                   RenderSpec, SceneSpec, SensorSpec, matrix)
 from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
 
 
@@ -101,6 +102,15 @@ def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tu
     return tuple(views)
 
 
+def _sensor(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -> SensorSpec | None:
+    cfg = recipe.sensor_depth
+    if cfg is None or (cfg.active_stereo is None and cfg.noise is None):
+        return None
+    stereo = ActiveStereoSpec(**cfg.active_stereo.model_dump()) if cfg.active_stereo else None
+    noise = NoiseSpec(**cfg.noise.model_dump()) if cfg.noise else None
+    return SensorSpec(seed=sensor_seed(dataset_seed, index, attempt), active_stereo=stereo, noise=noise)
+
+
 def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
     """classes.json of a dataset: semantic ids from the catalog, the fixed material classes."""
     return {"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}}
@@ -163,8 +173,9 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
         render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
-                          camera_response=recipe.render.camera_response),
+                          camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back),
         floor=floor, objects=tuple(objects), lights=sample_lights(recipe.lighting, lighting),
         cameras=cameras,
         classes=dataset_classes(catalog),
+        sensor=_sensor(recipe, dataset_seed, index, attempt),
     )

@@ -25,3 +25,8 @@ def stream(dataset_seed: int, scene_index: int, name: str, attempt: int = 0) -> 
 def render_seed(dataset_seed: int, scene_index: int, attempt: int = 0) -> int:
     """Mitsuba sampler seed (uint32) shared by every render of one scene, barriers or not."""
     return int(stream(dataset_seed, scene_index, "render", attempt).integers(0, 2**31 - 1))
+
+
+def sensor_seed(dataset_seed: int, scene_index: int, attempt: int = 0) -> int:
+    """Seed of the simulated depth sensor (dot pattern, noise): the render stream's second draw."""
+    return int(stream(dataset_seed, scene_index, "render", attempt).integers(0, 2**31 - 1, size=2)[1])

@@ -147,11 +147,43 @@ class RenderSpec(Spec):
     seed: int
     linear_exr: bool = False
     camera_response: str = "cie"    # "cie" (CIE 1931 -> sRGB) or a sensor in materials/cameras.yaml
+    depth_back: bool = False        # also write depth_back.exr and object_depth.exr
+
+
+class ActiveStereoSpec(Spec):
+    """A simulated active-stereo depth camera at each view: IR-like images under a random-dot projector."""
+
+    baseline: float             # m, right camera along the view's +x
+    spp: int
+    dot_density: float          # share of projector pixels that are dots
+    dot_resolution: int         # projector pattern pixels per side
+    projector_power: float      # Mitsuba projector `scale`
+    projector_fov_deg: float
+    ambient: float              # constant ambient radiance (the sun / room IR a real sensor also sees)
+    block_size: int             # SGBM matching block
+    min_depth: float            # nearest depth searched: SGBM's range is fx * baseline / min_depth
+
+
+class NoiseSpec(Spec):
+    sigma_per_m2: float         # depth-dependent Gaussian: sigma = sigma_per_m2 * z^2
+    edge_dropout: float         # probability of dropping a pixel within edge_px of a depth edge
+    edge_px: int
+    dropout: float              # probability of dropping any pixel
+
+
+class SensorSpec(Spec):
+    seed: int
+    active_stereo: ActiveStereoSpec | None = None
+    noise: NoiseSpec | None = None
 
 
 class PhysicsRecord(Spec):
     steps: int
     settled: bool
+    require_inside: bool = True     # items had to end inside their tote (datagen verify checks it again)
+    time_step: float = 1 / 240      # what datagen verify re-simulates with
+    friction: float = 0.6
+    rolling_friction: float = 1e-4
 
 
 class SceneSpec(Spec):
@@ -170,6 +202,7 @@ class SceneSpec(Spec):
     cameras: tuple[CameraSpec, ...]
     classes: dict[str, dict[str, str]]      # {"semantic": {id: name}, "material": {id: name}}
     physics: PhysicsRecord | None = None
+    sensor: SensorSpec | None = None        # sensor-like depth (depth_sensor.exr), off unless the recipe asks
 
     @model_validator(mode="after")
     def _consistent(self):

@@ -7,6 +7,7 @@ import yaml
 
 from datagen.executors import run_local
 from datagen.recipe import load_recipe
+from datagen.verify import verify_scene
 from datagen.writers.scene_dir import scene_dir
 
 from conftest import ASSETS_REAL, GTCHECK, ROOT
@@ -31,3 +32,5 @@ def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
     done = subprocess.run([sys.executable, str(GTCHECK), str(scene)], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "SUMMARY PASS" in done.stdout
+    findings = verify_scene(scene, catalog)
+    assert not findings, "\n".join(map(str, findings))

@@ -68,10 +68,18 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
     if linear_exr:
         write_rgb_exr(vdir / "rgb.exr", view.rgb)
     write_depth(vdir / "depth.exr", view.gt.depth)
+    if view.gt.depth_back is not None:
+        write_depth(vdir / "depth_back.exr", view.gt.depth_back)
+        write_depth(vdir / "object_depth.exr", view.gt.depth_back - view.gt.depth)
     write_normals(vdir / "normal.exr", view.gt.normal)
     write_png(vdir / "instance.png", view.gt.instance)
     write_png(vdir / "semantic.png", view.gt.semantic)
     write_png(vdir / "material.png", view.gt.material)
+    if view.sensor is not None:
+        write_depth(vdir / "depth_sensor.exr", view.sensor.depth)
+        if view.sensor.ir_left is not None:
+            write_png(vdir / "ir_left.png", view.sensor.ir_left)
+            write_png(vdir / "ir_right.png", view.sensor.ir_right)
 
 
 def write_scene(out: Path, sample: Sample) -> Path | None:

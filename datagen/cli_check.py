@@ -1,0 +1,51 @@
+"""`datagen verify DIR` and `datagen stats DIR`: prove a dataset right, and say what it holds."""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import click
+
+from .cli_assets import LIBRARY_OPTION
+
+
+@click.command()
+@click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--no-physics", is_flag=True, help="skip re-simulating the recorded poses (needs the scenes' assets)")
+@LIBRARY_OPTION
+def verify(directory, no_physics, library):
+    """Check every scene of DIRECTORY; print each failure; exit 1 if any scene fails."""
+    from .assets import load_catalog
+    from .verify import scene_dirs, verify_scene
+
+    scenes = scene_dirs(directory)
+    if not scenes:
+        raise click.ClickException(f"{directory}: no scene directories (scenes/NNNNNN/)")
+    catalog = None if no_physics else load_catalog(library)
+    failed, t0 = 0, time.perf_counter()
+    for scene in scenes:
+        findings = verify_scene(scene, catalog)
+        failed += bool(findings)
+        for finding in findings:
+            click.echo(str(finding))
+    seconds = time.perf_counter() - t0
+    click.echo(f"{len(scenes)} scene(s) verified, {failed} failed ({seconds / len(scenes):.2f} s/scene)")
+    if failed:
+        raise SystemExit(1)
+
+
+@click.command()
+@click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="where stats.json and stats.png go (default: DIRECTORY)")
+def stats(directory, out):
+    """Counts per class, material and barrier type, depth range, pixel shares, histograms (stats.png)."""
+    from .stats import write_stats
+
+    result, json_path, png_path = write_stats(directory, out)
+    click.echo(f"{result['scenes']} scene(s), {result['views']} view(s); depth {result['depth_range_m'][0]:.3f}-"
+               f"{result['depth_range_m'][1]:.3f} m; transparent pixels {100 * result['pixel_share_transparent']:.1f} %, "
+               f"barrier pixels {100 * result['pixel_share_barrier']:.1f} %")
+    for key in ("items_per_material_class", "items_per_material_family", "barriers_per_type"):
+        click.echo(f"  {key}: {result[key]}")
+    click.echo(f"wrote {json_path} and {png_path}")

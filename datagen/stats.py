@@ -1,0 +1,115 @@
+"""`datagen stats DIR`: what a dataset holds, in numbers (stats.json) and key histograms (stats.png)."""
+from __future__ import annotations
+
+import io
+import json
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw
+
+from .imageio import read_exr, read_png
+from .scene_reader import complete_scenes, scene_json
+from .spec import MATERIAL_CLASSES
+from .writers.atomic import atomic_write_bytes, atomic_write_text
+
+DEPTH_BINS = np.linspace(0.0, 3.0, 31)      # m
+BRIGHTNESS_BINS = np.linspace(0, 256, 33)   # 8-bit luminance
+
+
+def dataset_stats(root: Path) -> dict:
+    scenes = complete_scenes(root)
+    categories, materials, families, barriers = Counter(), Counter(), Counter(), Counter()
+    pixel_material = np.zeros(6, dtype=np.int64)
+    depth_hist = np.zeros(len(DEPTH_BINS) - 1, dtype=np.int64)
+    bright_hist = np.zeros(len(BRIGHTNESS_BINS) - 1, dtype=np.int64)
+    barrier_px = total_px = valid_px = views = 0
+    depth_min, depth_max = np.inf, 0.0
+    for scene in scenes:
+        spec = scene_json(scene)
+        for obj in spec["objects"]:
+            if obj.get("role", "item") == "item":
+                categories[obj["category"]] += 1
+                materials[MATERIAL_CLASSES[obj["material_class"]]] += 1
+                families[obj["material"]["family"]] += 1
+        for barrier in spec.get("barriers", []):
+            barriers[barrier.get("type", "barrier")] += 1
+        for view in spec["views"]:
+            vdir = scene / view
+            views += 1
+            depth = read_exr(vdir / "depth.exr")["Z"]
+            valid = depth > 0
+            total_px += depth.size
+            valid_px += int(valid.sum())
+            if valid.any():
+                depth_min, depth_max = min(depth_min, float(depth[valid].min())), max(depth_max, float(depth[valid].max()))
+            depth_hist += np.histogram(depth[valid], bins=DEPTH_BINS)[0]
+            material = read_png(vdir / "material.png")
+            pixel_material += np.bincount(material.ravel(), minlength=6)[:6]
+            if (vdir / "barrier_mask.png").is_file():
+                barrier_px += int((read_png(vdir / "barrier_mask.png") > 0).sum())
+            rgb = read_png(vdir / "rgb.png")[..., :3].astype(np.float64)
+            bright_hist += np.histogram(rgb @ np.array([0.2126, 0.7152, 0.0722]), bins=BRIGHTNESS_BINS)[0]
+    return {
+        "scenes": len(scenes), "views": views,
+        "items_per_category": dict(sorted(categories.items())),
+        "items_per_material_class": dict(sorted(materials.items())),
+        "items_per_material_family": dict(sorted(families.items())),
+        "barriers_per_type": dict(sorted(barriers.items())),
+        "pixel_share_per_material_class": {MATERIAL_CLASSES[k]: float(pixel_material[k] / max(total_px, 1))
+                                           for k in range(6)},
+        "pixel_share_transparent": float(pixel_material[3] / max(total_px, 1)),
+        "pixel_share_barrier": float(barrier_px / max(total_px, 1)),
+        "valid_depth_share": float(valid_px / max(total_px, 1)),
+        "depth_range_m": [float(depth_min) if valid_px else 0.0, float(depth_max)],
+        "depth_histogram": {"bins_m": DEPTH_BINS.tolist(), "counts": depth_hist.tolist()},
+        "brightness_histogram": {"bins": BRIGHTNESS_BINS.tolist(), "counts": bright_hist.tolist()},
+    }
+
+
+def _bars(draw: ImageDraw.ImageDraw, box, title: str, labels: list[str], values: list[float], colour):
+    x0, y0, x1, y1 = box
+    draw.rectangle(box, outline=(90, 90, 90))
+    draw.text((x0 + 6, y0 + 4), title, fill=(0, 0, 0))
+    if not values:
+        return
+    top = max(values) or 1.0
+    n = len(values)
+    width = (x1 - x0 - 20) / n
+    base = y1 - 22
+    for k, (label, value) in enumerate(zip(labels, values)):
+        left = x0 + 10 + k * width
+        height = (base - y0 - 24) * value / top
+        draw.rectangle((left + 1, base - height, left + width - 1, base), fill=colour)
+        if n <= 12:
+            draw.text((left + 1, base + 4), label[: max(3, int(width // 6))], fill=(0, 0, 0))
+
+
+def stats_png(stats: dict) -> Image.Image:
+    image = Image.new("RGB", (960, 560), (255, 255, 255))
+    draw = ImageDraw.Draw(image)
+    shares = stats["pixel_share_per_material_class"]
+    _bars(draw, (10, 10, 470, 270), "pixel share per material class", list(shares), list(shares.values()), (60, 120, 200))
+    cats = stats["items_per_category"]
+    _bars(draw, (490, 10, 950, 270), f"items per category ({sum(cats.values())})", list(cats), list(cats.values()),
+          (200, 120, 60))
+    d = stats["depth_histogram"]
+    _bars(draw, (10, 290, 470, 550), f"depth histogram 0-{d['bins_m'][-1]:.0f} m (valid pixels)",
+          [f"{b:.1f}" for b in d["bins_m"][:-1]], d["counts"], (80, 160, 90))
+    b = stats["brightness_histogram"]
+    _bars(draw, (490, 290, 950, 550), "rgb.png brightness histogram (0-255)", [str(int(x)) for x in b["bins"][:-1]],
+          b["counts"], (120, 120, 120))
+    return image
+
+
+def write_stats(root: Path, out: Path | None = None) -> tuple[dict, Path, Path]:
+    stats = dataset_stats(root)
+    out = Path(out or root)
+    out.mkdir(parents=True, exist_ok=True)
+    json_path, png_path = out / "stats.json", out / "stats.png"
+    atomic_write_text(json_path, json.dumps(stats, indent=1) + "\n")
+    buffer = io.BytesIO()
+    stats_png(stats).save(buffer, format="PNG")
+    atomic_write_bytes(png_path, buffer.getvalue())
+    return stats, json_path, png_path

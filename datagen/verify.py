@@ -1,0 +1,347 @@
+"""`datagen verify DIR`: check every scene directory against its own scene.json, geometry and physics.
+
+Each check returns findings (scene, view, check, message); no findings means the scene passed. The checks:
+files and dtypes, camera.json vs scene.json, depth (finite, >= 0, in range), normals, depth_back and
+object_depth, depth vs depth_first vs barrier_mask, ids in the masks vs scene.json, stereo disparity and
+left/right consistency, cross-view reprojection, with/without-barrier RGB outside the barrier, and objects at
+rest (re-simulated from the recorded poses) inside their container when the scene required it.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydantic import ValidationError
+
+from .cameras import invert_rigid
+from .imageio import read_exr, read_png
+from .scene_reader import complete_scenes
+from .spec import PhysicsRecord, SceneSpec
+
+DEPTH_RANGE = (0.01, 50.0)          # m: any valid depth outside this is a bug, not a scene
+LABEL_AGREE = 0.999                 # share of an instance's pixels whose semantic id matches scene.json
+FIXED_PART_CLASSES = {3, 4, 5}      # a part may carry its own class (a blister's bubble is hard plastic)
+MV_MEDIAN_MAX = 1e-3                # m, cross-view reprojection, like gtcheck
+DISP_TOL = 1e-3                     # px
+REST_SECONDS = 0.25                 # re-simulated after loading the recorded poses
+REST_MOVE_MAX = 0.005               # m an item may move in that time
+BARRIER_OUTSIDE_MAX = 3.0           # mean |rgb - rgb_nobarrier| (8-bit) allowed outside the barrier mask
+
+
+@dataclass(frozen=True)
+class Finding:
+    scene: str
+    view: str | None
+    check: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.scene}/{self.view}" if self.view else self.scene
+        return f"FAIL {where} {self.check}: {self.message}"
+
+
+class _Scene:
+    """Files of one scene, read lazily, with every finding collected."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        self.name = path.name
+        self.findings: list[Finding] = []
+        self.spec: SceneSpec | None = None
+        self.views: dict[str, dict] = {}
+
+    def fail(self, view, check, message):
+        self.findings.append(Finding(self.name, view, check, message))
+
+    def read(self, view: str, name: str, kind: str, channels=("Z",)):
+        path = self.path / view / name
+        if not path.is_file():
+            self.fail(view, "files", f"{name} is missing")
+            return None
+        try:
+            if kind == "exr":
+                data = read_exr(path)
+                missing = [c for c in channels if c not in data]
+                if missing:
+                    self.fail(view, "files", f"{name} lacks channel(s) {missing}")
+                    return None
+                out = np.stack([data[c] for c in channels], -1) if len(channels) > 1 else data[channels[0]]
+                if out.dtype != np.float32:
+                    self.fail(view, "files", f"{name} is {out.dtype}, expected float32")
+                return out
+            return read_png(path)
+        except Exception as e:   # noqa: BLE001 - an unreadable file is a finding, not a crash
+            self.fail(view, "files", f"{name} cannot be read: {e}")
+            return None
+
+
+def _load(scene: _Scene) -> bool:
+    try:
+        scene.spec = SceneSpec.from_json((scene.path / "scene.json").read_text())
+    except (ValidationError, ValueError) as e:
+        scene.fail(None, "scene.json", f"does not validate: {str(e).splitlines()[0]}")
+        return False
+    spec = scene.spec
+    for camera in spec.cameras:
+        v = camera.name
+        cam_path = scene.path / v / "camera.json"
+        if not cam_path.is_file():
+            scene.fail(v, "files", "camera.json is missing")
+            continue
+        cam = json.loads(cam_path.read_text())
+        if not np.allclose(cam["K"], camera.K) or not np.allclose(cam["world_to_camera"], camera.world_to_camera):
+            scene.fail(v, "camera", "camera.json K / world_to_camera differ from scene.json")
+        w2c = np.asarray(camera.world_to_camera)
+        if np.abs(w2c[:3, :3] @ w2c[:3, :3].T - np.eye(3)).max() > 1e-5 or abs(np.linalg.det(w2c[:3, :3]) - 1) > 1e-5:
+            scene.fail(v, "camera", "world_to_camera is not a rigid rotation")
+        data = {"camera": cam, "K": np.asarray(camera.K), "w2c": w2c,
+                "rgb": scene.read(v, "rgb.png", "png"), "depth": scene.read(v, "depth.exr", "exr"),
+                "normal": scene.read(v, "normal.exr", "exr", ("X", "Y", "Z")),
+                "instance": scene.read(v, "instance.png", "png"), "semantic": scene.read(v, "semantic.png", "png"),
+                "material": scene.read(v, "material.png", "png")}
+        if spec.render.depth_back:
+            data["depth_back"] = scene.read(v, "depth_back.exr", "exr")
+            data["object_depth"] = scene.read(v, "object_depth.exr", "exr")
+        if spec.sensor is not None:
+            data["depth_sensor"] = scene.read(v, "depth_sensor.exr", "exr")
+        if spec.barriers:
+            data["depth_first"] = scene.read(v, "depth_first.exr", "exr")
+            data["barrier_mask"] = scene.read(v, "barrier_mask.png", "png")
+            data["rgb_nobarrier"] = scene.read(v, "rgb_nobarrier.png", "png")
+        if (scene.path / v / "disparity.exr").is_file():
+            data["disparity"] = scene.read(v, "disparity.exr", "exr", ("D",))
+        expected = {"rgb": (np.uint8, 3), "instance": (np.uint16, 2), "semantic": (np.uint16, 2),
+                    "material": (np.uint8, 2), "barrier_mask": (np.uint8, 2), "rgb_nobarrier": (np.uint8, 3)}
+        for key, value in data.items():
+            if not isinstance(value, np.ndarray) or key in ("K", "w2c"):
+                continue
+            if value.shape[:2] != (camera.height, camera.width):
+                scene.fail(v, "files", f"{key} is {value.shape[1]}x{value.shape[0]}, camera is {camera.width}x{camera.height}")
+                data[key] = None
+            elif key in expected and (value.dtype != expected[key][0] or value.ndim != expected[key][1]):
+                scene.fail(v, "files", f"{key} is {value.dtype} with {value.ndim} dims, expected {expected[key][0].__name__}")
+        scene.views[v] = data
+    return True
+
+
+def check_depth(scene: _Scene) -> None:
+    for v, d in scene.views.items():
+        depth = d["depth"]
+        if depth is None:
+            continue
+        bad = ~np.isfinite(depth)
+        if bad.any():
+            scene.fail(v, "depth", f"{int(bad.sum())} non-finite values in depth.exr")
+        neg = np.isfinite(depth) & (depth < 0)
+        if neg.any():
+            scene.fail(v, "depth", f"{int(neg.sum())} negative values in depth.exr")
+        valid = np.isfinite(depth) & (depth > 0)
+        out = valid & ((depth < DEPTH_RANGE[0]) | (depth > DEPTH_RANGE[1]))
+        if out.any():
+            scene.fail(v, "depth", f"{int(out.sum())} valid depths outside {DEPTH_RANGE} m")
+        if d["normal"] is not None:
+            norm = np.linalg.norm(d["normal"], axis=-1)
+            if np.abs(norm[valid] - 1).max(initial=0) > 1e-3 or np.abs(norm[~valid]).max(initial=0) > 0:
+                scene.fail(v, "normal", "normals are not unit where depth is valid or not 0 where it is not")
+        if d["instance"] is not None and (d["instance"][~valid] != 0).any():
+            scene.fail(v, "ids", "instance ids where depth is invalid")
+        back, thick = d.get("depth_back"), d.get("object_depth")
+        if back is not None:
+            if (back[valid] < depth[valid] - 1e-6).any() or (back[~valid] != 0).any():
+                scene.fail(v, "depth_back", "depth_back is nearer than depth, or non-zero where depth is 0")
+            if thick is not None and np.abs(thick - (back - depth)).max() > 1e-6:
+                scene.fail(v, "depth_back", "object_depth != depth_back - depth")
+        first, mask = d.get("depth_first"), d.get("barrier_mask")
+        if first is not None and mask is not None:
+            inside = mask > 0
+            if (np.abs(first - depth)[~inside & valid] > 1e-6).any():
+                scene.fail(v, "barrier", "depth_first differs from depth outside barrier_mask")
+            if (first[inside] > depth[inside] + 1e-6).any():
+                scene.fail(v, "barrier", "depth_first is behind depth inside barrier_mask")
+
+
+def check_ids(scene: _Scene) -> None:
+    spec = scene.spec
+    objects = {o.instance_id: o for o in spec.objects}
+    objects.update({b["instance_id"]: None for b in spec.barriers if "instance_id" in b})
+    for v, d in scene.views.items():
+        inst, sem, mat = d["instance"], d["semantic"], d["material"]
+        if inst is None:
+            continue
+        unknown = sorted(set(np.unique(inst).tolist()) - {0} - set(objects))
+        if unknown:
+            scene.fail(v, "ids", f"instance ids {unknown[:10]} in instance.png are not in scene.json")
+        if mat is not None and mat.max(initial=0) > 5:
+            scene.fail(v, "ids", f"material values up to {int(mat.max())}, expected 0..5")
+        for iid, obj in objects.items():
+            if obj is None:
+                continue
+            sel = inst == iid
+            if not sel.any():
+                continue
+            if sem is not None and (sem[sel] == obj.semantic_id).mean() < LABEL_AGREE:
+                scene.fail(v, "ids", f"instance {iid}: semantic ids disagree with scene.json ({obj.semantic_id})")
+            allowed = {obj.material_class} | FIXED_PART_CLASSES
+            if mat is not None and np.isin(mat[sel], list(allowed)).mean() < LABEL_AGREE:
+                scene.fail(v, "ids", f"instance {iid}: material classes disagree with scene.json ({obj.material_class})")
+
+
+def _backproject(d):
+    depth, K = d["depth"], d["K"]
+    v, u = np.nonzero(depth > 0)
+    z = depth[v, u].astype(np.float64)
+    cam = np.stack([(u - K[0, 2]) / K[0, 0] * z, (v - K[1, 2]) / K[1, 1] * z, z], 1)
+    c2w = invert_rigid(d["w2c"])
+    n_world = d["normal"][v, u].astype(np.float64) @ c2w[:3, :3].T if d["normal"] is not None else None
+    ids = d["instance"][v, u] if d["instance"] is not None else np.zeros(len(v), dtype=np.uint16)
+    return cam @ c2w[:3, :3].T + c2w[:3, 3], n_world, ids
+
+
+def reprojection_errors(di, dj, max_points: int = 40000, with_ids: bool = False):
+    """|dz| of view i's surface points in view j where j sees the same surface: inside, nearest pixel within
+    2 % in depth and facing the same way (so two faces of a thin wall are never taken for one surface); with
+    with_ids also the instance id of each point."""
+    points, normals, ids = _backproject(di)
+    stride = max(1, len(points) // max_points)     # a fixed sample keeps large views fast
+    points, ids = points[::stride], ids[::stride]
+    normals = normals[::stride] if normals is not None else None
+    cam = points @ dj["w2c"][:3, :3].T + dj["w2c"][:3, 3]
+    K = dj["K"]
+    z = cam[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x, y = K[0, 0] * cam[:, 0] / z + K[0, 2], K[1, 1] * cam[:, 1] / z + K[1, 2]
+    h, w = dj["depth"].shape
+    x0, y0 = np.floor(x), np.floor(y)
+    inside = (z > 0) & (x0 >= 0) & (x0 < w - 1) & (y0 >= 0) & (y0 < h - 1)
+    x, y, x0, y0, z = x[inside], y[inside], x0[inside].astype(int), y0[inside].astype(int), z[inside]
+    dj_depth = dj["depth"].astype(np.float64)
+    c = np.stack([dj_depth[y0, x0], dj_depth[y0, x0 + 1], dj_depth[y0 + 1, x0], dj_depth[y0 + 1, x0 + 1]], 1)
+    smooth = (c > 0).all(1) & (c.max(1) - c.min(1) < 0.02 * c.max(1))
+    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
+    wts = np.concatenate([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy], 1)
+    zj = 1 / (wts * (1 / np.where(c > 0, c, 1))).sum(1)
+    same = smooth & (np.abs(zj - z) < 0.02 * z)
+    if normals is not None and dj["normal"] is not None:
+        nj = dj["normal"][np.round(y).astype(int), np.round(x).astype(int)].astype(np.float64) @ invert_rigid(dj["w2c"])[:3, :3].T
+        same &= (normals[inside] * nj).sum(1) > 0.5
+    errors = np.abs(zj - z)[same]
+    return (errors, ids[inside][same]) if with_ids else errors
+
+
+def check_multiview(scene: _Scene) -> None:
+    views = [(v, d) for v, d in scene.views.items() if d["depth"] is not None]
+    if len(views) < 2:
+        return
+    for vi, di in views:
+        for vj, dj in views:
+            if vi == vj:
+                continue
+            errors, ids = reprojection_errors(di, dj, with_ids=True)
+            if len(errors) >= 200 and np.median(errors) > MV_MEDIAN_MAX:
+                scene.fail(vi, "multiview", f"into {vj}: median reprojection |dz| {np.median(errors):.4f} m over "
+                                            f"{len(errors)} co-visible pixels (> {MV_MEDIAN_MAX} m)")
+                continue
+            # per object too: a camera sliding parallel to the floor leaves the floor's depth unchanged
+            for iid in np.unique(ids):
+                own = errors[ids == iid]
+                if iid > 0 and len(own) >= 200 and np.median(own) > MV_MEDIAN_MAX:
+                    scene.fail(vi, "multiview", f"into {vj}: instance {int(iid)} median reprojection |dz| "
+                                                f"{np.median(own):.4f} m over {len(own)} pixels (> {MV_MEDIAN_MAX} m)")
+                    break
+
+
+def check_stereo(scene: _Scene) -> None:
+    for v, d in scene.views.items():
+        cam = d["camera"]
+        pair, disp = cam.get("stereo_pair"), d.get("disparity")
+        if not pair or v != pair[0] or disp is None or d["depth"] is None:
+            continue
+        depth, b, fx = d["depth"], float(cam["baseline"]), d["K"][0, 0]
+        valid = depth > 0
+        expected = np.where(valid, fx * b / np.where(valid, depth, 1), 0)
+        if np.abs(disp - expected).max() > DISP_TOL:
+            scene.fail(v, "stereo", "disparity != fx * baseline / depth")
+        right = scene.views.get(pair[1])
+        if right is None or right["depth"] is None:
+            continue
+        rel = right["w2c"] @ invert_rigid(d["w2c"])
+        if not (np.allclose(rel[:3, :3], np.eye(3), atol=1e-5) and np.allclose(rel[:3, 3], [-b, 0, 0], atol=1e-5)):
+            scene.fail(v, "stereo", f"{pair[1]} is not {pair[0]} moved by +baseline along x")
+        errors = reprojection_errors(d, right)
+        if len(errors) >= 200 and np.median(errors) > MV_MEDIAN_MAX:
+            scene.fail(v, "stereo", f"left/right depth disagree: median |dz| {np.median(errors):.4f} m")
+
+
+def check_barrier_pair(scene: _Scene) -> None:
+    for v, d in scene.views.items():
+        rgb, other, mask = d["rgb"], d.get("rgb_nobarrier"), d.get("barrier_mask")
+        if rgb is None or other is None or mask is None:
+            continue
+        diff = np.abs(rgb.astype(np.float64) - other.astype(np.float64)).mean(-1)
+        outside = mask == 0
+        if outside.any() and diff[outside].mean() > BARRIER_OUTSIDE_MAX:
+            scene.fail(v, "barrier", f"rgb and rgb_nobarrier differ by {diff[outside].mean():.1f} outside the barrier")
+
+
+def check_physics(scene: _Scene, catalog) -> None:
+    """Re-simulate REST_SECONDS from the recorded poses: nothing may move more than REST_MOVE_MAX; items must be
+    inside their tote when the scene was made requiring it."""
+    import pybullet as p
+
+    from .physics import body_pose, build_world, outside_container, set_friction
+
+    spec = scene.spec
+    if not spec.items():
+        return
+    try:
+        client = p.connect(p.DIRECT)
+    except Exception as e:   # noqa: BLE001
+        scene.fail(None, "physics", f"pybullet unavailable: {e}")
+        return
+    record = spec.physics or PhysicsRecord(steps=0, settled=True)
+    try:
+        p.setPhysicsEngineParameter(fixedTimeStep=record.time_step, deterministicOverlappingPairs=1,
+                                    physicsClientId=client)
+        bodies = build_world(spec, catalog, client)
+        set_friction(bodies, record.friction, record.rolling_friction, client)
+        start = {iid: body_pose(b, c, client)[:3, 3].copy() for iid, (b, c) in bodies.items()}
+        for _ in range(int(REST_SECONDS / record.time_step)):
+            p.stepSimulation(physicsClientId=client)
+        moved = {iid: float(np.linalg.norm(body_pose(b, c, client)[:3, 3] - start[iid]))
+                 for iid, (b, c) in bodies.items()}
+    finally:
+        p.disconnect(client)
+    restless = {k: v for k, v in moved.items() if v > REST_MOVE_MAX}
+    if restless:
+        worst = max(restless, key=restless.get)
+        scene.fail(None, "physics", f"items {sorted(restless)} not at rest: item {worst} moved "
+                                    f"{restless[worst] * 1000:.1f} mm in {REST_SECONDS} s")
+    if record.require_inside and any(o.role == "container" for o in spec.objects):
+        outside = outside_container(spec, catalog, 0.005)
+        if outside:
+            scene.fail(None, "physics", f"items {outside} are outside their tote")
+
+
+def verify_scene(path: Path, catalog=None) -> list[Finding]:
+    scene = _Scene(Path(path))
+    if not (scene.path / "scene.json").is_file():
+        return [Finding(scene.name, None, "files", "scene.json is missing")]
+    if _load(scene):
+        for check in (check_depth, check_ids, check_multiview, check_stereo, check_barrier_pair):
+            check(scene)
+        if catalog is not None:
+            try:
+                check_physics(scene, catalog)
+            except Exception as e:   # noqa: BLE001 - e.g. an asset missing from this machine's library
+                scene.fail(None, "physics", f"cannot re-simulate: {type(e).__name__}: {e}")
+    return scene.findings
+
+
+def scene_dirs(root: Path) -> list[Path]:
+    """Every scene folder, complete or not (verify reports the incomplete ones instead of skipping them)."""
+    root = Path(root)
+    base = root / "scenes" if (root / "scenes").is_dir() else root
+    found = sorted(p for p in base.glob("[0-9]" * 6) if p.is_dir())
+    return found or complete_scenes(root)
