@@ -28,6 +28,7 @@ smoke: setup
 
 bench: setup
 	$(BIN)/python tools/bench.py
+	$(BIN)/python tools/bench_integrator.py
 
 # A small default dataset: $(SCENES) tote scenes into $(OUT), then a contact sheet per scene.
 dataset: setup
@@ -35,7 +36,7 @@ dataset: setup
 	$(BIN)/datagen preview $(OUT)
 
 clean:
-	rm -rf out bench-out .pytest_cache build *.egg-info
+	rm -rf out bench-out bench .pytest_cache build *.egg-info
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
 
 distclean: clean

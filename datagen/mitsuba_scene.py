@@ -82,8 +82,7 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     """The Mitsuba dict of a scene (one sensor per camera, in order) and the label of every shape key."""
     import mitsuba as mi
 
-    scene: dict = {"type": "scene",
-                   "integrator": {"type": "path", "max_depth": spec.render.max_depth, "rr_depth": 8}}
+    scene: dict = {"type": "scene"}
     labels: dict[str, Label] = {}
     for camera in spec.cameras:
         scene[f"sensor_{camera.name}"] = sensor_dict(camera, spec.render)
@@ -122,7 +121,42 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     for k, panel in enumerate(spec.lights.panels):
         scene[f"light_panel_{k}"] = panel_dict(panel)
         labels[f"light_panel_{k}"] = Label(0, int(_class_id(spec, "light")), 0)
+    scene["integrator"] = integrator_dict(spec, scene)
     return scene, labels
+
+
+THIN_BSDFS = ("thindielectric",)    # straight-through (null) transmission: shadow rays may cross them
+
+
+def _has_thin_sheet(node) -> bool:
+    if isinstance(node, dict):
+        return node.get("type") in THIN_BSDFS or any(_has_thin_sheet(v) for v in node.values())
+    return False
+
+
+def has_thin_sheets(scene: dict) -> bool:
+    """Whether any shape of a scene dict has a thin-sheet BSDF (mi.Mesh parts carry theirs as loaded objects)."""
+    import mitsuba as mi
+
+    for key, value in scene.items():
+        if isinstance(value, dict) and _has_thin_sheet(value.get("bsdf")):
+            return True
+        if isinstance(value, mi.Mesh) and value.bsdf() is not None and mi.has_flag(value.bsdf().flags(), mi.BSDFFlags.Null):
+            return True
+    return False
+
+
+def integrator_dict(spec: SceneSpec, scene: dict) -> dict:
+    """`path`, or datagen's thin-barrier path tracer (datagen/integrator.py) where it can help: render.integrator
+    "auto" picks it when the scene holds a thin sheet. Both take the same max depth and Russian roulette."""
+    name = spec.render.integrator
+    if name == "auto":
+        name = "datagen_path" if has_thin_sheets(scene) else "path"
+    if name == "datagen_path":
+        from .integrator import register
+
+        register()
+    return {"type": name, "max_depth": spec.render.max_depth, "rr_depth": 8}
 
 
 def _class_id(spec: SceneSpec, name: str) -> int:

@@ -36,6 +36,8 @@ class RenderCfg(Frozen):
     linear_exr: bool = False
     camera_response: str = Field("cie", description="cie, or a sensor of materials/cameras.yaml")
     depth_back: bool = Field(False, description="write depth_back.exr / object_depth.exr (object thickness per pixel)")
+    integrator: Literal["auto", "path", "datagen_path"] = Field(
+        "auto", description="auto: datagen_path (light through thin sheets) when the scene has any, else path")
 
     @field_validator("camera_response")
     @classmethod

@@ -1,0 +1,138 @@
+"""`datagen_path`: Mitsuba's unidirectional path tracer, except that shadow rays pass through thin barriers.
+
+Stock `path` blocks a shadow ray at any surface, so light reaches what lies behind a film or a band only when a
+BSDF-sampled path happens to cross the sheet and then hit the light. A thin dielectric (and any BSDF with a
+*null* component: a straight-through transmission that does not bend the ray) can instead be treated as a
+null interface: next-event estimation continues through it, multiplying the light by the sheet's exact
+transmittance at that angle (`eval_null_transmission`: the thin slab's Fresnel transmission, times its tint),
+for up to `max_crossings` sheets. For this to stay unbiased, a BSDF-sampled path that takes the null
+(straight-through) lobe is not a new vertex for multiple importance sampling: an emitter it then hits is
+weighted against the light sampling done at the last real vertex, which saw the same light through the same
+sheets. Everything else (rough and thick dielectrics, reflection off the sheet, every other BSDF) is exactly
+`path`. A hazy film (a blend of a thin and a rough dielectric) passes shadow rays in proportion to its thin
+lobe only: its rough lobe keeps stock behaviour.
+
+Registered with Mitsuba by `register()` (idempotent), JIT-compiled like the built-in integrators.
+"""
+from __future__ import annotations
+
+# module-level names: @dr.syntax rewrites the methods below and resolves names in this module's globals.
+# Importing mitsuba picks no variant; the class itself is built by register() once a variant is active.
+import drjit as dr
+import mitsuba as mi
+
+NAME = "datagen_path"
+
+
+def _mis(pdf_a, pdf_b):
+    """Power heuristic with beta = 2, 0 where pdf_a is 0."""
+    a, b = pdf_a * pdf_a, pdf_b * pdf_b
+    return dr.select(a > 0, a / (a + b), 0.0)
+
+
+def _make_class():
+    class ThinBarrierPathIntegrator(mi.SamplingIntegrator):
+        def __init__(self, props):
+            super().__init__(props)
+            self.max_depth = int(props.get("max_depth", 16))
+            self.rr_depth = int(props.get("rr_depth", 8))
+            self.max_crossings = int(props.get("max_crossings", 8))
+
+        @dr.syntax
+        def shadow_transmittance(self, scene, si, ds, active):
+            """Transmittance from si to the sampled emitter point: product over null (thin) surfaces crossed,
+            0 at anything else or after max_crossings sheets."""
+            transmittance = mi.Spectrum(1.0)
+            ray = si.spawn_ray_to(ds.p)
+            crossings = mi.UInt32(0)
+            pending = mi.Bool(active)
+            while pending:
+                hit = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=False, active=pending)
+                blocked = pending & hit.is_valid()
+                bsdf = hit.bsdf(ray)
+                passable = blocked & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Null) & (crossings < self.max_crossings)
+                if passable:
+                    transmittance *= bsdf.eval_null_transmission(hit, passable)
+                    ray = hit.spawn_ray_to(ds.p)
+                    crossings += 1
+                if blocked & ~passable:
+                    transmittance = mi.Spectrum(0.0)
+                pending = passable & (dr.max(transmittance) > 0)
+            return dr.select(active, transmittance, 0.0)
+
+        @dr.syntax
+        def sample(self, scene, sampler, ray, medium=None, active=True):
+            ctx = mi.BSDFContext()
+            ray = mi.Ray3f(ray)
+            L = mi.Spectrum(0.0)
+            beta = mi.Spectrum(1.0)
+            eta = mi.Float(1.0)
+            depth = mi.UInt32(0)
+            active = mi.Bool(active)
+            valid_ray = mi.Bool(False)
+            # multiple importance sampling state of the last real (non-null) vertex
+            prev_si = dr.zeros(mi.SurfaceInteraction3f)
+            prev_pdf = mi.Float(1.0)
+            prev_delta = mi.Bool(True)
+
+            while active:
+                si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=(depth == 0), active=active)
+                # emitter hit by a BSDF-sampled ray (or seen directly), weighted against light sampling at prev_si
+                ds = mi.DirectionSample3f(scene, si=si, ref=prev_si)
+                em_pdf = scene.pdf_emitter_direction(prev_si, ds, active & ~prev_delta)
+                weight = dr.select(prev_delta, 1.0, _mis(prev_pdf, em_pdf))
+                L += beta * weight * ds.emitter.eval(si, active)
+
+                active_next = active & si.is_valid() & (depth + 1 < self.max_depth)
+                valid_ray |= active & si.is_valid()
+                bsdf = si.bsdf(ray)
+
+                # next-event estimation, through thin barriers
+                active_em = active_next & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
+                ds_em, em_weight = scene.sample_emitter_direction(si, sampler.next_2d(), False, active_em)
+                active_em &= ds_em.pdf != 0.0
+                transmittance = self.shadow_transmittance(scene, si, ds_em, active_em)
+                wo = si.to_local(ds_em.d)
+                bsdf_val, bsdf_pdf = bsdf.eval_pdf(ctx, si, wo, active_em)
+                em_mis = dr.select(ds_em.delta, 1.0, _mis(ds_em.pdf, bsdf_pdf))
+                L += dr.select(active_em, beta * em_mis * bsdf_val * em_weight * transmittance, 0.0)
+
+                # BSDF sampling
+                bs, bsdf_weight = bsdf.sample(ctx, si, sampler.next_1d(), sampler.next_2d(), active_next)
+                null = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Null)
+                ray = si.spawn_ray(si.to_world(bs.wo))
+                beta *= bsdf_weight
+                eta *= bs.eta
+                prev_si = dr.select(null, prev_si, si)
+                prev_pdf = dr.select(null, prev_pdf, bs.pdf)
+                prev_delta = dr.select(null, prev_delta, mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta))
+
+                # Russian roulette, as in `path`
+                depth[si.is_valid()] += 1
+                q = dr.minimum(dr.max(beta) * eta * eta, 0.99)
+                roulette = depth >= self.rr_depth
+                survive = sampler.next_1d() < q
+                beta[roulette] *= dr.rcp(q)
+                active = active_next & (~roulette | survive) & (dr.max(beta) != 0.0)
+            return L, valid_ray, []
+
+        def aov_names(self):
+            return []
+
+        def to_string(self):
+            return f"ThinBarrierPathIntegrator[max_depth={self.max_depth}, max_crossings={self.max_crossings}]"
+
+    return ThinBarrierPathIntegrator
+
+
+def register() -> str:
+    """Register `datagen_path` with Mitsuba for the active variant (once per variant); returns its name."""
+    variant = mi.variant()
+    if variant not in _registered:
+        cls = _make_class()
+        mi.register_integrator(NAME, lambda props: cls(props))
+        _registered.add(variant)
+    return NAME
+
+
+_registered: set[str] = set()   # variants this process has registered the plugin for
