@@ -59,7 +59,7 @@ def sensor_dict(camera: CameraSpec, render: RenderSpec) -> dict:
         "type": "perspective", "fov": camera.fov_x_deg, "fov_axis": "x", "near_clip": 0.01, "far_clip": 1000.0,
         "to_world": mi.ScalarTransform4f(mitsuba_to_world(np.asarray(camera.world_to_camera)).tolist()),
         "film": film_dict(render, camera.width, camera.height),
-        "sampler": {"type": "independent"},
+        "sampler": {"type": render.sampler},
     }
 
 
@@ -72,7 +72,7 @@ def batch_sensor_dict(spec: SceneSpec) -> dict:
     """All views side by side on one film (view k in columns k*W .. (k+1)*W), one kernel, one pass."""
     first = spec.cameras[0]
     batch = {"type": "batch", "film": film_dict(spec.render, first.width * len(spec.cameras), first.height),
-             "sampler": {"type": "independent"}}
+             "sampler": {"type": spec.render.sampler}}
     for k, camera in enumerate(spec.cameras):
         batch[f"view_{k:03d}"] = sensor_dict(camera, spec.render)
     return batch

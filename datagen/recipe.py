@@ -38,6 +38,8 @@ class RenderCfg(Frozen):
     depth_back: bool = Field(False, description="write depth_back.exr / object_depth.exr (object thickness per pixel)")
     integrator: Literal["auto", "path", "datagen_path"] = Field(
         "auto", description="auto: datagen_path (light through thin sheets) when the scene has any, else path")
+    sampler: Literal["independent", "stratified", "multijitter", "ldsampler"] = Field(
+        "multijitter", description="measured best at equal time (README, Integrator)")
 
     @field_validator("camera_response")
     @classmethod

@@ -174,7 +174,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
                           camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
-                          integrator=recipe.render.integrator),
+                          integrator=recipe.render.integrator, sampler=recipe.render.sampler),
         floor=floor, objects=tuple(objects), lights=sample_lights(recipe.lighting, lighting),
         cameras=cameras,
         classes=dataset_classes(catalog),

@@ -149,6 +149,7 @@ class RenderSpec(Spec):
     camera_response: str = "cie"    # "cie" (CIE 1931 -> sRGB) or a sensor in materials/cameras.yaml
     depth_back: bool = False        # also write depth_back.exr and object_depth.exr
     integrator: str = "auto"        # path, datagen_path, or auto: datagen_path when the scene has thin sheets
+    sampler: str = "independent"    # Mitsuba sampler of the sensors (recipes default to the measured best)
 
 
 class ActiveStereoSpec(Spec):

@@ -1,5 +1,7 @@
-"""Equal-noise benchmark (part of `make bench`): seconds for stock `path` and for `datagen_path` to reach a
-relative MSE of 0.01 on a fixed scene: a tote of glass and glossy items under a thin translucent sheet, 768x768.
+"""Equal-noise benchmark (part of `make bench`): seconds for stock `path` (Mitsuba's defaults: independent sampler)
+and for datagen's defaults (`datagen_path`, multijitter sampler; also with the independent sampler, the
+integrator alone) to reach a relative MSE of 0.01 on a fixed scene: a tote of glass and glossy items under a
+thin translucent sheet, 768x768.
 
 relMSE = mean over pixels and channels of (X - R)^2 / (R^2 + 0.01); R is a high-spp datagen_path render (both
 integrators converge to the same image: tests/test_integrator.py). Each integrator renders a doubling series
@@ -54,7 +56,7 @@ def benchmark_scene(size: int):
     return scene_dict, spec
 
 
-def load_with(scene_dict: dict, integrator: str, max_depth: int):
+def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
     import mitsuba as mi
 
     from datagen.integrator import register
@@ -62,6 +64,9 @@ def load_with(scene_dict: dict, integrator: str, max_depth: int):
     register()
     d = dict(scene_dict)
     d["integrator"] = {"type": integrator, "max_depth": max_depth, "rr_depth": 8}
+    for key, value in d.items():
+        if key.startswith("sensor_") and isinstance(value, dict):
+            d[key] = {**value, "sampler": {"type": sampler}}
     return mi.load_dict(d, optimize=False)
 
 
@@ -115,8 +120,9 @@ def main() -> None:
     args = ap.parse_args()
     chosen = backend.activate(args.variant)
     scene_dict, _ = benchmark_scene(args.size)
-    ours = load_with(scene_dict, "datagen_path", args.max_depth)
-    stock = load_with(scene_dict, "path", args.max_depth)
+    ours = load_with(scene_dict, "datagen_path", args.max_depth, "multijitter")       # datagen's defaults
+    ours_independent = load_with(scene_dict, "datagen_path", args.max_depth, "independent")
+    stock = load_with(scene_dict, "path", args.max_depth, "independent")              # Mitsuba's defaults
     half = args.reference_spp // 2
     ref_a, t_a = render(ours, half, 10_000)
     ref_b, t_b = render(ours, half, 20_000)
@@ -124,7 +130,7 @@ def main() -> None:
     ref_noise = rel_mse(ref_a, ref_b) / 4          # relMSE of the averaged reference against the truth (approx.)
     results = {"variant": chosen.variant, "size": args.size, "reference_spp": args.reference_spp,
                "reference_relmse_estimate": ref_noise}
-    for name, scene in (("stock", stock), ("datagen", ours)):
+    for name, scene in (("stock", stock), ("datagen", ours), ("datagen_independent_sampler", ours_independent)):
         rows = series(scene, ref, ref_noise, args.max_spp, 1)
         spp, seconds = time_to_target(rows)
         results[f"series_{name}"] = rows
@@ -133,8 +139,11 @@ def main() -> None:
         print(f"{name:8s} " + "  ".join(f"{r['spp']}spp {r['relmse']:.4f} ({r['seconds']:.1f}s)" for r in rows)
               + f"  -> relMSE 0.01 at {spp:.0f} spp, {seconds:.1f} s")
     results["equal_noise_speedup_vs_stock"] = results["seconds_to_relmse_0p01_stock"] / results["seconds_to_relmse_0p01_datagen"]
+    results["equal_noise_speedup_integrator_only"] = (results["seconds_to_relmse_0p01_stock"]
+                                                      / results["seconds_to_relmse_0p01_datagen_independent_sampler"])
     print(f"variant {chosen.variant}, {args.size}x{args.size}; reference {args.reference_spp} spp "
-          f"(its own relMSE ~{ref_noise:.5f}); equal-noise speed-up {results['equal_noise_speedup_vs_stock']:.1f}x")
+          f"(its own relMSE ~{ref_noise:.5f}); equal-noise speed-up {results['equal_noise_speedup_vs_stock']:.1f}x "
+          f"(integrator alone, independent sampler: {results['equal_noise_speedup_integrator_only']:.1f}x)")
     out = ROOT / "bench" / "results.json"
     out.parent.mkdir(exist_ok=True)
     merged = json.loads(out.read_text()) if out.is_file() else {}
