@@ -48,3 +48,31 @@ def pixel_rays(K: np.ndarray, world_to_camera: np.ndarray, width: int, height: i
     cam = np.stack([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], np.ones_like(u)], -1).reshape(-1, 3)
     c2w = invert_rigid(np.asarray(world_to_camera, dtype=np.float64))
     return c2w[:3, 3].copy(), cam @ c2w[:3, :3].T
+
+
+def backproject(depth: np.ndarray, K: np.ndarray, world_to_camera: np.ndarray, max_points: int | None = None):
+    """World points (N, 3) of a depth map's valid pixels and their rows and columns; with max_points, every
+    k-th valid pixel so that at most about that many remain."""
+    v, u = np.nonzero(depth > 0)
+    if max_points is not None:
+        step = max(1, len(u) // max_points)
+        v, u = v[::step], u[::step]
+    z = depth[v, u].astype(np.float64)
+    cam = np.stack([(u - K[0, 2]) / K[0, 0] * z, (v - K[1, 2]) / K[1, 1] * z, z], axis=1)
+    c2w = invert_rigid(np.asarray(world_to_camera, dtype=np.float64))
+    return cam @ c2w[:3, :3].T + c2w[:3, 3], v, u
+
+
+def sample_depth(depth: np.ndarray, x: np.ndarray, y: np.ndarray, smooth_rel: float = 0.02):
+    """Depth at continuous pixel coordinates (x columns, y rows; pixel centres at integers): bilinear in 1/z
+    between the four pixels around each point, which is exact on planes. Returns (z, smooth): smooth is False
+    where the four are not all valid or differ by more than smooth_rel (an edge: never mix two surfaces)."""
+    h, w = depth.shape
+    x0 = np.clip(np.floor(x).astype(int), 0, w - 2)
+    y0 = np.clip(np.floor(y).astype(int), 0, h - 2)
+    fx, fy = np.clip(x - x0, 0, 1), np.clip(y - y0, 0, 1)
+    c = np.stack([depth[y0, x0], depth[y0, x0 + 1], depth[y0 + 1, x0], depth[y0 + 1, x0 + 1]]).astype(np.float64)
+    smooth = (c > 0).all(0) & (c.max(0) - c.min(0) < smooth_rel * c.max(0))
+    inv = 1 / np.where(c > 0, c, 1.0)
+    blended = (1 - fx) * (1 - fy) * inv[0] + fx * (1 - fy) * inv[1] + (1 - fx) * fy * inv[2] + fx * fy * inv[3]
+    return 1 / blended, smooth

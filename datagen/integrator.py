@@ -22,6 +22,8 @@ import drjit as dr
 import mitsuba as mi
 
 NAME = "datagen_path"
+# what a sheet's transmittance needs: its shading frame (the angle) and uv (a textured tint)
+SHEET_FLAGS = mi.RayFlags.Minimal | mi.RayFlags.UV | mi.RayFlags.ShadingFrame
 
 
 def _mis(pdf_a, pdf_b):
@@ -47,7 +49,7 @@ def _make_class():
             crossings = mi.UInt32(0)
             pending = mi.Bool(active)
             while pending:
-                hit = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=False, active=pending)
+                hit = scene.ray_intersect(ray, ray_flags=SHEET_FLAGS, coherent=False, active=pending)
                 blocked = pending & hit.is_valid()
                 bsdf = hit.bsdf(ray)
                 passable = blocked & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Null) & (crossings < self.max_crossings)

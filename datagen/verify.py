@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from .cameras import invert_rigid
+from .cameras import backproject, invert_rigid, sample_depth
 from .imageio import read_exr, read_png
 from .scene_reader import complete_scenes
 from .spec import PhysicsRecord, SceneSpec
@@ -188,40 +188,28 @@ def check_ids(scene: _Scene) -> None:
                 scene.fail(v, "ids", f"instance {iid}: material classes disagree with scene.json ({obj.material_class})")
 
 
-def _backproject(d):
-    depth, K = d["depth"], d["K"]
-    v, u = np.nonzero(depth > 0)
-    z = depth[v, u].astype(np.float64)
-    cam = np.stack([(u - K[0, 2]) / K[0, 0] * z, (v - K[1, 2]) / K[1, 1] * z, z], 1)
+def _backproject(d, max_points: int):
+    points, v, u = backproject(d["depth"], d["K"], d["w2c"], max_points)
     c2w = invert_rigid(d["w2c"])
     n_world = d["normal"][v, u].astype(np.float64) @ c2w[:3, :3].T if d["normal"] is not None else None
     ids = d["instance"][v, u] if d["instance"] is not None else np.zeros(len(v), dtype=np.uint16)
-    return cam @ c2w[:3, :3].T + c2w[:3, 3], n_world, ids
+    return points, n_world, ids
 
 
 def reprojection_errors(di, dj, max_points: int = 40000, with_ids: bool = False):
     """|dz| of view i's surface points in view j where j sees the same surface: inside, nearest pixel within
     2 % in depth and facing the same way (so two faces of a thin wall are never taken for one surface); with
     with_ids also the instance id of each point."""
-    points, normals, ids = _backproject(di)
-    stride = max(1, len(points) // max_points)     # a fixed sample keeps large views fast
-    points, ids = points[::stride], ids[::stride]
-    normals = normals[::stride] if normals is not None else None
+    points, normals, ids = _backproject(di, max_points)      # a fixed sample keeps large views fast
     cam = points @ dj["w2c"][:3, :3].T + dj["w2c"][:3, 3]
     K = dj["K"]
     z = cam[:, 2]
     with np.errstate(divide="ignore", invalid="ignore"):
         x, y = K[0, 0] * cam[:, 0] / z + K[0, 2], K[1, 1] * cam[:, 1] / z + K[1, 2]
     h, w = dj["depth"].shape
-    x0, y0 = np.floor(x), np.floor(y)
-    inside = (z > 0) & (x0 >= 0) & (x0 < w - 1) & (y0 >= 0) & (y0 < h - 1)
-    x, y, x0, y0, z = x[inside], y[inside], x0[inside].astype(int), y0[inside].astype(int), z[inside]
-    dj_depth = dj["depth"].astype(np.float64)
-    c = np.stack([dj_depth[y0, x0], dj_depth[y0, x0 + 1], dj_depth[y0 + 1, x0], dj_depth[y0 + 1, x0 + 1]], 1)
-    smooth = (c > 0).all(1) & (c.max(1) - c.min(1) < 0.02 * c.max(1))
-    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-    wts = np.concatenate([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy], 1)
-    zj = 1 / (wts * (1 / np.where(c > 0, c, 1))).sum(1)
+    inside = (z > 0) & (x >= 0) & (x < w - 1) & (y >= 0) & (y < h - 1)
+    x, y, z = x[inside], y[inside], z[inside]
+    zj, smooth = sample_depth(dj["depth"], x, y)
     same = smooth & (np.abs(zj - z) < 0.02 * z)
     if normals is not None and dj["normal"] is not None:
         nj = dj["normal"][np.round(y).astype(int), np.round(x).astype(int)].astype(np.float64) @ invert_rigid(dj["w2c"])[:3, :3].T

@@ -12,6 +12,7 @@ from datagen.exporters.mvsnet import ExportError, export_mvsnet, split_scans
 from datagen.exporters.pfm import pfm_bytes, read_pfm
 from datagen.recipe import parse_recipe
 from datagen.scene_reader import complete_scenes, load_view, scene_json
+from datagen.verify import reprojection_errors
 
 from conftest import ROOT
 
@@ -108,26 +109,11 @@ def test_export_reprojects_within_a_millimetre_and_brackets_depth(mvs_dataset, t
 
 
 def _reprojection_errors(view_i, view_j, mask):
-    """|z_j(projected) - z| for view i's pixels that land on one surface of view j, with view j's depth
-    interpolated bilinearly in 1/z between four valid neighbours that agree within 2 % (never across an edge)."""
+    """|z_j - z| for view i's masked pixels that land on one smooth surface of view j (datagen verify's check,
+    here fed only what the export files hold)."""
     (w2c_i, K_i, d_i), (w2c_j, K_j, d_j) = view_i, view_j
-    v, u = np.nonzero(mask)
-    z = d_i[v, u].astype(np.float64)
-    cam = np.stack([(u - K_i[0, 2]) / K_i[0, 0] * z, (v - K_i[1, 2]) / K_i[1, 1] * z, z], 1)
-    world = cam @ invert_rigid(w2c_i)[:3, :3].T + invert_rigid(w2c_i)[:3, 3]
-    pj = world @ w2c_j[:3, :3].T + w2c_j[:3, 3]
-    x, y = K_j[0, 0] * pj[:, 0] / pj[:, 2] + K_j[0, 2], K_j[1, 1] * pj[:, 1] / pj[:, 2] + K_j[1, 2]
-    h, w = d_j.shape
-    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
-    inside = (x0 >= 0) & (x0 < w - 1) & (y0 >= 0) & (y0 < h - 1)
-    x, y, x0, y0, zp = x[inside], y[inside], x0[inside], y0[inside], pj[inside, 2]
-    corners = np.stack([d_j[y0, x0], d_j[y0, x0 + 1], d_j[y0 + 1, x0], d_j[y0 + 1, x0 + 1]], 1).astype(np.float64)
-    smooth = (corners > 0).all(1) & (corners.max(1) - corners.min(1) < 0.02 * corners.max(1))
-    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-    weights = np.concatenate([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy], 1)
-    inv = (weights * np.where(corners > 0, 1 / np.maximum(corners, 1e-9), 0)).sum(1)
-    dz = np.abs(1 / inv[smooth] - zp[smooth])
-    return dz[dz < 0.02 * zp[smooth]]
+    as_view = lambda w2c, K, d: {"w2c": w2c, "K": K, "depth": d, "normal": None, "instance": None}
+    return reprojection_errors(as_view(w2c_i, K_i, np.where(mask, d_i, 0)), as_view(w2c_j, K_j, d_j))
 
 
 def test_pair_txt_ranks_neighbours_above_the_opposite_view(mvs_dataset, tmp_path):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..cameras import invert_rigid
+from ..cameras import backproject
 from ..imageio import read_exr, read_png
 from ..scene_reader import complete_scenes, load_view, scene_json
 from ..writers.atomic import atomic_write_bytes
@@ -23,15 +23,6 @@ def ply_bytes(points: np.ndarray) -> bytes:
     return ("\n".join(header) + "\n").encode() + points.tobytes()
 
 
-def _points(depth, K, w2c, stride):
-    v, u = np.nonzero(depth > 0)
-    v, u = v[::stride], u[::stride]
-    z = depth[v, u].astype(np.float64)
-    cam = np.stack([(u - K[0, 2]) / K[0, 0] * z, (v - K[1, 2]) / K[1, 1] * z, z], 1)
-    c2w = invert_rigid(w2c)
-    return cam @ c2w[:3, :3].T + c2w[:3, 3], v, u
-
-
 def scene_points(scene: Path, stride: int = 1) -> np.ndarray:
     out = []
     for k, name in enumerate(scene_json(scene)["views"]):
@@ -43,7 +34,8 @@ def scene_points(scene: Path, stride: int = 1) -> np.ndarray:
             back = read_exr(back_path)["Z"]
             layers.append((np.where(back > view.depth + 1e-6, back, 0.0), 0))   # zero-thickness pixels add nothing
         for depth, visible in layers:
-            xyz, v, u = _points(depth, view.K, view.world_to_camera, stride)
+            xyz, v, u = backproject(depth, view.K, view.world_to_camera)
+            xyz, v, u = xyz[::stride], v[::stride], u[::stride]
             rec = np.zeros(len(xyz), dtype=FIELDS)
             rec["x"], rec["y"], rec["z"] = xyz.T
             rec["instance"], rec["semantic"], rec["material"] = view.instance[v, u], semantic[v, u], view.material[v, u]

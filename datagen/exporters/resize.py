@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 from PIL import Image
 
+from ..cameras import sample_depth
+
 
 def fit(rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, size: tuple[int, int]):
     """(rgb, depth, K) of the view resized to cover `size` (W, H) and centre-cropped to it."""
@@ -33,16 +35,10 @@ def fit(rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, size: tuple[int, int]
     return np.ascontiguousarray(rgb_out), np.ascontiguousarray(depth_out), K_out
 
 
-def resample_depth(depth: np.ndarray, xs: np.ndarray, ys: np.ndarray, smooth_rel: float = 0.02) -> np.ndarray:
+def resample_depth(depth: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
     """Depth at source coordinates xs (columns) x ys (rows): bilinear in 1/z on smooth patches, else nearest."""
     h0, w0 = depth.shape
     x, y = np.meshgrid(xs, ys)
     nearest = depth[np.clip(np.round(y).astype(int), 0, h0 - 1), np.clip(np.round(x).astype(int), 0, w0 - 1)]
-    x0 = np.clip(np.floor(x).astype(int), 0, w0 - 2)
-    y0 = np.clip(np.floor(y).astype(int), 0, h0 - 2)
-    fx, fy = np.clip(x - x0, 0, 1), np.clip(y - y0, 0, 1)
-    c = np.stack([depth[y0, x0], depth[y0, x0 + 1], depth[y0 + 1, x0], depth[y0 + 1, x0 + 1]]).astype(np.float64)
-    smooth = (c > 0).all(0) & (c.max(0) - c.min(0) < smooth_rel * c.max(0)) & (nearest > 0)
-    inv = 1 / np.where(c > 0, c, 1.0)
-    blended = ((1 - fx) * (1 - fy) * inv[0] + fx * (1 - fy) * inv[1] + (1 - fx) * fy * inv[2] + fx * fy * inv[3])
-    return np.where(smooth, 1 / blended, nearest).astype(np.float32)
+    z, smooth = sample_depth(depth, x, y)
+    return np.where(smooth & (nearest > 0), z, nearest).astype(np.float32)

@@ -6,21 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..cameras import invert_rigid
+from ..cameras import backproject, invert_rigid
 from ..scene_reader import View
 
 THETA0, SIGMA1, SIGMA2 = 5.0, 1.0, 10.0
-
-
-def _points(view: View, max_points: int) -> np.ndarray:
-    v, u = np.nonzero(view.depth > 0)
-    step = max(1, len(u) // max_points)
-    u, v = u[::step], v[::step]
-    z = view.depth[v, u].astype(np.float64)
-    K = view.K
-    cam = np.stack([(u - K[0, 2]) / K[0, 0] * z, (v - K[1, 2]) / K[1, 1] * z, z], axis=1)
-    c2w = invert_rigid(view.world_to_camera)
-    return cam @ c2w[:3, :3].T + c2w[:3, 3]
 
 
 def covisible(points: np.ndarray, view: View, rel_tol: float = 0.01) -> np.ndarray:
@@ -50,7 +39,7 @@ def pair_scores(views: list[View], max_points: int = 20000) -> np.ndarray:
     n = len(views)
     scores = np.zeros((n, n))
     for i, ref in enumerate(views):
-        points = _points(ref, max_points)
+        points, _, _ = backproject(ref.depth, ref.K, ref.world_to_camera, max_points)
         to_i = centres[i] - points
         for j, src in enumerate(views):
             if i == j:
