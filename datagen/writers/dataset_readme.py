@@ -20,6 +20,10 @@ Written by datagen {version}. Conventions (they hold for every scene here):
   uint16 (ids in classes.json), `material.png` uint8 (0 none, 1 diffuse, 2 specular, 3 transparent,
   4 soft plastic, 5 hard plastic).
 - `rgb.png`: 8-bit sRGB of exposure x linear radiance (scene.json `render.exposure`), clipped to [0, 1].
+- One folder per view: `cam0`, or `view0` .. `view5` for a multi-view rig (all share K).
+- When the recipe asks: `depth_back.exr` (z where the ray leaves the first-hit object; 0 object depth on open
+  surfaces), `object_depth.exr` (= depth_back - depth), `depth_sensor.exr` (simulated sensor depth, 0 = hole)
+  with `ir_left.png` / `ir_right.png` (its active-stereo pair).
 - `scene.json`: the full scene description; object `pose` maps the catalog mesh (after `scale`) to world.
   `datagen rerender scene.json --out DIR` re-renders a scene exactly.
 - `runs/*.jsonl`: one line per generated scene (attempts, seconds per stage, failures with reasons).
