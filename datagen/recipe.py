@@ -29,6 +29,14 @@ def D(lo: float | None = None, hi: float | None = None, size: int = 1, strict_lo
                      AfterValidator(partial(check_dist, lo=lo, hi=hi, size=size, strict_lo=strict_lo))]
 
 
+def whole_numbers(dist: Dist, what: str) -> Dist:
+    """A count's distribution must only produce whole numbers."""
+    low, high = dist.bounds()
+    if isinstance(dist, Uniform) or any(x != math.floor(x) for x in (*low, *high)):
+        raise ValueError(f"{what} must be whole numbers: use randint, choice or a constant")
+    return dist
+
+
 class RenderCfg(Frozen):
     spp: int = Field(64, gt=0)
     max_depth: int = Field(16, ge=1, description="path length; glass needs 12+")
@@ -105,10 +113,7 @@ class ObjectsCfg(Frozen):
     @field_validator("count")
     @classmethod
     def _integer_count(cls, v):
-        low, high = v.bounds()
-        if isinstance(v, Uniform) or any(x != math.floor(x) for x in (*low, *high)):
-            raise ValueError("object count must be whole numbers: use randint, choice or a constant")
-        return v
+        return whole_numbers(v, "object count")
 
 
 def _spectrum(value: Any) -> Any:
@@ -162,10 +167,7 @@ class PanelsCfg(EmitterCfg):
     @field_validator("count")
     @classmethod
     def _integer_count(cls, v):
-        low, high = v.bounds()
-        if isinstance(v, Uniform) or any(x != math.floor(x) for x in (*low, *high)):
-            raise ValueError("panel count must be whole numbers: use randint, choice or a constant")
-        return v
+        return whole_numbers(v, "panel count")
 
 
 class LightingCfg(Frozen):

@@ -9,22 +9,12 @@ import argparse
 
 import numpy as np
 
-from bench_integrator import benchmark_scene, rel_mse, render
+from bench_integrator import benchmark_scene, load_with, rel_mse, render
 from datagen import backend
 
 
 def load(scene_dict, integrator="datagen_path", max_depth=16, sampler="independent"):
-    import mitsuba as mi
-
-    from datagen.integrator import register
-
-    register()
-    d = dict(scene_dict)
-    d["integrator"] = {"type": integrator, "max_depth": max_depth, "rr_depth": 8}
-    for key, value in d.items():
-        if key.startswith("sensor_") and isinstance(value, dict):
-            d[key] = {**value, "sampler": {"type": sampler}}
-    return mi.load_dict(d, optimize=False)
+    return load_with(scene_dict, integrator, max_depth, sampler)
 
 
 def measure(scene, ref, spp, repeats=2):
