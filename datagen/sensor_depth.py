@@ -16,6 +16,7 @@ import numpy as np
 from .assets import Catalog
 from .cameras import mitsuba_to_world
 from .mitsuba_scene import build_scene_dict, sensor_dict
+from .spectra import SRGB_LUMINANCE
 from .spec import ActiveStereoSpec, CameraSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec
 
 EMITTER_KEYS = ("environment", "light")
@@ -66,7 +67,7 @@ def ir_scene_dict(spec: SceneSpec, catalog: Catalog, camera: CameraSpec, cfg: Ac
 
 def _grey8(linear: np.ndarray) -> np.ndarray:
     """Luminance with auto exposure (99.5th percentile -> 255), as an IR camera's 8-bit image."""
-    y = linear[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
+    y = linear[..., :3] @ SRGB_LUMINANCE
     top = max(float(np.percentile(y, 99.5)), 1e-6)
     return np.round(np.clip(y / top, 0, 1) ** (1 / 2.2) * 255).astype(np.uint8)
 

@@ -19,6 +19,7 @@ STEP = 5.0
 XYZ_TO_SRGB = np.array([[3.240479, -1.537150, -0.498535],
                         [-0.969256, 1.875991, 0.041556],
                         [0.055648, -0.204043, 1.057311]])
+SRGB_LUMINANCE = np.array([0.2126, 0.7152, 0.0722])     # linear sRGB -> Y (Rec. 709 primaries)
 NAMED_KINDS = ("rgb", "blackbody")   # plus every illuminant in materials/illuminants.yaml
 
 

@@ -12,6 +12,7 @@ from PIL import Image, ImageDraw
 from .imageio import read_exr, read_png
 from .scene_reader import complete_scenes, scene_json
 from .spec import MATERIAL_CLASSES
+from .spectra import SRGB_LUMINANCE
 from .writers.atomic import atomic_write_bytes, atomic_write_text
 
 DEPTH_BINS = np.linspace(0.0, 3.0, 31)      # m
@@ -50,7 +51,7 @@ def dataset_stats(root: Path) -> dict:
             if (vdir / "barrier_mask.png").is_file():
                 barrier_px += int((read_png(vdir / "barrier_mask.png") > 0).sum())
             rgb = read_png(vdir / "rgb.png")[..., :3].astype(np.float64)
-            bright_hist += np.histogram(rgb @ np.array([0.2126, 0.7152, 0.0722]), bins=BRIGHTNESS_BINS)[0]
+            bright_hist += np.histogram(rgb @ SRGB_LUMINANCE, bins=BRIGHTNESS_BINS)[0]
     return {
         "scenes": len(scenes), "views": views,
         "items_per_category": dict(sorted(categories.items())),
