@@ -23,6 +23,22 @@ def look_at(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
     return invert_rigid(c2w)
 
 
+def stereo_right(world_to_camera_left: np.ndarray, baseline: float) -> np.ndarray:
+    """The right camera of a rectified pair: `baseline` along the left camera's +x, same orientation
+    (world_to_camera_right = [I | (-b, 0, 0)] . world_to_camera_left, DESIGN.md)."""
+    shift = np.eye(4)
+    shift[0, 3] = -baseline
+    return shift @ np.asarray(world_to_camera_left, dtype=np.float64)
+
+
+def roll(world_to_camera: np.ndarray, degrees: float) -> np.ndarray:
+    """The same camera turned by `degrees` about its optical axis."""
+    a = math.radians(degrees)
+    r = np.eye(4)
+    r[:2, :2] = [[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]
+    return r @ np.asarray(world_to_camera, dtype=np.float64)
+
+
 def invert_rigid(m: np.ndarray) -> np.ndarray:
     r, t = m[:3, :3], m[:3, 3]
     out = np.eye(4)

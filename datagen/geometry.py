@@ -8,6 +8,7 @@ import numpy as np
 import trimesh
 
 from .assets import Catalog, Part, primitive_part
+from .assets.primitives import box_uv
 from .assets.inertia import MassProperties, mass_properties
 from .spec import ObjectSpec, Primitive
 
@@ -47,11 +48,13 @@ def tote_boxes(inner: tuple[float, float, float], t: float) -> tuple[Box, ...]:
 
 
 def boxes_part(boxes: tuple[Box, ...]) -> Part:
+    """One mesh of several boxes, box-projected uv over the whole (one texel density on every box)."""
     parts = [primitive_part("box", tuple(2 * np.asarray(b.half))) for b in boxes]
     offsets = np.cumsum([0] + [len(p.vertices) for p in parts[:-1]])
-    return Part(name="tote", vertices=np.vstack([p.vertices + b.centre for p, b in zip(parts, boxes)]),
-                faces=np.vstack([p.faces + o for p, o in zip(parts, offsets)]),
-                normals=np.vstack([p.normals for p in parts]))
+    vertices = np.vstack([p.vertices + b.centre for p, b in zip(parts, boxes)])
+    normals = np.vstack([p.normals for p in parts])
+    return Part(name="boxes", vertices=vertices, faces=np.vstack([p.faces + o for p, o in zip(parts, offsets)]),
+                normals=normals, uv=box_uv(vertices, normals))
 
 
 def _solid(part: Part, **kw) -> ObjectGeometry:
@@ -63,10 +66,18 @@ def primitive_geometry(p: Primitive) -> ObjectGeometry:
     if p.type == "tote":
         boxes = tote_boxes(p.inner_size, p.wall_thickness)
         return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)
+    if p.type == "boxes":
+        boxes = tuple(Box(tuple(c), tuple(h)) for c, h in p.boxes)
+        return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)
+    if p.type == "sdf":
+        from .sdf_model import read_sdf
+
+        model = read_sdf(p.path)
+        return ObjectGeometry(model.parts, (None,) * len(model.parts), boxes=model.boxes)
     if p.type == "sphere":
         return _solid(primitive_part("sphere", (2 * p.radius,) * 3), sphere_radius=p.radius)
-    if p.type == "box":
-        return _solid(primitive_part("box", p.size))
+    if p.type == "box":   # static boxes (shelf frames) collide as their box
+        return _solid(primitive_part("box", p.size), boxes=(Box((0.0, 0.0, 0.0), tuple(s / 2 for s in p.size)),))
     if p.type == "cylinder":
         return _solid(primitive_part("cylinder", (2 * p.radius, 2 * p.radius, p.height)))
     raise ValueError(f"unknown primitive {p.type!r}")

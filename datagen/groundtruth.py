@@ -18,6 +18,9 @@ class GroundTruth:
     material: np.ndarray   # H x W uint8
     normal: np.ndarray     # H x W x 3 float32, unit, OpenCV camera frame, facing the camera; 0 where no hit
     depth_back: np.ndarray | None = None   # H x W float32 z where the ray leaves the first-hit object
+    depth_first: np.ndarray | None = None  # H x W float32 z of the first surface of any kind (scenes with barriers)
+    barrier_mask: np.ndarray | None = None # H x W uint8 1 where depth_first hit an ignored barrier
+    disparity: np.ndarray | None = None    # H x W float32 fx * baseline / depth (stereo views), 0 where no hit
 
 
 @dataclass(frozen=True)
@@ -78,7 +81,7 @@ def object_scene(loaded: LoadedScene, instance: int, shape_indices: np.ndarray):
     import mitsuba as mi
 
     if instance not in loaded.object_scenes:
-        shapes = loaded.scene.shapes()
+        shapes = loaded.truth_scene.shapes()
         loaded.object_scenes[instance] = mi.load_dict({"type": "scene", **{f"part{k}": shapes[int(i)]
                                                                            for k, i in enumerate(shape_indices)}})
     return loaded.object_scenes[instance]
@@ -92,7 +95,7 @@ def exit_depth(loaded: LoadedScene, instance_of: np.ndarray, origin: np.ndarray,
     scan), an open surface (the floor, a single sheet) or more than MAX_CROSSINGS crossings give
     depth_back = depth."""
     unit = directions / np.linalg.norm(directions, axis=1, keepdims=True)
-    n_shapes = len(loaded.scene.shapes())
+    n_shapes = len(loaded.truth_scene.shapes())
     back = np.where(first.valid, (first.points - origin) @ forward, 0.0)
     target = np.where(first.valid, instance_of[np.where(first.shape >= 0, first.shape, -1)], -1)
     entering = first.valid & (np.sum(first.normals * unit, axis=1) < 0)
@@ -111,26 +114,49 @@ def exit_depth(loaded: LoadedScene, instance_of: np.ndarray, origin: np.ndarray,
     return back
 
 
-def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> GroundTruth:
-    H, W = camera.height, camera.width
-    K = np.asarray(camera.K)
-    w2c = np.asarray(camera.world_to_camera)
-    origin, directions = pixel_rays(K, w2c, W, H)
-    hits = intersect(loaded.scene, origin, directions)
-
-    shapes = loaded.scene.shapes()
-    table = np.zeros((len(shapes) + 1, 3), dtype=np.int64)   # last row: no hit
+def label_table(loaded: LoadedScene, scene) -> np.ndarray:
+    """(instance, semantic, material) per shape index of `scene`, plus a last row of zeros for "no hit"."""
+    shapes = scene.shapes()
+    table = np.zeros((len(shapes) + 1, 3), dtype=np.int64)
     for k, s in enumerate(shapes):
         label = loaded.labels.get(s.id())
         if label is None:
             raise KeyError(f"shape {s.id()!r} has no ground-truth label")
         table[k] = (label.instance, label.semantic, label.material)
-    rows = np.where(hits.valid, hits.shape, len(shapes))
+    return table
+
+
+def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.ndarray):
+    """(depth_first, barrier_mask) flat: the first surface of any kind, and where it was an ignored barrier.
+    Where no ignored barrier is hit first, the first surface is the `depth` surface itself, so depth_first
+    takes depth's value there exactly."""
+    hits = intersect(loaded.scene, origin, directions)
+    table = label_table(loaded, loaded.scene)
+    instance = table[np.where(hits.valid, hits.shape, len(table) - 1), 0]
+    ignored = [b.instance_id for b in loaded.spec.barriers if b.ignored]
+    z = (hits.points - origin) @ forward
+    mask = hits.valid & (z > 0) & np.isin(instance, ignored)
+    return np.where(mask, z, depth), mask
+
+
+def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> GroundTruth:
+    """Ground truth of one view: `depth` and the labels from the scene less its ignored barriers (DESIGN.md's
+    policy), depth_first and barrier_mask from the full scene, disparity for stereo views."""
+    H, W = camera.height, camera.width
+    K = np.asarray(camera.K)
+    w2c = np.asarray(camera.world_to_camera)
+    origin, directions = pixel_rays(K, w2c, W, H)
+    scene = loaded.truth_scene
+    hits = intersect(scene, origin, directions)
+
+    table = label_table(loaded, scene)
+    rows = np.where(hits.valid, hits.shape, len(table) - 1)
     labels = table[rows]
 
     forward = w2c[2, :3]
     z = (hits.points - origin) @ forward
     valid = hits.valid & (z > 0)
+    depth = np.where(valid, z, 0.0)
     n_cam = hits.normals @ w2c[:3, :3].T
     n_cam /= np.maximum(np.linalg.norm(n_cam, axis=1, keepdims=True), 1e-12)
     p_cam = (hits.points - origin) @ w2c[:3, :3].T
@@ -142,9 +168,18 @@ def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> G
         instance_of[-1] = -1
         back = exit_depth(loaded, instance_of, origin, directions, hits, forward)
         back = np.where(valid, np.maximum(back, z), 0.0).astype(np.float32).reshape(H, W)
+    first = mask = None
+    if loaded.spec.barriers:
+        first, mask = first_surface(loaded, origin, directions, forward, depth)
+        first, mask = first.astype(np.float32).reshape(H, W), mask.astype(np.uint8).reshape(H, W)
+    depth = depth.astype(np.float32).reshape(H, W)
+    disparity = None
+    if camera.baseline is not None:
+        with np.errstate(divide="ignore"):
+            disparity = np.where(depth > 0, K[0, 0] * camera.baseline / depth.astype(np.float64), 0.0).astype(np.float32)
     return GroundTruth(
-        depth_back=back,
-        depth=np.where(valid, z, 0.0).astype(np.float32).reshape(H, W),
+        depth_back=back, depth_first=first, barrier_mask=mask, disparity=disparity,
+        depth=depth,
         instance=np.where(valid, labels[:, 0], 0).astype(np.uint16).reshape(H, W),
         semantic=np.where(valid, labels[:, 1], 0).astype(np.uint16).reshape(H, W),
         material=np.where(valid, labels[:, 2], 0).astype(np.uint8).reshape(H, W),

@@ -25,6 +25,10 @@ def write_depth(path: Path, depth: np.ndarray) -> None:
     write_exr(path, {"Z": depth})
 
 
+def write_disparity(path: Path, disparity: np.ndarray) -> None:
+    write_exr(path, {"D": disparity})
+
+
 def write_rgb_exr(path: Path, rgb: np.ndarray) -> None:
     write_exr(path, {"R": rgb[..., 0], "G": rgb[..., 1], "B": rgb[..., 2]})
 

@@ -5,6 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assets import Catalog, Part
+from .barriers import barrier_part
 from .cameras import mitsuba_to_world
 from .geometry import object_geometry
 from .emitters import emission_dict, environment_dict, film_dict, panel_dict
@@ -25,6 +26,10 @@ class Label:
 
 def shape_key(instance_id: int) -> str:
     return f"obj_{instance_id:05d}"
+
+
+def barrier_key(instance_id: int) -> str:
+    return f"barrier_{instance_id:05d}"
 
 
 def _mesh(name: str, part: Part, pose: np.ndarray, bsdf: dict):
@@ -113,6 +118,11 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
             scene[part_key] = _mesh(part_key, part, pose, to_mitsuba(obj.material, part, texture))
             labels[part_key] = Label(obj.instance_id, obj.semantic_id, part_class(obj.material, part))
 
+    for barrier in spec.barriers:
+        key = barrier_key(barrier.instance_id)
+        scene[key] = _mesh(key, barrier_part(barrier), np.eye(4), to_mitsuba(barrier.material))
+        labels[key] = Label(barrier.instance_id, barrier.semantic_id, barrier.material_class)
+
     light = spec.lights.sphere
     if light is not None:
         scene["light"] = {"type": "sphere", "center": list(light.position), "radius": light.radius,
@@ -157,6 +167,13 @@ def integrator_dict(spec: SceneSpec, scene: dict) -> dict:
 
         register()
     return {"type": name, "max_depth": spec.render.max_depth, "rr_depth": 8}
+
+
+def without_barriers(scene: dict, spec: SceneSpec, only_ignored: bool = False) -> dict:
+    """The same scene dict less its barrier shapes (or only the ignored ones); meshes are shared, not copied, and
+    the integrator stays the one the full scene chose, so paired renders differ only by the barriers."""
+    drop = {barrier_key(b.instance_id) for b in spec.barriers if b.ignored or not only_ignored}
+    return {k: v for k, v in scene.items() if k not in drop}
 
 
 def _class_id(spec: SceneSpec, name: str) -> int:

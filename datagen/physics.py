@@ -92,6 +92,8 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
             shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=box.half, physicsClientId=client)
             p.createMultiBody(0, shape, basePosition=apply(pose, np.array([box.centre]))[0].tolist(),
                               baseOrientation=matrix_to_quat(pose[:3, :3]).tolist(), physicsClientId=client)
+    for container in spec.containers:
+        _front_plate(container, client)
     bodies = {}
     for obj in spec.items():
         c = collider(object_geometry(obj, catalog))
@@ -102,6 +104,19 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
         p.changeDynamics(body, -1, localInertiaDiagonal=c.inertia.tolist(), physicsClientId=client)
         bodies[obj.instance_id] = (body, c)
     return bodies
+
+
+FRONT_PLATE = 0.02      # m thick collision-only plate over a compartment's opening while items settle
+
+
+def _front_plate(container, client: int) -> None:
+    """Close a shelf compartment's open front for physics only (its bands hold items in the real thing), so
+    nothing settles protruding through the front plane."""
+    lo, hi = np.asarray(container.lo), np.asarray(container.hi)
+    half = [(hi[0] - lo[0]) / 2, FRONT_PLATE / 2, (hi[2] - lo[2]) / 2]
+    centre = [(hi[0] + lo[0]) / 2, lo[1] - FRONT_PLATE / 2, (hi[2] + lo[2]) / 2]
+    shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
+    p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client)
 
 
 def set_friction(bodies, friction: float, rolling_friction: float, client: int) -> None:
@@ -143,9 +158,9 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
         steps=step, settled=True, require_inside=cfg.require_inside, time_step=cfg.time_step, friction=cfg.friction,
         rolling_friction=cfg.rolling_friction)})
     if cfg.require_inside and any(o.role == "container" for o in spec.objects):
-        outside = outside_container(settled_spec, catalog, cfg.containment_tolerance)
+        outside = items_outside(settled_spec, catalog, cfg.containment_tolerance)
         if outside:
-            raise SceneRejected(f"items {outside} ended outside the tote")
+            raise SceneRejected(f"items {outside} ended outside their {'compartment' if spec.containers else 'tote'}")
     else:
         strays = scattered(settled_spec, catalog, cfg.scatter_limit)
         if strays:
@@ -179,6 +194,30 @@ def outside_container(spec: SceneSpec, catalog: Catalog, tolerance: float) -> li
         inside = (np.all(np.abs(lo[:2]) <= inner[:2] / 2 + tolerance) and np.all(np.abs(hi[:2]) <= inner[:2] / 2 + tolerance)
                   and lo[2] >= -tolerance and com[2] <= inner[2])
         if not inside:
+            bad.append(obj.instance_id)
+    return bad
+
+
+def items_outside(spec: SceneSpec, catalog: Catalog, tolerance: float) -> list[int]:
+    """Items outside what holds them: their shelf compartment in shelf scenes, else the tote."""
+    if spec.containers:
+        return outside_compartment(spec, catalog, tolerance)
+    return outside_container(spec, catalog, tolerance)
+
+
+def outside_compartment(spec: SceneSpec, catalog: Catalog, tolerance: float) -> list[int]:
+    """Items of a shelf scene whose hull reaches outside their compartment's free space (front plane included)."""
+    boxes = {c.container_id: (np.asarray(c.lo) - tolerance, np.asarray(c.hi) + tolerance) for c in spec.containers}
+    bad = []
+    for obj in spec.items():
+        lo, hi = boxes[obj.container_id]
+        c = collider(object_geometry(obj, catalog))
+        if c.sphere_radius is not None:
+            centre = np.asarray(obj.pose)[:3, 3]
+            pts = np.array([centre - c.sphere_radius, centre + c.sphere_radius])
+        else:
+            pts = apply(np.asarray(obj.pose), c.hull_vertices)
+        if (pts < lo).any() or (pts > hi).any():
             bad.append(obj.instance_id)
     return bad
 

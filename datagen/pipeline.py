@@ -45,15 +45,16 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         loaded = load(spec, catalog)
     with timer.stage("render"):
         images = render_views(loaded)
+        paired = render_views(loaded, loaded.nobarrier) if loaded.nobarrier is not None else [None] * len(images)
     views = []
-    for k, (camera, rgb) in enumerate(zip(spec.cameras, images)):
+    for k, (camera, rgb, rgb_nobarrier) in enumerate(zip(spec.cameras, images, paired)):
         with timer.stage("ground_truth"):
             gt = cast(loaded, camera, depth_back=spec.render.depth_back)
         sensor = None
         if spec.sensor is not None:
             with timer.stage("sensor_depth"):
                 sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
-        views.append(ViewSample(camera, rgb, gt, sensor))
+        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier))
     return Sample(spec, tuple(views))
 
 

@@ -1,4 +1,5 @@
-"""Contact sheets: per scene one PNG with RGB, colour-mapped depth, instance and material masks side by side."""
+"""Contact sheets: per scene one PNG with RGB, colour-mapped depth, instance and material masks side by side (with
+the paired render, depth_first and barrier mask in barrier scenes), and a sheet of its container crops."""
 from __future__ import annotations
 
 import json
@@ -42,35 +43,63 @@ def colour_ids(ids: np.ndarray) -> np.ndarray:
     return out
 
 
-def contact_sheet(scene: Path) -> Image.Image:
-    spec = json.loads((scene / "scene.json").read_text())
-    rows = []
-    for view in spec["views"]:
-        vdir = scene / view
-        rgb = read_png(vdir / "rgb.png")[..., :3]
-        depth = read_exr(vdir / "depth.exr")["Z"]
-        tiles = [rgb, colour_depth(depth), colour_ids(read_png(vdir / "instance.png")),
-                 MATERIAL_COLOURS[np.clip(read_png(vdir / "material.png"), 0, 5)]]
-        if (vdir / "depth_sensor.exr").is_file():   # holes (black) where a real sensor would have none
-            tiles.append(colour_depth(read_exr(vdir / "depth_sensor.exr")["Z"], reference=depth))
-        rows.append(np.concatenate(tiles, axis=1))
-    sheet = np.concatenate(rows, axis=0)
-    image = Image.fromarray(sheet)
-    row_height = rows[0].shape[0]
+def _tiles(vdir: Path) -> list[tuple[str, np.ndarray]]:
+    """(label, image) of a view: RGB (and without barriers), depth (and depth_first, the barrier mask), masks."""
+    depth = read_exr(vdir / "depth.exr")["Z"]
+    tiles = [("rgb", read_png(vdir / "rgb.png")[..., :3])]
+    if (vdir / "rgb_nobarrier.png").is_file():
+        tiles.append(("rgb without barrier", read_png(vdir / "rgb_nobarrier.png")[..., :3]))
+    tiles.append(("depth (near=bright)", colour_depth(depth)))
+    if (vdir / "depth_first.exr").is_file():
+        tiles.append(("depth_first", colour_depth(read_exr(vdir / "depth_first.exr")["Z"], reference=depth)))
+        mask = read_png(vdir / "barrier_mask.png") > 0
+        tiles.append(("barrier_mask", np.repeat(mask[..., None] * np.uint8(255), 3, axis=-1)))
+    tiles += [("instance", colour_ids(read_png(vdir / "instance.png"))),
+              ("material", MATERIAL_COLOURS[np.clip(read_png(vdir / "material.png"), 0, 5)])]
+    if (vdir / "depth_sensor.exr").is_file():   # holes (black) where a real sensor would have none
+        tiles.append(("sensor depth (holes black)", colour_depth(read_exr(vdir / "depth_sensor.exr")["Z"], reference=depth)))
+    return tiles
+
+
+def _fit(image: Image.Image, row_height: int) -> Image.Image:
     if row_height < 256:     # tiny test renders are enlarged to ~256 px per row
         scale = 256 // row_height
-        image = image.resize((sheet.shape[1] * scale, sheet.shape[0] * scale), Image.NEAREST)
-    elif row_height > 384:   # large multi-view renders shrink to ~384 px per row
+        return image.resize((image.width * scale, image.height * scale), Image.NEAREST)
+    if row_height > 384:     # large renders shrink to ~384 px per row
         shrink = -(-row_height // 384)
-        image = image.resize((sheet.shape[1] // shrink, sheet.shape[0] // shrink), Image.BOX)
+        return image.resize((image.width // shrink, image.height // shrink), Image.BOX)
+    return image
+
+
+def contact_sheet(scene: Path) -> Image.Image:
+    spec = json.loads((scene / "scene.json").read_text())
+    rows, names = [], []
+    for view in spec["views"]:
+        tiles = _tiles(scene / view)
+        names = [name for name, _ in tiles]
+        rows.append(np.concatenate([t for _, t in tiles], axis=1))
+    image = _fit(Image.fromarray(np.concatenate(rows, axis=0)), rows[0].shape[0])
     draw = ImageDraw.Draw(image)
-    names = ["rgb", "depth (near=bright)", "instance", "material"]
-    if len(tiles) == 5:
-        names.append("sensor depth (holes black)")
     tile_w = image.width // len(names)
     for k, name in enumerate(names):
         draw.text((k * tile_w + 4, 4), name, fill=(255, 255, 255))
     return image
+
+
+def crop_sheet(scene: Path, height: int = 192) -> Image.Image | None:
+    """Every container crop of a scene's first view, with barriers (top) and without (bottom), `height` px tall."""
+    spec = json.loads((scene / "scene.json").read_text())
+    columns = []
+    for crop in spec.get("crops", []):
+        vdir = scene / "crops" / f"c{crop['container_id']:03d}" / crop["view"]
+        pair = [read_png(vdir / name)[..., :3] for name in ("rgb.png", "rgb_nobarrier.png") if (vdir / name).is_file()]
+        tile = Image.fromarray(np.concatenate(pair, axis=0))
+        tile = tile.resize((max(1, round(tile.width * height * len(pair) / tile.height)), height * len(pair)), Image.BOX)
+        ImageDraw.Draw(tile).text((4, 4), f"c{crop['container_id']} bands {crop['band_count']}", fill=(255, 255, 255))
+        columns.append(np.asarray(tile))
+    if not columns:
+        return None
+    return Image.fromarray(np.concatenate(columns, axis=1))
 
 
 def write_previews(directory: Path) -> list[Path]:
@@ -86,4 +115,8 @@ def write_previews(directory: Path) -> list[Path]:
         contact_sheet(scene).save(tmp, format="PNG")
         tmp.replace(path)
         paths.append(path)
+        crops = crop_sheet(scene)
+        if crops is not None:
+            crops.save(tmp, format="PNG")
+            tmp.replace(out / f"{scene.name}_crops.png")
     return paths

@@ -70,6 +70,12 @@ class RigCfg(Frozen):
                                                                      "explicit camera positions (m), instead of a ring")
 
 
+class StereoCfg(Frozen):
+    """A rectified pair (views left, right): the right camera sits `baseline` along the left camera's +x."""
+
+    baseline: D(lo=0, strict_lo=True) = Constant(value=0.075)     # m
+
+
 class CameraCfg(Frozen):
     resolution: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (256, 256)
     fov_deg: float = Field(55.0, gt=0, lt=180, description="horizontal field of view")
@@ -77,6 +83,13 @@ class CameraCfg(Frozen):
     xy_jitter: D(size=2) = Constant(value=(0.0, 0.0))
     target_jitter: D(size=3) = Constant(value=(0.0, 0.0, 0.0))
     rig: RigCfg | None = Field(None, description="a multi-view rig (views view0..); replaces the single cam0")
+    stereo: StereoCfg | None = Field(None, description="a stereo pair (views left, right) instead of cam0")
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if self.rig is not None and self.stereo is not None:
+            raise ValueError("choose a multi-view rig or a stereo pair, not both")
+        return self
 
 
 class ToteCfg(Frozen):
@@ -216,8 +229,90 @@ class SensorDepthCfg(Frozen):
     noise: NoiseCfg | None = None
 
 
+def _family_weights(v: dict[str, float]) -> dict[str, float]:
+    if any(w < 0 for w in v.values()) or sum(v.values()) <= 0:
+        raise ValueError("material weights must be >= 0 and not all zero")
+    return v
+
+
+FamilyWeights = Annotated[dict[str, float], Field(min_length=1), AfterValidator(_family_weights)]
+
+
+class BinsCfg(Frozen):
+    """The procedural shelf: a grid of open-front compartments (bays across, rows up), a back panel and a frame."""
+
+    bays: D(lo=1) = Choice(choice=[2, 3])
+    rows: D(lo=1) = Choice(choice=[2, 3])
+    width: D(lo=0.05) = Uniform(uniform=(0.22, 0.38))             # m inside, drawn per bay
+    height: D(lo=0.05) = Uniform(uniform=(0.17, 0.26))            # m inside, drawn per row
+    depth: D(lo=0.05) = Uniform(uniform=(0.28, 0.4))              # m inside, one per shelf
+    base_height: D(lo=0) = Uniform(uniform=(0.1, 0.5))            # m from the floor to the lowest compartment
+    kinds: dict[Literal["fabric", "hard"], float] = Field(default_factory=lambda: {"fabric": 1.0, "hard": 1.0},
+                                                            description="weights of fabric bins and hard shelves")
+    fabric_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.003, 0.006))
+    hard_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.012, 0.02))
+    fabric_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 1.0})
+    hard_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 2.0, "specular": 1.0},
+                                          description="hard shelves, and a shelf model's surfaces")
+    frame_color: D(lo=0, hi=1, size=3) = Uniform(uniform=((0.05, 0.05, 0.05), (0.5, 0.5, 0.5)))
+
+    @field_validator("bays", "rows")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "bays and rows")
+
+
+class BandsCfg(Frozen):
+    """Translucent elastic bands across each compartment's opening, anchored at its sides."""
+
+    count: D(lo=0) = Choice(choice=[0, 1, 2, 2, 3])
+    width: D(lo=0, strict_lo=True) = Uniform(uniform=(0.01, 0.03))
+    thickness: D(lo=0, strict_lo=True) = Uniform(uniform=(0.0005, 0.002))
+    sag: D(lo=0) = Uniform(uniform=(0.0, 0.012))                 # m the middle hangs down
+    bow: D(lo=0) = Uniform(uniform=(0.0, 0.008))                 # m the middle bulges towards the camera
+    twist_deg: D() = Uniform(uniform=(-25.0, 25.0))              # cross-section turn at the middle
+    front_gap: float = Field(0.006, ge=0, description="m in front of the compartment's opening plane")
+    materials: FamilyWeights = Field(default_factory=lambda: {"soft_plastic/hazy": 3.0, "soft_plastic/clear": 1.0})
+
+    @field_validator("count")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "band count")
+
+
+class ShelfViewCfg(Frozen):
+    """Where the (stereo) camera stands: in front of a random compartment, looking into the shelf (+y)."""
+
+    distance: D(lo=0, strict_lo=True) = Uniform(uniform=(0.75, 1.05))   # m from the shelf face
+    eye_jitter: D(size=3) = Uniform(uniform=((-0.08, -0.05, -0.08), (0.08, 0.05, 0.08)))
+    target_jitter: D(size=3) = Uniform(uniform=((-0.05, 0.0, -0.05), (0.05, 0.0, 0.05)))
+    roll_deg: D() = Uniform(uniform=(-2.0, 2.0))
+
+
+class CropsCfg(Frozen):
+    margin: float = Field(0.1, ge=0, le=1, description="share of the compartment's image size added on each side")
+    min_size: int = Field(32, ge=1, description="pixels: smaller crops are not written")
+    min_visible: float = Field(0.6, gt=0, le=1, description="share of the grown window that must lie in the image")
+
+
+class ShelfCfg(Frozen):
+    model: str = Field("procedural", description="procedural (bins), or the path of a static SDF shelf model "
+                                                  "(e.g. the Kiva pod): its compartments come from its boxes")
+    bins: BinsCfg = BinsCfg()
+    fill: D(lo=0, hi=3) = Uniform(uniform=(0.2, 1.2))     # items' summed footprints / compartment floor (> 1 stacks)
+    empty_probability: float = Field(0.1, ge=0, le=1, description="share of compartments left empty")
+    upright_probability: float = Field(0.4, ge=0, le=1, description="share of items dropped standing (else any way)")
+    max_items: int = Field(8, ge=1, description="items per compartment at most")
+    bands: BandsCfg = BandsCfg()
+    view: ShelfViewCfg = ShelfViewCfg()
+    crops: CropsCfg = CropsCfg()
+
+
 class Recipe(Frozen):
     name: str
+    layout: Literal["tote", "shelf"] = Field("tote", description="tote: items in a tote on the floor; "
+                                             "shelf: compartments of a shelf behind elastic bands")
+    shelf: ShelfCfg = ShelfCfg()
     render: RenderCfg = RenderCfg()
     camera: CameraCfg = CameraCfg()
     tote: ToteCfg = ToteCfg()
@@ -241,10 +336,21 @@ class Recipe(Frozen):
         return hashlib.sha256(text.encode()).hexdigest()
 
 
+def _material_keys(recipe: Recipe) -> list[tuple[str, str]]:
+    """(recipe key, FAMILY[/VARIANT]) of every material choice the recipe makes."""
+    keys = [(f"objects.materials.{k}", k) for k in recipe.objects.materials]
+    if recipe.layout == "shelf":
+        shelf = recipe.shelf
+        keys += [(f"shelf.bins.fabric_materials.{k}", k) for k in shelf.bins.fabric_materials]
+        keys += [(f"shelf.bins.hard_materials.{k}", k) for k in shelf.bins.hard_materials]
+        keys += [(f"shelf.bands.materials.{k}", k) for k in shelf.bands.materials]
+    return keys
+
+
 def _with_families(recipe: Recipe, source: str) -> Recipe:
-    """The recipe with every family its objects.materials names, so the recipe hash covers their ranges."""
+    """The recipe with every family it names, so the recipe hash covers their ranges."""
     families = dict(recipe.material_families)
-    for key in recipe.objects.materials:
+    for where, key in _material_keys(recipe):
         if key == "asset":
             continue
         name, _, variant = key.partition("/")
@@ -252,9 +358,9 @@ def _with_families(recipe: Recipe, source: str) -> Recipe:
             try:
                 families[name] = load_family(name)
             except ValueError as e:
-                raise RecipeError(f"{source}: objects.materials.{key}: {e}") from None
+                raise RecipeError(f"{source}: {where}: {e}") from None
         if variant and variant not in families[name].variants:
-            raise RecipeError(f"{source}: objects.materials.{key}: family {name!r} has no variant {variant!r}; "
+            raise RecipeError(f"{source}: {where}: family {name!r} has no variant {variant!r}; "
                               f"variants: {', '.join(sorted(families[name].variants))}")
     return recipe.model_copy(update={"material_families": dict(sorted(families.items()))})
 
@@ -289,6 +395,17 @@ def load_recipe(path: str | Path) -> Recipe:
     except yaml.YAMLError as e:
         raise RecipeError(f"{path}: not valid YAML: {e}") from None
     recipe = parse_recipe(data, str(path))
+    model = recipe.shelf.model
+    if recipe.layout == "shelf" and model != "procedural":
+        if not Path(model).is_file():
+            raise RecipeError(f"{path}: shelf.model: no SDF file at {model!r} ({Path(model).resolve()}); expected "
+                              "'procedural' or the path of a static SDF shelf model")
+        from .sdf_model import read_sdf
+
+        try:
+            read_sdf(model)
+        except (OSError, ValueError) as e:
+            raise RecipeError(f"{path}: shelf.model: {e}") from None
     env = recipe.lighting.environment
     if env.type == "hdri" and not hdri_files(env.path):
         raise RecipeError(f"{path}: lighting.environment.path: no HDRI at {env.path!r} (looked for a file, or a folder "

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .assets import Catalog
-from .mitsuba_scene import Label, build_scene_dict
+from .mitsuba_scene import Label, build_scene_dict, without_barriers
 from .spec import SceneSpec
 
 
@@ -16,6 +16,12 @@ class LoadedScene:
     labels: dict[str, Label]      # shape id -> ground-truth labels
     spec: SceneSpec
     object_scenes: dict = field(default_factory=dict)   # instance -> scene of its shapes alone (groundtruth)
+    nobarrier: object | None = None   # the scene less its barriers (rgb_nobarrier); None when it has none
+    truth: object | None = None       # the scene less its ignored barriers: what `depth` sees; None: `scene`
+
+    @property
+    def truth_scene(self):
+        return self.scene if self.truth is None else self.truth
 
 
 def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
@@ -23,32 +29,40 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
 
     scene_dict, labels = build_scene_dict(spec, catalog)
     # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md)
-    return LoadedScene(mi.load_dict(scene_dict, optimize=False), labels, spec)
+    loaded = LoadedScene(mi.load_dict(scene_dict, optimize=False), labels, spec)
+    if spec.barriers:
+        loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec), optimize=False)
+        if all(b.ignored for b in spec.barriers):
+            loaded.truth = loaded.nobarrier
+        elif any(b.ignored for b in spec.barriers):
+            loaded.truth = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False)
+    return loaded
 
 
-def render_rgb(loaded: LoadedScene, view_index: int) -> np.ndarray:
+def render_rgb(loaded: LoadedScene, view_index: int, scene=None) -> np.ndarray:
     """Linear RGB radiance, H x W x 3 float32, with the spec's spp and sampler seed."""
     import mitsuba as mi
 
     spec = loaded.spec
-    image = mi.render(loaded.scene, sensor=view_index, spp=spec.render.spp, seed=spec.render.seed)
+    image = mi.render(loaded.scene if scene is None else scene, sensor=view_index, spp=spec.render.spp, seed=spec.render.seed)
     return np.array(image, dtype=np.float32)[..., :3]
 
 
-def render_views(loaded: LoadedScene) -> list[np.ndarray]:
-    """Every view's linear RGB: in one pass through the batch sensor when the scene has one (it follows the
-    per-view sensors), else view by view."""
+def render_views(loaded: LoadedScene, scene=None) -> list[np.ndarray]:
+    """Every view's linear RGB of `scene` (default: the full scene; pass loaded.nobarrier for the paired render):
+    in one pass through the batch sensor when the scene has one (it follows the per-view sensors), else view by
+    view. Same sampler seed either way."""
     import mitsuba as mi
 
     spec = loaded.spec
+    scene = loaded.scene if scene is None else scene
     n = len(spec.cameras)
-    sensors = loaded.scene.sensors()
-    if len(sensors) == n + 1:
-        image = mi.render(loaded.scene, sensor=n, spp=spec.render.spp, seed=spec.render.seed)
+    if len(scene.sensors()) == n + 1:
+        image = mi.render(scene, sensor=n, spp=spec.render.spp, seed=spec.render.seed)
         image = np.array(image, dtype=np.float32)[..., :3]
         width = spec.cameras[0].width
         return [image[:, k * width:(k + 1) * width].copy() for k in range(n)]
-    return [render_rgb(loaded, k) for k in range(n)]
+    return [render_rgb(loaded, k, scene) for k in range(n)]
 
 
 def to_srgb8(linear: np.ndarray, exposure: float) -> np.ndarray:

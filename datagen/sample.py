@@ -16,6 +16,7 @@ class ViewSample:
     rgb: np.ndarray          # H x W x 3 float32 linear radiance
     gt: GroundTruth
     sensor: SensorDepth | None = None   # sensor-like depth, when the spec asks for it
+    rgb_nobarrier: np.ndarray | None = None   # same camera and seed, barrier shapes removed (scenes with barriers)
 
 
 @dataclass(frozen=True)

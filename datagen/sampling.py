@@ -7,46 +7,16 @@ import numpy as np
 
 from . import __version__
 from .assets import Catalog
-from .cameras import intrinsics, look_at
+from .cameras import intrinsics, look_at, stereo_right
 from .lighting import sample_lights
 from .material_families import sample_family
 from .materials import asset_material, diffuse
 from .recipe import CameraCfg, Recipe
+from .item_sampling import item_material, item_shape
 from .seeding import render_seed, sensor_seed, stream
 from .spec import (MATERIAL_CLASSES, ActiveStereoSpec, CameraSpec, FloorSpec, MaterialSpec, NoiseSpec, ObjectSpec, Primitive,
                    RenderSpec, SceneSpec, SensorSpec, matrix)
 from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
-
-
-def _item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng: np.random.Generator):
-    """(scale, primitive, bbox centre in object coords, bounding radius, stored asset or None) of one item.
-
-    Primitives are sized by the recipe's `size`; stored assets keep their metric size times `scale`."""
-    item = catalog.item(asset_id)
-    if item.primitive is not None:
-        if item.primitive == "box":
-            dims = (size, size * rng.uniform(0.4, 1.0), size * rng.uniform(0.3, 1.0))
-            prim = Primitive(type="box", size=tuple(float(d) for d in dims))
-        elif item.primitive == "sphere":
-            prim = Primitive(type="sphere", radius=float(size * rng.uniform(0.25, 0.5)))
-            dims = (2 * prim.radius,) * 3
-        else:
-            prim = Primitive(type="cylinder", radius=float(size * rng.uniform(0.2, 0.4)), height=float(size))
-            dims = (2 * prim.radius, 2 * prim.radius, prim.height)
-        return 1.0, prim, np.zeros(3), 0.5 * float(np.linalg.norm(dims)), None
-    stored = catalog.stored(asset_id)
-    lo, hi = np.asarray(stored.entry.bounds) * scale
-    return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo)), stored
-
-
-def _material(recipe: Recipe, key: str, rng: np.random.Generator, has_look: bool, default_class: int) -> MaterialSpec:
-    """One item's material from a recipe key: a family, FAMILY/VARIANT, or "asset" (the asset's own look)."""
-    textureless = recipe.objects.textureless
-    if key == "asset":
-        return asset_material(rng, has_look, default_class, textureless)
-    name, _, variant = key.partition("/")
-    return sample_family(recipe.material_families[name], rng, variant=variant or None, has_appearance=has_look,
-                         textureless=textureless)
 
 
 def _spawn_points(radii: np.ndarray, footprint, z0: float, gap: float, rng: np.random.Generator,
@@ -75,16 +45,30 @@ def _spawn_points(radii: np.ndarray, footprint, z0: float, gap: float, rng: np.r
     return np.array([[*xy, z + r] for xy, r, z in points])
 
 
+def single_or_stereo(cfg: CameraCfg, rng: np.random.Generator, world_to_camera: np.ndarray) -> tuple[CameraSpec, ...]:
+    """cam0 at a pose, or, with camera.stereo, the rectified pair left (at the pose) and right (+baseline along x)."""
+    width, height = cfg.resolution
+    K = matrix(intrinsics(width, height, cfg.fov_deg))
+    if cfg.stereo is None:
+        return (CameraSpec(name="cam0", width=width, height=height, fov_x_deg=cfg.fov_deg, K=K,
+                           world_to_camera=matrix(world_to_camera)),)
+    b = float(cfg.stereo.baseline.sample(rng))
+    poses = {"left": world_to_camera, "right": stereo_right(world_to_camera, b)}
+    return tuple(CameraSpec(name=name, width=width, height=height, fov_x_deg=cfg.fov_deg, K=K,
+                            world_to_camera=matrix(w2c), baseline=b, stereo_pair=("left", "right"))
+                 for name, w2c in poses.items())
+
+
 def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tuple[CameraSpec, ...]:
-    """cam0 above the tote looking down, or the rig's views view0.. all looking at the (jittered) target."""
+    """cam0 (or a stereo pair) above the tote looking down, or the rig's views view0.. all looking at the
+    (jittered) target."""
     width, height = cfg.resolution
     K = matrix(intrinsics(width, height, cfg.fov_deg))
     target = target + np.asarray(cfg.target_jitter.sample(rng))
     if cfg.rig is None:
         jitter = np.asarray(cfg.xy_jitter.sample(rng))
         eye = (float(jitter[0]), float(jitter[1]), float(cfg.height.sample(rng)))
-        w2c = look_at(eye, target, up=(0.0, 1.0, 0.0))
-        return (CameraSpec(name="cam0", width=width, height=height, fov_x_deg=cfg.fov_deg, K=K, world_to_camera=matrix(w2c)),)
+        return single_or_stereo(cfg, rng, look_at(eye, target, up=(0.0, 1.0, 0.0)))
     rig = cfg.rig
     radius, elevation = float(rig.radius.sample(rng)), float(rig.height.sample(rng))
     start = math.radians(float(rig.start_deg.sample(rng)))
@@ -116,13 +100,9 @@ def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
     return {"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}}
 
 
-def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int, attempt: int = 0,
-                 recipe_hash: str | None = None) -> SceneSpec:
-    layout = stream(dataset_seed, index, "layout", attempt)
-    mats = stream(dataset_seed, index, "materials", attempt)
-    lighting = stream(dataset_seed, index, "lighting", attempt)
-    cams = stream(dataset_seed, index, "cameras", attempt)
-
+def _tote_layout(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
+                 cams: np.random.Generator) -> tuple[list[ObjectSpec], tuple[CameraSpec, ...]]:
+    """Items dropped into a tote on the floor (or onto the floor), the camera above looking down."""
     # the tote stands on the floor (z = 0); its origin is the centre of the inner floor's top face
     inner = tuple(float(v) for v in recipe.tote.inner_size.sample(layout))
     wall = float(recipe.tote.wall_thickness.sample(layout))
@@ -137,7 +117,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     shapes = []
     for _ in range(count):
         asset_id = pool[int(layout.integers(len(pool)))]
-        shapes.append((asset_id, *_item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
+        shapes.append((asset_id, *item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
                                               float(recipe.objects.scale.sample(layout)), layout),
                        quat_to_matrix(random_quaternion(layout))))
     drop = recipe.objects.drop_height
@@ -153,7 +133,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         has_look = stored is not None and any(r.texture or r.vertex_colors for r in stored.entry.parts)
         # each item's material has its own generator: one family's draws never shift another item's material
         item_rng = np.random.default_rng(int(mats.integers(0, 2**63 - 1)))
-        material = _material(recipe, family, item_rng, has_look, stored.entry.default_material_class if stored else 1)
+        material = item_material(recipe, family, item_rng, has_look, stored.entry.default_material_class if stored else 1)
         objects.append(ObjectSpec(instance_id=k + 1, asset_id=asset_id, category=item.category,
                                   semantic_id=catalog.semantic_id(item.category), material_class=material.material_class,
                                   scale=scale, asset_key=stored.entry.import_key if stored else None,
@@ -164,10 +144,27 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                                   semantic_id=catalog.semantic_id("tote"), material_class=tote_material.material_class,
                                   pose=matrix(tote_pose), material=tote_material,
                                   primitive=Primitive(type="tote", inner_size=inner, wall_thickness=wall)))
+    cameras = _cameras(recipe.camera, cams, target=np.array([0.0, 0.0, wall]))
+    return objects, cameras
+
+
+def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int, attempt: int = 0,
+                 recipe_hash: str | None = None) -> SceneSpec:
+    layout = stream(dataset_seed, index, "layout", attempt)
+    mats = stream(dataset_seed, index, "materials", attempt)
+    lighting = stream(dataset_seed, index, "lighting", attempt)
+    cams = stream(dataset_seed, index, "cameras", attempt)
+    if recipe.layout == "shelf":
+        from .shelf import sample_shelf
+
+        shelf = sample_shelf(recipe, catalog, layout, mats, cams)
+        objects, containers, barriers, cameras, crops = (shelf.objects, shelf.containers, shelf.barriers,
+                                                         shelf.cameras, shelf.crops)
+    else:
+        objects, cameras = _tote_layout(recipe, catalog, layout, mats, cams)
+        containers, barriers, crops = (), (), ()
     floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
                       material=diffuse(recipe.floor.color.sample(mats)))
-
-    cameras = _cameras(recipe.camera, cams, target=np.array([0.0, 0.0, wall]))
     return SceneSpec(
         code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
         dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
@@ -175,8 +172,9 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
                           camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
                           integrator=recipe.render.integrator, sampler=recipe.render.sampler),
-        floor=floor, objects=tuple(objects), lights=sample_lights(recipe.lighting, lighting),
-        cameras=cameras,
+        floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),
+        crops=tuple(crops),
+        lights=sample_lights(recipe.lighting, lighting), cameras=cameras,
         classes=dataset_classes(catalog),
         sensor=_sensor(recipe, dataset_seed, index, attempt),
     )

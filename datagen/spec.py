@@ -57,12 +57,14 @@ class MaterialSpec(Spec):
 
 
 class Primitive(Spec):
-    type: Literal["sphere", "box", "cylinder", "tote"]
+    type: Literal["sphere", "box", "cylinder", "tote", "boxes", "sdf"]
     radius: float | None = None             # sphere, cylinder (axis = object z)
     height: float | None = None             # cylinder
     size: Vec3 | None = None                # box: full extents, centred at the object origin
     inner_size: Vec3 | None = None          # tote: inner x, y, z; origin at the centre of the floor's top face
     wall_thickness: float | None = None
+    path: str | None = None                 # sdf: a static SDF model (datagen/sdf_model.py), as the recipe names it
+    boxes: tuple[tuple[Vec3, Vec3], ...] | None = None   # boxes: static scenery as (centre, half extents) boxes
 
 
 class ObjectSpec(Spec):
@@ -77,6 +79,45 @@ class ObjectSpec(Spec):
     pose: Matrix4                           # mesh coordinates (after scale) -> world
     material: MaterialSpec
     primitive: Primitive | None = None
+    container_id: int | None = None         # items: the ContainerSpec they were placed in (shelf scenes)
+
+
+class ContainerSpec(Spec):
+    """One shelf compartment: the free space items were dropped into, axis-aligned in the world, open towards -y
+    (the camera side). `object_id` is the object whose walls enclose it (a bin, or the shelf model)."""
+
+    container_id: int
+    object_id: int
+    lo: Vec3
+    hi: Vec3
+    occupancy: float            # summed volume of the items placed in it / its inner volume
+
+
+class CropSpec(Spec):
+    """A compartment's window in `view` (and, for a stereo pair, the same window in the right view): written under
+    crops/c{container_id:03d}/ with every per-view output and its own K."""
+
+    container_id: int
+    view: str
+    box: tuple[int, int, int, int]     # x0, y0, x1, y1 in the full image, end exclusive
+    band_count: int
+    items: tuple[int, ...]             # instance ids placed in the compartment
+    occupancy: float
+
+
+class BarrierSpec(Spec):
+    """A see-through shape that paired renders leave out (rgb_nobarrier). `ignored` barriers (elastic bands, soft
+    film) are transparent to `depth` and marked in barrier_mask; others (hard plastic) are solid ground truth.
+    Its geometry is a pure function of `kind` and `params` (datagen/barriers.py)."""
+
+    instance_id: int
+    kind: Literal["elastic_band"]
+    ignored: bool
+    semantic_id: int
+    material_class: int
+    material: MaterialSpec
+    params: dict[str, Any]                  # elastic_band: start, end, width, thickness, sag, bow, twist_deg
+    container_id: int | None = None
 
 
 class FloorSpec(Spec):
@@ -138,6 +179,8 @@ class CameraSpec(Spec):
     fov_x_deg: float
     K: Matrix3
     world_to_camera: Matrix4    # OpenCV frame: x right, y down, z forward
+    baseline: float | None = None                   # stereo views: m between left and right
+    stereo_pair: tuple[str, str] | None = None      # stereo views: [left, right] view names
 
 
 class RenderSpec(Spec):
@@ -199,7 +242,9 @@ class SceneSpec(Spec):
     render: RenderSpec
     floor: FloorSpec
     objects: tuple[ObjectSpec, ...]
-    barriers: tuple[dict[str, Any], ...] = ()
+    barriers: tuple[BarrierSpec, ...] = ()
+    containers: tuple[ContainerSpec, ...] = ()
+    crops: tuple[CropSpec, ...] = ()
     lights: LightsSpec
     cameras: tuple[CameraSpec, ...]
     classes: dict[str, dict[str, str]]      # {"semantic": {id: name}, "material": {id: name}}
@@ -210,7 +255,7 @@ class SceneSpec(Spec):
     def _consistent(self):
         if self.views != tuple(c.name for c in self.cameras):
             raise ValueError(f"views {self.views} must list the cameras' names in order")
-        ids = [o.instance_id for o in self.objects]
+        ids = [o.instance_id for o in self.objects] + [b.instance_id for b in self.barriers]
         if len(set(ids)) != len(ids) or any(not 0 < i < 65536 for i in ids):
             raise ValueError(f"instance ids must be unique in 1..65535, got {ids}")
         return self

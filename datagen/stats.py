@@ -35,7 +35,7 @@ def dataset_stats(root: Path) -> dict:
                 materials[MATERIAL_CLASSES[obj["material_class"]]] += 1
                 families[obj["material"]["family"]] += 1
         for barrier in spec.get("barriers", []):
-            barriers[barrier.get("type", "barrier")] += 1
+            barriers[barrier.get("kind", "barrier")] += 1
         for view in spec["views"]:
             vdir = scene / view
             views += 1

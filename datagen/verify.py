@@ -165,7 +165,7 @@ def check_depth(scene: _Scene) -> None:
 def check_ids(scene: _Scene) -> None:
     spec = scene.spec
     objects = {o.instance_id: o for o in spec.objects}
-    objects.update({b["instance_id"]: None for b in spec.barriers if "instance_id" in b})
+    objects.update({b.instance_id: None for b in spec.barriers})
     for v, d in scene.views.items():
         inst, sem, mat = d["instance"], d["semantic"], d["material"]
         if inst is None:
@@ -278,7 +278,7 @@ def check_physics(scene: _Scene, catalog) -> None:
     inside their tote when the scene was made requiring it."""
     import pybullet as p
 
-    from .physics import body_pose, build_world, outside_container, set_friction
+    from .physics import body_pose, build_world, items_outside, set_friction
 
     spec = scene.spec
     if not spec.items():
@@ -307,9 +307,9 @@ def check_physics(scene: _Scene, catalog) -> None:
         scene.fail(None, "physics", f"items {sorted(restless)} not at rest: item {worst} moved "
                                     f"{restless[worst] * 1000:.1f} mm in {REST_SECONDS} s")
     if record.require_inside and any(o.role == "container" for o in spec.objects):
-        outside = outside_container(spec, catalog, 0.005)
+        outside = items_outside(spec, catalog, 0.005)
         if outside:
-            scene.fail(None, "physics", f"items {outside} are outside their tote")
+            scene.fail(None, "physics", f"items {outside} are outside their tote or compartment")
 
 
 def verify_scene(path: Path, catalog=None) -> list[Finding]:

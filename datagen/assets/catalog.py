@@ -15,7 +15,8 @@ from .storage import ENTRY_FILE, StoredAsset, library_dir, load_stored, read_ent
 log = logging.getLogger("datagen.assets")
 
 BUNDLED_CATALOG = Path(__file__).resolve().parent.parent.parent / "assets" / "catalog.yaml"
-SCENERY_CLASSES = ("background", "floor", "tote", "light")   # semantic ids 0..3; asset categories follow
+SCENERY_CLASSES = ("background", "floor", "tote", "light", "shelf", "elastic_band", "table", "soft_packaging",
+                   "hard_packaging")   # semantic ids 0..8; asset categories follow
 PRIMITIVES = ("box", "sphere", "cylinder")
 
 

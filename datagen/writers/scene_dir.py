@@ -7,7 +7,7 @@ import shutil
 import uuid
 from pathlib import Path
 
-from ..imageio import write_depth, write_normals, write_png, write_rgb_exr
+from ..imageio import write_depth, write_disparity, write_normals, write_png, write_rgb_exr
 from ..render import to_srgb8
 from ..sample import Sample, ViewSample
 from .atomic import TMP_PREFIX, atomic_write_text
@@ -58,16 +58,29 @@ def write_classes(out: Path, classes: dict) -> None:
     atomic_write_text(path, text)
 
 
+def camera_json(camera) -> dict:
+    """camera.json: K, world_to_camera, size; baseline and stereo_pair for stereo views (DESIGN.md)."""
+    out = {"K": [list(r) for r in camera.K], "world_to_camera": [list(r) for r in camera.world_to_camera],
+           "width": camera.width, "height": camera.height, "fov_x_deg": camera.fov_x_deg}
+    if camera.stereo_pair is not None:
+        out.update(baseline=camera.baseline, stereo_pair=list(camera.stereo_pair))
+    return out
+
+
 def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool) -> None:
     vdir.mkdir()
-    cam = view.camera
-    camera_json = {"K": [list(r) for r in cam.K], "world_to_camera": [list(r) for r in cam.world_to_camera],
-                   "width": cam.width, "height": cam.height, "fov_x_deg": cam.fov_x_deg}
-    (vdir / "camera.json").write_text(json.dumps(camera_json, indent=1) + "\n")
+    (vdir / "camera.json").write_text(json.dumps(camera_json(view.camera), indent=1) + "\n")
     write_png(vdir / "rgb.png", to_srgb8(view.rgb, exposure))
+    if view.rgb_nobarrier is not None:
+        write_png(vdir / "rgb_nobarrier.png", to_srgb8(view.rgb_nobarrier, exposure))
     if linear_exr:
         write_rgb_exr(vdir / "rgb.exr", view.rgb)
     write_depth(vdir / "depth.exr", view.gt.depth)
+    if view.gt.depth_first is not None:
+        write_depth(vdir / "depth_first.exr", view.gt.depth_first)
+        write_png(vdir / "barrier_mask.png", view.gt.barrier_mask)
+    if view.gt.disparity is not None:
+        write_disparity(vdir / "disparity.exr", view.gt.disparity)
     if view.gt.depth_back is not None:
         write_depth(vdir / "depth_back.exr", view.gt.depth_back)
         write_depth(vdir / "object_depth.exr", view.gt.depth_back - view.gt.depth)
@@ -80,6 +93,22 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
         if view.sensor.ir_left is not None:
             write_png(vdir / "ir_left.png", view.sensor.ir_left)
             write_png(vdir / "ir_right.png", view.sensor.ir_right)
+
+
+def _write_crops(root: Path, sample: Sample) -> None:
+    """crops/c{id:03d}/{view}/...: every view of the crop's stereo pair (or its single view) cut to its window,
+    plus crop.json (container, window, bands, items, occupancy)."""
+    from ..crops import crop_view
+
+    root.mkdir()
+    views = {v.camera.name: v for v in sample.views}
+    for crop in sample.spec.crops:
+        cdir = root / f"c{crop.container_id:03d}"
+        cdir.mkdir()
+        pair = views[crop.view].camera.stereo_pair or (crop.view,)
+        for name in pair:
+            _write_view(cdir / name, crop_view(views[name], crop.box), sample.spec.render.exposure, False)
+        (cdir / "crop.json").write_text(json.dumps(crop.model_dump(mode="json"), indent=1) + "\n")
 
 
 def write_scene(out: Path, sample: Sample) -> Path | None:
@@ -98,6 +127,8 @@ def write_scene(out: Path, sample: Sample) -> Path | None:
     try:
         for view in sample.views:
             _write_view(tmp / view.camera.name, view, spec.render.exposure, spec.render.linear_exr)
+        if spec.crops:
+            _write_crops(tmp / "crops", sample)
         (tmp / "scene.json").write_text(spec.to_json())
         try:
             os.rename(tmp, final)

@@ -1,0 +1,43 @@
+"""Barrier geometry: a pure function of a BarrierSpec's kind and params, in world coordinates."""
+from __future__ import annotations
+
+import numpy as np
+
+from .assets import Part
+from .spec import BarrierSpec
+
+BAND_SEGMENTS = 64          # quads along a band: smooth sag and twist at 2448 px across a bay
+
+
+def band_part(params: dict) -> Part:
+    """An elastic band stretched from `start` to `end` (world, its anchors at the container's sides): a ribbon
+    `width` tall whose middle sags by `sag` (down, -z) and bows by `bow` (towards the camera, -y), and whose
+    cross-section twists about its length by up to `twist_deg` at the middle. Rendered as one thin sheet: the
+    soft-plastic thin-dielectric BSDF models both faces of a slab this thin, so no second surface is needed."""
+    start, end = np.asarray(params["start"], dtype=np.float64), np.asarray(params["end"], dtype=np.float64)
+    t = np.linspace(0.0, 1.0, BAND_SEGMENTS + 1)
+    hump = 4 * t * (1 - t)                                   # 0 at the anchors, 1 at the middle
+    centre = start + t[:, None] * (end - start)
+    centre -= np.outer(hump * params["sag"], [0.0, 0.0, 1.0]) + np.outer(hump * params["bow"], [0.0, 1.0, 0.0])
+    tangent = np.gradient(centre, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    up = np.array([0.0, 0.0, 1.0]) - tangent[:, 2:3] * tangent          # world up, made normal to the band's length
+    up /= np.linalg.norm(up, axis=1, keepdims=True)
+    facing = np.cross(up, tangent)                                      # the sheet's normal
+    angle = np.radians(params["twist_deg"]) * hump[:, None]
+    across = np.cos(angle) * up + np.sin(angle) * facing                 # width direction, twisted about the tangent
+    normal = np.cross(tangent, across)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    half = params["width"] / 2
+    vertices = np.concatenate([centre - half * across, centre + half * across])
+    n = BAND_SEGMENTS + 1
+    k = np.arange(BAND_SEGMENTS)
+    faces = np.concatenate([np.stack([k, k + 1, n + k + 1], 1), np.stack([k, n + k + 1, n + k], 1)])
+    return Part(name="band", vertices=vertices, faces=faces.astype(np.int64),
+                normals=np.concatenate([normal, normal]).astype(np.float32))
+
+
+def barrier_part(barrier: BarrierSpec) -> Part:
+    if barrier.kind == "elastic_band":
+        return band_part(barrier.params)
+    raise ValueError(f"barrier {barrier.instance_id}: unknown kind {barrier.kind!r}")

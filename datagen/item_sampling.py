@@ -1,0 +1,71 @@
+"""One item's shape and material as the layouts (tote, shelf) draw them."""
+from __future__ import annotations
+
+import numpy as np
+
+from .assets import Catalog
+from .material_families import sample_family
+from .materials import asset_material
+from .recipe import Recipe
+from .spec import MaterialSpec, Primitive
+
+
+def item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng: np.random.Generator):
+    """(scale, primitive, bbox centre in object coords, bounding radius, stored asset or None) of one item.
+
+    Primitives are sized by the recipe's `size`; stored assets keep their metric size times `scale`."""
+    item = catalog.item(asset_id)
+    if item.primitive is not None:
+        if item.primitive == "box":
+            dims = (size, size * rng.uniform(0.4, 1.0), size * rng.uniform(0.3, 1.0))
+            prim = Primitive(type="box", size=tuple(float(d) for d in dims))
+        elif item.primitive == "sphere":
+            prim = Primitive(type="sphere", radius=float(size * rng.uniform(0.25, 0.5)))
+            dims = (2 * prim.radius,) * 3
+        else:
+            prim = Primitive(type="cylinder", radius=float(size * rng.uniform(0.2, 0.4)), height=float(size))
+            dims = (2 * prim.radius, 2 * prim.radius, prim.height)
+        return 1.0, prim, np.zeros(3), 0.5 * float(np.linalg.norm(dims)), None
+    stored = catalog.stored(asset_id)
+    lo, hi = np.asarray(stored.entry.bounds) * scale
+    return float(scale), None, (lo + hi) / 2, 0.5 * float(np.linalg.norm(hi - lo)), stored
+
+
+def item_material(recipe: Recipe, key: str, rng: np.random.Generator, has_look: bool, default_class: int) -> MaterialSpec:
+    """One item's material from a recipe key: a family, FAMILY/VARIANT, or "asset" (the asset's own look)."""
+    textureless = recipe.objects.textureless
+    if key == "asset":
+        return asset_material(rng, has_look, default_class, textureless)
+    name, _, variant = key.partition("/")
+    return sample_family(recipe.material_families[name], rng, variant=variant or None, has_appearance=has_look,
+                         textureless=textureless)
+
+
+def half_extents(primitive: Primitive | None, stored, scale: float) -> np.ndarray:
+    """Half the bounding box of an item in object coordinates, around the centre item_shape reports."""
+    if primitive is None:
+        lo, hi = np.asarray(stored.entry.bounds) * scale
+        return (hi - lo) / 2
+    if primitive.type == "box":
+        return np.asarray(primitive.size) / 2
+    if primitive.type == "sphere":
+        return np.full(3, primitive.radius)
+    return np.array([primitive.radius, primitive.radius, primitive.height / 2])
+
+
+def item_volume(primitive: Primitive | None, stored, scale: float) -> float:
+    """Solid volume (m^3) of an item: the asset's recorded volume, or the primitive's."""
+    if primitive is None:
+        return float(stored.entry.mass.volume) * scale**3
+    if primitive.type == "box":
+        return float(np.prod(primitive.size))
+    if primitive.type == "sphere":
+        return 4 / 3 * np.pi * primitive.radius**3
+    return np.pi * primitive.radius**2 * primitive.height
+
+
+def pick(weights: dict[str, float], rng: np.random.Generator) -> str:
+    """A key drawn with the given weights (keys in sorted order, so the draw does not depend on dict order)."""
+    keys = sorted(weights)
+    p = np.array([weights[k] for k in keys], dtype=np.float64)
+    return keys[int(rng.choice(len(keys), p=p / p.sum()))]

@@ -1,0 +1,251 @@
+"""The shelf layout: compartments (a procedural grid of bins, or the cells of a shelf model such as the Kiva pod),
+items packed into each one for physics to settle, elastic bands across their openings, and the camera in front.
+
+World frame: the shelf stands on the floor (z = 0) with its face in the plane y = 0; compartments open towards
+-y, where the camera stands looking +y."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assets import Catalog
+from .cameras import look_at, roll
+from .crops import shelf_crops
+from .item_sampling import half_extents, item_material, item_shape, item_volume, pick
+from .materials import diffuse
+from .recipe import BinsCfg, Recipe
+from .spec import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, MaterialSpec, ObjectSpec, Primitive, matrix
+from .transforms import quat_to_matrix, random_quaternion, rigid, rot_z
+
+GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
+REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint
+UPRIGHT_TILT_DEG = 12.0     # standing items start tilted by up to this, so some end up leaning
+FRAME_GAP = 0.006           # m between the bins and the frame around them
+FRAME_POST = 0.04           # m: posts and top beam
+PLINTH_RECESS = 0.03        # m the plinth stands back from the shelf face
+
+
+@dataclass(frozen=True)
+class Cell:
+    lo: np.ndarray          # world, axis-aligned free space of one compartment; opening at lo[1]
+    hi: np.ndarray
+    object_id: int          # the object whose walls enclose it
+
+
+@dataclass(frozen=True)
+class ShelfLayout:
+    objects: tuple[ObjectSpec, ...]
+    containers: tuple[ContainerSpec, ...]
+    barriers: tuple[BarrierSpec, ...]
+    cameras: tuple[CameraSpec, ...]
+    crops: tuple[CropSpec, ...]
+
+
+def _scenery(instance_id: int, asset_id: str, semantic_id: int, pose: np.ndarray, material: MaterialSpec,
+             primitive: Primitive) -> ObjectSpec:
+    return ObjectSpec(instance_id=instance_id, asset_id=asset_id, category="shelf", role="container",
+                      semantic_id=semantic_id, material_class=material.material_class, pose=matrix(pose),
+                      material=material, primitive=primitive)
+
+
+def _wall_material(recipe: Recipe, families: dict[str, float], rng: np.random.Generator) -> MaterialSpec:
+    return item_material(recipe, pick(families, rng), np.random.default_rng(int(rng.integers(2**63 - 1))), False, 1)
+
+
+def bin_boxes(lo: np.ndarray, hi: np.ndarray, t: float) -> list[tuple[tuple, tuple]]:
+    """(centre, half) of the floor, top, sides and back of a compartment with free space lo..hi, open at lo[1]."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    xc, yc, zc = (x0 + x1) / 2, (y0 + y1 + t) / 2, (z0 + z1) / 2
+    wide, deep, tall = (x1 - x0) / 2 + t, (y1 - y0 + t) / 2, (z1 - z0) / 2
+    return [((xc, yc, z0 - t / 2), (wide, deep, t / 2)), ((xc, yc, z1 + t / 2), (wide, deep, t / 2)),
+            ((x0 - t / 2, yc, zc), (t / 2, deep, tall)), ((x1 + t / 2, yc, zc), (t / 2, deep, tall)),
+            ((xc, y1 + t / 2, zc), ((x1 - x0) / 2, t / 2, tall))]
+
+
+def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
+                     first_id: int) -> tuple[list[ObjectSpec], list[Cell]]:
+    """A grid of open-front bins (bays across x, rows up z) as one object, and a frame (posts, top, a recessed
+    plinth, a back panel) as another, set FRAME_GAP apart so no surface of one runs flush into the other."""
+    cfg: BinsCfg = recipe.shelf.bins
+    semantic = catalog.semantic_id("shelf")
+    kind = pick(cfg.kinds, layout)
+    bays, rows = int(cfg.bays.sample(layout)), int(cfg.rows.sample(layout))
+    widths = [float(cfg.width.sample(layout)) for _ in range(bays)]
+    heights = [float(cfg.height.sample(layout)) for _ in range(rows)]
+    depth = float(cfg.depth.sample(layout))
+    base = float(cfg.base_height.sample(layout))
+    t = float((cfg.fabric_wall if kind == "fabric" else cfg.hard_wall).sample(layout))
+    walls = _wall_material(recipe, cfg.fabric_materials if kind == "fabric" else cfg.hard_materials, mats)
+    frame = diffuse(cfg.frame_color.sample(mats))
+
+    total_w = sum(w + 2 * t for w in widths)
+    total_h = sum(h + 2 * t for h in heights)
+    boxes, lows = [], []
+    z = base
+    for h in heights:
+        x = -total_w / 2
+        for w in widths:
+            lo, hi = np.array([x + t, 0.0, z + t]), np.array([x + t + w, depth, z + t + h])
+            boxes += bin_boxes(lo, hi, t)
+            lows.append((lo, hi))
+            x += w + 2 * t
+        z += h + 2 * t
+    shelf = _scenery(first_id, "shelf_bins", semantic, np.eye(4), walls, Primitive(type="boxes", boxes=tuple(boxes)))
+    cells = [Cell(lo, hi, first_id) for lo, hi in lows]
+
+    g, post, outer_d, top = FRAME_GAP, FRAME_POST, depth + t, base + total_h
+    half_w = total_w / 2 + g + post
+    frame_boxes = (   # (centre, half)
+        ((-(total_w / 2 + g + post / 2), outer_d / 2, top / 2), (post / 2, outer_d / 2, top / 2)),
+        ((total_w / 2 + g + post / 2, outer_d / 2, top / 2), (post / 2, outer_d / 2, top / 2)),
+        ((0.0, outer_d / 2, top + g + post / 2), (half_w, outer_d / 2, post / 2)),
+        ((0.0, outer_d / 2 + PLINTH_RECESS / 2, (base - g) / 2), (total_w / 2, (outer_d - PLINTH_RECESS) / 2, (base - g) / 2)),
+        ((0.0, outer_d + g + 0.01, (top + g + post) / 2), (half_w, 0.01, (top + g + post) / 2)),
+    )
+    frame_boxes = tuple(b for b in frame_boxes if min(b[1]) > 0)
+    frame_obj = _scenery(first_id + 1, "shelf_frame", semantic, np.eye(4), frame,
+                         Primitive(type="boxes", boxes=frame_boxes))
+    return [shelf, frame_obj], cells
+
+
+def model_shelf(recipe: Recipe, catalog: Catalog, mats: np.random.Generator, first_id: int):
+    """A static shelf model (SDF): its boxes collide, its mesh renders, its compartments come from its boards."""
+    from .sdf_model import read_sdf, shelf_cells
+
+    model = read_sdf(recipe.shelf.model)
+    lo = np.min([np.asarray(b.centre) - b.half for b in model.boxes], axis=0)
+    offset = np.array([0.0, -lo[1], 0.0])          # its face on y = 0, standing where the model stands
+    material = _wall_material(recipe, recipe.shelf.bins.hard_materials, mats)
+    pod = _scenery(first_id, "shelf_model", catalog.semantic_id("shelf"), rigid(None, offset), material,
+                   Primitive(type="sdf", path=recipe.shelf.model))
+    cells = [Cell(np.asarray(c.lo) + offset, np.asarray(c.hi) + offset, first_id) for c in shelf_cells(model, "-y")]
+    if not cells:
+        raise ValueError(f"{recipe.shelf.model}: no compartment found on the shelf model's -y face")
+    return [pod], cells
+
+
+def _rotation(upright: bool, rng: np.random.Generator) -> np.ndarray:
+    if not upright:
+        return quat_to_matrix(random_quaternion(rng))
+    tilt = math.radians(UPRIGHT_TILT_DEG) * rng.uniform(-1, 1)
+    c, s = math.cos(tilt), math.sin(tilt)
+    return rot_z(rng.uniform(0, 2 * math.pi)) @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, layout: np.random.Generator,
+              mats: np.random.Generator, first_id: int) -> tuple[list[ObjectSpec], float]:
+    """Items packed in strips until their summed footprints reach the drawn fill of the compartment's floor:
+    left to right along the front, then the next strip behind, then a layer on top. Each starts GAP above what it
+    rests on, for physics to drop. Returns the items and their volume share of the compartment."""
+    cfg = recipe.shelf
+    pool = catalog.resolve_pool(recipe.objects.pool)
+    lo, hi = cell.lo, cell.hi
+    width, depth, height = hi - lo
+    target = 0.0 if layout.uniform() < cfg.empty_probability else float(cfg.fill.sample(layout)) * width * depth
+    x, y, z = lo + GAP
+    strip, top, covered, volume = 0.0, z, 0.0, 0.0          # strip: depth of the current strip
+    items: list[ObjectSpec] = []
+    for _ in range(3 * cfg.max_items):
+        if covered >= target or len(items) >= cfg.max_items:
+            break
+        asset_id = pool[int(layout.integers(len(pool)))]
+        scale, prim, centre, _, stored = item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
+                                                    float(recipe.objects.scale.sample(layout)), layout)
+        rotation = _rotation(layout.uniform() < cfg.upright_probability, layout)
+        extent = 2 * np.abs(rotation) @ half_extents(prim, stored, scale)     # world AABB of the rotated box
+        spacing = GAP + layout.uniform(0, 0.25) * extent[0]
+        if (extent > hi - lo - 2 * GAP).any():
+            continue
+        if x + extent[0] > hi[0] - GAP:                        # the strip is full: start one behind it
+            x, y, strip = lo[0] + GAP, y + strip + GAP, 0.0
+        if y + extent[1] > hi[1] - GAP:                        # the floor is full: start a layer on top
+            x, y, z, strip = lo[0] + GAP, lo[1] + GAP, top + GAP, 0.0
+        if z + extent[2] > hi[2] - GAP:
+            continue
+        spot = np.array([x, y, z]) + extent / 2
+        x, strip, top = x + extent[0] + spacing, max(strip, extent[1]), max(top, z + extent[2])
+        covered += extent[0] * extent[1]
+        item = catalog.item(asset_id)
+        has_look = stored is not None and any(r.texture or r.vertex_colors for r in stored.entry.parts)
+        item_rng = np.random.default_rng(int(mats.integers(0, 2**63 - 1)))
+        material = item_material(recipe, pick(recipe.objects.materials, mats), item_rng, has_look,
+                                 stored.entry.default_material_class if stored else 1)
+        items.append(ObjectSpec(instance_id=first_id + len(items), asset_id=asset_id, category=item.category,
+                                semantic_id=catalog.semantic_id(item.category), material_class=material.material_class,
+                                scale=scale, asset_key=stored.entry.import_key if stored else None,
+                                pose=matrix(rigid(rotation, spot - rotation @ centre)), material=material,
+                                primitive=prim, container_id=container_id))
+        volume += item_volume(prim, stored, scale)
+    return items, volume / float(width * depth * height)
+
+
+def band_material(recipe: Recipe, thickness: float, rng: np.random.Generator) -> MaterialSpec:
+    """A soft-plastic band material; a tint is the transmittance of REF_THICKNESS of band (Beer-Lambert)."""
+    material = item_material(recipe, pick(recipe.shelf.bands.materials, rng), rng, False, 4)
+    tint = material.bsdf.get("specular_transmittance")
+    if isinstance(tint, list):
+        bsdf = dict(material.bsdf, specular_transmittance=[float(c) ** (thickness / REF_THICKNESS) for c in tint])
+        material = material.model_copy(update={"bsdf": bsdf})
+    return material
+
+
+def cell_bands(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, layout: np.random.Generator,
+               mats: np.random.Generator, first_id: int) -> list[BarrierSpec]:
+    """Bands stretched across the cell's opening, in front of it, at random heights; anchored at its sides."""
+    cfg = recipe.shelf.bands
+    bands = []
+    for _ in range(int(cfg.count.sample(layout))):
+        width, thickness = float(cfg.width.sample(layout)), float(cfg.thickness.sample(layout))
+        sag, bow, twist = float(cfg.sag.sample(layout)), float(cfg.bow.sample(layout)), float(cfg.twist_deg.sample(layout))
+        low, high = cell.lo[2] + width / 2 + sag + 0.005, cell.hi[2] - width / 2 - 0.005
+        if high <= low:
+            continue
+        z, y = layout.uniform(low, high), cell.lo[1] - cfg.front_gap
+        material = band_material(recipe, thickness, np.random.default_rng(int(mats.integers(0, 2**63 - 1))))
+        bands.append(BarrierSpec(
+            instance_id=first_id + len(bands), kind="elastic_band", ignored=True, container_id=container_id,
+            semantic_id=catalog.semantic_id("elastic_band"), material_class=material.material_class, material=material,
+            params={"start": [float(cell.lo[0]), float(y), float(z)], "end": [float(cell.hi[0]), float(y), float(z)],
+                    "width": width, "thickness": thickness, "sag": sag, "bow": bow, "twist_deg": twist}))
+    return bands
+
+
+def shelf_cameras(recipe: Recipe, cells: list[Cell], rng: np.random.Generator) -> tuple[CameraSpec, ...]:
+    """The camera (or stereo pair) in front of a random compartment, looking into the shelf."""
+    from .sampling import single_or_stereo
+
+    view = recipe.shelf.view
+    cell = cells[int(rng.integers(len(cells)))]
+    target = np.array([(cell.lo[0] + cell.hi[0]) / 2, 0.0, (cell.lo[2] + cell.hi[2]) / 2])
+    target = target + np.asarray(view.target_jitter.sample(rng))
+    eye = target + np.array([0.0, -float(view.distance.sample(rng)), 0.0]) + np.asarray(view.eye_jitter.sample(rng))
+    w2c = roll(look_at(eye, target, up=(0.0, 0.0, 1.0)), float(view.roll_deg.sample(rng)))
+    return single_or_stereo(recipe.camera, rng, w2c)
+
+
+def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
+                 cams: np.random.Generator) -> ShelfLayout:
+    if recipe.shelf.model == "procedural":
+        scenery, cells = procedural_shelf(recipe, catalog, layout, mats, first_id=1)
+    else:
+        scenery, cells = model_shelf(recipe, catalog, mats, first_id=1)
+    objects, containers = list(scenery), []
+    next_id = len(scenery) + 1
+    for k, cell in enumerate(cells):
+        items, occupancy = fill_cell(recipe, catalog, cell, k + 1, layout, mats, next_id)
+        objects += items
+        next_id += len(items)
+        containers.append(ContainerSpec(container_id=k + 1, object_id=cell.object_id, lo=tuple(map(float, cell.lo)),
+                                        hi=tuple(map(float, cell.hi)), occupancy=occupancy))
+    barriers = []
+    for k, cell in enumerate(cells):
+        bands = cell_bands(recipe, catalog, cell, k + 1, layout, mats, next_id)
+        barriers += bands
+        next_id += len(bands)
+    cameras = shelf_cameras(recipe, cells, cams)
+    crop = recipe.shelf.crops
+    crops = shelf_crops(cameras[0], tuple(containers), tuple(objects), tuple(barriers), crop.margin, crop.min_size,
+                        crop.min_visible)
+    return ShelfLayout(tuple(objects), tuple(containers), tuple(barriers), cameras, crops)

@@ -1,0 +1,45 @@
+# Shelf compartments behind translucent elastic bands, seen by a rectified stereo pair (the simulated shelf data of
+# "Depth Estimation Through Translucent Surfaces"). Each scene renders with and without its bands; `depth`
+# ignores the bands, `depth_first` sees them. The paper's resolution and spp: --resolution 2448x2048 --spp 64.
+name: shelf
+layout: shelf
+render:
+  spp: 36                  # multijitter takes square counts
+  max_depth: 16
+  exposure: 1.0
+camera:
+  resolution: [612, 512]        # a quarter of the paper's 2448x2048 per side: make shelf-dataset runs in ~10 min
+  fov_deg: 50
+  stereo: {baseline: {uniform: [0.06, 0.1]}}
+shelf:
+  model: procedural
+  bins:
+    bays: {choice: [2, 3]}
+    rows: {choice: [2, 3]}
+    width: {uniform: [0.22, 0.34]}
+    height: {uniform: [0.17, 0.25]}
+    depth: {uniform: [0.24, 0.34]}
+  fill: {uniform: [0.2, 1.2]}         # summed item footprints / compartment floor
+  empty_probability: 0.1
+  bands:
+    count: {choice: [0, 1, 2, 2, 3]}
+  view:
+    distance: {uniform: [0.75, 1.0]}
+floor:
+  color: {uniform: [[0.2, 0.2, 0.2], [0.45, 0.45, 0.45]]}
+objects:
+  pool: ["*"]
+  size: {uniform: [0.07, 0.14]}          # largest extent of the primitives (m); scans keep their size
+  materials: {diffuse: 2, specular: 1, transparent: 1}
+lighting:
+  environment: {type: studio, radiance: {uniform: [0.6, 1.2]}, rotation_deg: {uniform: [0, 360]}}
+  sphere:
+    radius: {uniform: [0.1, 0.2]}
+    height: {uniform: [1.6, 2.2]}
+    offset_xy: {uniform: [[-0.8, -1.6], [0.8, -0.9]]}      # in front of the shelf, above the camera
+    radiance: {uniform: [40, 90]}
+    spectrum: blackbody
+    temperature_k: {uniform: [3000, 6500]}
+physics:
+  max_steps: 4800
+max_attempts: 4

@@ -1,0 +1,30 @@
+# The shelf recipe on the real Amazon Kiva pod (pybullet_data's kiva_shelf, in ../shared/assets-real): its boards
+# and dividers collide as the SDF's 21 boxes, its mesh renders, and its 14 front compartments (found from the
+# boards, datagen/sdf_model.py) are filled and banded like the procedural bins.
+name: shelf_kiva
+layout: shelf
+render:
+  spp: 36
+  max_depth: 16
+camera:
+  resolution: [612, 512]
+  fov_deg: 50
+  stereo: {baseline: {uniform: [0.06, 0.1]}}
+shelf:
+  model: ../shared/assets-real/containers/pybullet_kiva_shelf/model.sdf
+  fill: {uniform: [0.2, 1.0]}
+  view:
+    distance: {uniform: [0.8, 1.1]}
+objects:
+  pool: ["*"]
+  size: {uniform: [0.07, 0.15]}
+  materials: {diffuse: 2, specular: 1, transparent: 1}
+lighting:
+  environment: {type: studio, radiance: {uniform: [0.6, 1.2]}, rotation_deg: {uniform: [0, 360]}}
+  sphere:
+    radius: {uniform: [0.1, 0.2]}
+    height: {uniform: [2.0, 2.6]}
+    offset_xy: {uniform: [[-0.8, -1.8], [0.8, -1.0]]}
+    radiance: {uniform: [40, 90]}
+    spectrum: blackbody
+    temperature_k: {uniform: [3000, 6500]}

@@ -1,0 +1,208 @@
+"""Shelf scenes behind elastic bands: band ground truth, the paired render, stereo, containment and crops."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from datagen.cameras import backproject, intrinsics, look_at, sample_depth, stereo_right
+from datagen.crops import crop_camera, opening_corners, project
+from datagen.executors import run_local
+from datagen.imageio import read_exr, read_png
+from datagen.physics import items_outside, settle
+from datagen.pipeline import render_spec
+from datagen.recipe import RecipeError, load_recipe, parse_recipe
+from datagen.sampling import sample_scene
+from datagen.spec import CameraSpec, matrix
+from datagen.writers.scene_dir import scene_dir
+
+from conftest import ASSETS_REAL, GTCHECK, ROOT
+from scenes_for_tests import analytic_spec, box
+
+KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"
+
+
+def shelf_recipe(**shelf):
+    """scenes/shelf.yaml, small: 160x128 at 4 spp, a 2x1 grid, two bands per compartment."""
+    data = yaml.safe_load((ROOT / "scenes" / "shelf.yaml").read_text())
+    data["camera"]["resolution"] = [160, 128]
+    data["render"]["spp"] = 4
+    data["shelf"]["bins"].update(bays=2, rows=1)
+    data["shelf"]["bands"]["count"] = 2
+    data["shelf"]["empty_probability"] = 0.0
+    data["shelf"]["view"]["distance"] = 0.8
+    data["shelf"].update(shelf)
+    return parse_recipe(data, "shelf-test")
+
+
+@pytest.fixture(scope="module")
+def shelf_sample(backend, catalog):
+    recipe = shelf_recipe()
+    spec = settle(sample_scene(recipe, catalog, 7, 0), recipe.physics, catalog)
+    return spec, render_spec(spec, catalog)
+
+
+def test_bands_are_ignored_by_depth_and_seen_by_depth_first(shelf_sample):
+    spec, sample = shelf_sample
+    assert spec.barriers and all(b.ignored for b in spec.barriers)
+    for view in sample.views:
+        gt = view.gt
+        inside = gt.barrier_mask.astype(bool)
+        assert inside.sum() > 100, f"{view.camera.name}: the bands cover only {inside.sum()} pixels"
+        assert np.array_equal(gt.depth[~inside], gt.depth_first[~inside])
+        behind = inside & (gt.depth > 0)
+        assert behind.any() and (gt.depth[behind] > gt.depth_first[behind]).all()
+        # depth_first on the mask lies on the bands: in front of the openings by front_gap .. front_gap + bow
+        points, v, u = backproject(np.where(inside, gt.depth_first, 0), np.asarray(view.camera.K),
+                                   np.asarray(view.camera.world_to_camera))
+        bands = spec.barriers
+        y0 = min(b.params["start"][1] - b.params["bow"] for b in bands) - max(b.params["width"] for b in bands)
+        y1 = max(b.params["start"][1] for b in bands) + max(b.params["width"] for b in bands)
+        assert (points[:, 1] >= y0).all() and (points[:, 1] <= y1).all()
+        assert (points[:, 1] < 0).all(), "bands hang in front of the shelf face (y = 0)"
+        # the band surface is never labelled: ids describe the surface behind it
+        band_ids = {b.instance_id for b in bands}
+        assert not band_ids & set(np.unique(gt.instance).tolist())
+
+
+def test_without_bands_depth_is_unchanged_and_mask_is_empty(shelf_sample, catalog):
+    spec, sample = shelf_sample
+    bare = render_spec(spec.model_copy(update={"barriers": ()}), catalog)
+    for with_bands, without in zip(sample.views, bare.views):
+        assert np.array_equal(with_bands.gt.depth, without.gt.depth)
+        assert np.array_equal(with_bands.gt.instance, without.gt.instance)
+        assert without.gt.barrier_mask is None and without.rgb_nobarrier is None
+        # the paired render differs from the banded one where the bands are
+        diff = np.abs(with_bands.rgb - with_bands.rgb_nobarrier).mean(-1)
+        mask = with_bands.gt.barrier_mask.astype(bool)
+        assert diff[mask].mean() > 3 * diff[~mask].mean()
+
+
+def test_disparity_maps_left_pixels_onto_right_pixels_of_the_same_depth(shelf_sample):
+    spec, sample = shelf_sample
+    left, right = sample.views
+    assert left.camera.stereo_pair == right.camera.stereo_pair == ("left", "right")
+    b, K = left.camera.baseline, np.asarray(left.camera.K)
+    rel = np.asarray(right.camera.world_to_camera) @ np.linalg.inv(np.asarray(left.camera.world_to_camera))
+    assert np.allclose(rel, [[1, 0, 0, -b], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], atol=1e-9)
+    for a, other, sign in ((left, right, -1), (right, left, 1)):
+        d, z = a.gt.disparity, a.gt.depth
+        valid = z > 0
+        assert np.allclose(d[valid], K[0, 0] * b / z[valid], rtol=1e-5) and (d[~valid] == 0).all()
+        v, u = np.nonzero(valid)
+        z_other, smooth = sample_depth(other.gt.depth, u + sign * d[v, u], v.astype(float))
+        seen = smooth & (np.abs(z_other - z[v, u]) < 0.02 * z[v, u])   # surfaces visible in both views
+        assert seen.mean() > 0.6
+        assert np.median(np.abs(z_other[seen] - z[v, u][seen])) < 0.002
+
+
+def test_rendered_stereo_pair_matches_ground_truth_disparity(backend, catalog):
+    """SGBM on a rendered textured wall recovers the ground-truth disparity without bias: the right image really
+    is the left camera moved by the baseline, with the same K."""
+    cv2 = pytest.importorskip("cv2")
+    from datagen.material_families import load_family, sample_family
+    from datagen.render import to_srgb8
+
+    W, H = 200, 150
+    K = matrix(intrinsics(W, H, 50))
+    w2c = look_at((0, -1.0, 0.5), (0, 0, 0.5), up=(0, 0, 1))
+    cams = [CameraSpec(name=n, width=W, height=H, fov_x_deg=50, K=K, world_to_camera=matrix(m), baseline=0.08,
+                       stereo_pair=("left", "right")) for n, m in (("left", w2c), ("right", stereo_right(w2c, 0.08)))]
+    rng = np.random.default_rng(3)
+    material = sample_family(load_family("diffuse"), rng, variant="matte")
+    while material.texture is None:
+        material = sample_family(load_family("diffuse"), rng, variant="matte")
+    wall = box(1, (0, 0.3, 0.5), (3, 0.1, 2)).model_copy(update={"material": material})
+    sample = render_spec(analytic_spec(cams, [wall], spp=16, light=True), catalog)
+    left, right = (np.ascontiguousarray(to_srgb8(v.rgb, 1.0)[..., ::-1]) for v in sample.views)
+    sgbm = cv2.StereoSGBM_create(minDisparity=0, numDisparities=32, blockSize=5, P1=600, P2=2400,
+                                 mode=cv2.STEREO_SGBM_MODE_SGBM_3WAY)
+    raw = sgbm.compute(left, right)
+    gt = sample.views[0].gt.disparity
+    ok = (raw > 0) & (gt > 0)
+    error = raw[ok] / 16.0 - gt[ok]
+    assert ok.mean() > 0.5
+    assert abs(np.median(error)) < 0.2 and np.median(np.abs(error)) < 0.5
+
+
+def test_items_settle_inside_their_compartments(shelf_sample, catalog):
+    spec, _ = shelf_sample
+    assert spec.items() and all(o.container_id is not None for o in spec.items())
+    assert items_outside(spec, catalog, 0.002) == []
+    # the front plane: no item reaches past its compartment's opening towards the camera
+    from datagen.geometry import object_geometry
+    from datagen.transforms import apply
+
+    for obj in spec.items():
+        c = next(c for c in spec.containers if c.container_id == obj.container_id)
+        geo = object_geometry(obj, catalog)
+        assert apply(np.asarray(obj.pose), geo.vertices)[:, 1].min() >= c.lo[1] - 0.002
+
+
+def test_crop_intrinsics_reproject_like_the_full_camera_minus_the_offset(shelf_sample):
+    spec, _ = shelf_sample
+    assert spec.crops
+    left = spec.cameras[0]
+    for crop in spec.crops:
+        container = next(c for c in spec.containers if c.container_id == crop.container_id)
+        points = np.vstack([opening_corners(container), np.asarray(container.lo) + [0.05, 0.1, 0.03]])
+        full, cut = project(left, points), project(crop_camera(left, crop.box), points)
+        assert np.allclose(cut, full - crop.box[:2], atol=1e-9)
+        assert crop.band_count == sum(b.container_id == crop.container_id for b in spec.barriers)
+        assert set(crop.items) == {o.instance_id for o in spec.items() if o.container_id == crop.container_id}
+
+
+def test_written_shelf_scene_has_pairs_crops_and_passes_gtcheck(backend, catalog, tmp_path):
+    outcome = run_local(shelf_recipe(), catalog, 3, [0], tmp_path, {}, progress=False)[0]
+    assert outcome.ok, outcome.error
+    scene = scene_dir(tmp_path, 0)
+    spec = json.loads((scene / "scene.json").read_text())
+    for view in ("left", "right"):
+        names = {p.name for p in (scene / view).iterdir()}
+        assert {"rgb.png", "rgb_nobarrier.png", "depth.exr", "depth_first.exr", "barrier_mask.png", "disparity.exr",
+                "instance.png", "semantic.png", "material.png", "camera.json"} <= names
+        camera = json.loads((scene / view / "camera.json").read_text())
+        assert camera["stereo_pair"] == ["left", "right"] and camera["baseline"] > 0
+    assert spec["crops"]
+    for crop in spec["crops"]:
+        cdir = scene / "crops" / f"c{crop['container_id']:03d}"
+        assert json.loads((cdir / "crop.json").read_text()) == crop
+        x0, y0, x1, y1 = crop["box"]
+        for view in ("left", "right"):
+            full_depth = read_exr(scene / view / "depth.exr")["Z"]
+            assert np.array_equal(read_exr(cdir / view / "depth.exr")["Z"], full_depth[y0:y1, x0:x1])
+            assert np.array_equal(read_png(cdir / view / "barrier_mask.png"),
+                                  read_png(scene / view / "barrier_mask.png")[y0:y1, x0:x1])
+            K = np.array(json.loads((cdir / view / "camera.json").read_text())["K"])
+            K_full = np.array(json.loads((scene / view / "camera.json").read_text())["K"])
+            assert np.allclose(K[:2, 2], K_full[:2, 2] - [x0, y0]) and K[0, 0] == K_full[0, 0]
+    if not GTCHECK.is_file():
+        pytest.skip(f"independent checker not found at {GTCHECK}")
+    # SGBM on a 160x128, 4-spp render is not evidence; the stereo geometry checks all run
+    done = subprocess.run([sys.executable, str(GTCHECK), str(scene), "--no-sgbm"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_bad_shelf_keys_name_the_key():
+    with pytest.raises(RecipeError, match=r"shelf\.bands\.width"):
+        shelf_recipe(bands={"width": -0.01})
+    with pytest.raises(RecipeError, match=r"shelf\.bins\.hard_materials\.glitter"):
+        shelf_recipe(bins={"hard_materials": {"glitter": 1}})
+    data = yaml.safe_load((ROOT / "scenes" / "shelf.yaml").read_text())
+    data["shelf"]["model"] = "no/such/shelf.sdf"
+    path = ROOT / ".cache" / "bad-shelf.yaml"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(RecipeError, match=r"shelf\.model: no SDF file"):
+        load_recipe(path)
+
+
+@pytest.mark.skipif(not KIVA.is_file(), reason=f"the Kiva pod model is not at {KIVA} (../shared/assets-real absent)")
+def test_kiva_pod_compartments_are_filled_and_items_stay_inside(catalog):
+    recipe = load_recipe(ROOT / "scenes" / "shelf_kiva.yaml")
+    spec = sample_scene(recipe, catalog, 0, 0)
+    assert len(spec.containers) == 14 and spec.objects[0].primitive.type == "sdf"
+    settled = settle(spec, recipe.physics, catalog)
+    assert items_outside(settled, catalog, 0.002) == []
