@@ -6,7 +6,12 @@ STAMP  := $(VENV)/.datagen-installed
 OUT    ?= out/tote
 SCENES ?= 4
 
-.PHONY: setup llvm test smoke bench dataset clean distclean
+SHELF_OUT    ?= out/shelf
+SHELF_SCENES ?= 6
+SHELF_RESOLUTION ?= 612x512
+SHELF_SPP    ?= 36
+
+.PHONY: setup llvm test smoke bench dataset shelf-dataset clean distclean
 
 setup: $(STAMP)
 
@@ -34,6 +39,15 @@ bench: setup
 dataset: setup
 	$(BIN)/datagen render --recipe scenes/tote.yaml --scenes $(SCENES) --out $(OUT)
 	$(BIN)/datagen preview $(OUT)
+
+# The headline dataset: $(SHELF_SCENES) shelf scenes behind elastic bands (stereo, with and without bands, crops)
+# into $(SHELF_OUT), then contact sheets; about 10 minutes on 2 cores at 612x512, 36 spp. The paper's images:
+# make shelf-dataset SHELF_RESOLUTION=2448x2048 SHELF_SPP=64 (the recipe's own settings).
+shelf-dataset: setup
+	$(BIN)/datagen render --recipe scenes/shelf.yaml --scenes $(SHELF_SCENES) --out $(SHELF_OUT) \
+		--resolution $(SHELF_RESOLUTION) --spp $(SHELF_SPP)
+	$(BIN)/datagen preview $(SHELF_OUT)
+	@echo "shelf dataset: $(SHELF_OUT)/scenes (previews in $(SHELF_OUT)/previews)"
 
 clean:
 	rm -rf out bench-out bench .pytest_cache build *.egg-info

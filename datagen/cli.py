@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import logging
 import sys
+import time
 from pathlib import Path
 
 import click
@@ -68,14 +69,17 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress
         raise click.ClickException(str(e)) from None
     backend = _setup_backend(variant)
     header = {"recipe": str(recipe_path), "recipe_hash": recipe.digest(), "seed": seed, "variant": backend.variant}
+    started = time.perf_counter()
     try:
         outcomes = run_local(recipe, catalog, seed, list(range(scenes)), out, header, progress=not no_progress)
     except DatasetMismatch as e:
         raise click.ClickException(str(e)) from None
     failed = [o for o in outcomes if not o.ok]
     written = [o for o in outcomes if o.ok and not o.skipped]
+    elapsed = time.perf_counter() - started
     click.echo(f"{len(written)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
-               f"{scenes - len(written) - len(failed)} already complete")
+               f"{scenes - len(written) - len(failed)} already complete, in {elapsed / 60:.1f} min "
+               f"({elapsed / max(len(written), 1):.0f} s per scene written)")
     if failed:
         click.echo(f"failed scenes {[o.index for o in failed]}: see {out / 'runs'}", err=True)
         sys.exit(1)

@@ -135,7 +135,9 @@ def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.nd
     instance = table[np.where(hits.valid, hits.shape, len(table) - 1), 0]
     ignored = [b.instance_id for b in loaded.spec.barriers if b.ignored]
     z = (hits.points - origin) @ forward
-    mask = hits.valid & (z > 0) & np.isin(instance, ignored)
+    # a ray grazing an edge can hit it in one scene's BVH and pass it in the other's: where `depth` found a nearer
+    # surface than the barrier, that surface is the first one
+    mask = hits.valid & (z > 0) & np.isin(instance, ignored) & ((depth == 0) | (z < depth))
     return np.where(mask, z, depth), mask
 
 

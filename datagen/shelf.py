@@ -202,7 +202,7 @@ def cell_bands(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, 
         low, high = cell.lo[2] + width / 2 + sag + 0.005, cell.hi[2] - width / 2 - 0.005
         if high <= low:
             continue
-        z, y = layout.uniform(low, high), cell.lo[1] - cfg.front_gap
+        z, y = layout.uniform(low, high), min(cell.lo[1], 0.0) - cfg.front_gap   # before the shelf face (y = 0)
         material = band_material(recipe, thickness, np.random.default_rng(int(mats.integers(0, 2**63 - 1))))
         bands.append(BarrierSpec(
             instance_id=first_id + len(bands), kind="elastic_band", ignored=True, container_id=container_id,

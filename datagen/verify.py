@@ -158,8 +158,11 @@ def check_depth(scene: _Scene) -> None:
             inside = mask > 0
             if (np.abs(first - depth)[~inside & valid] > 1e-6).any():
                 scene.fail(v, "barrier", "depth_first differs from depth outside barrier_mask")
-            if (first[inside] > depth[inside] + 1e-6).any():
+            behind = inside & valid      # inside the mask depth may be 0: nothing behind the barrier
+            if (first[behind] > depth[behind] + 1e-6).any():
                 scene.fail(v, "barrier", "depth_first is behind depth inside barrier_mask")
+            if (first[inside] <= 0).any():
+                scene.fail(v, "barrier", "depth_first is 0 inside barrier_mask")
 
 
 def check_ids(scene: _Scene) -> None:

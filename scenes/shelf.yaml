@@ -1,14 +1,15 @@
 # Shelf compartments behind translucent elastic bands, seen by a rectified stereo pair (the simulated shelf data of
 # "Depth Estimation Through Translucent Surfaces"). Each scene renders with and without its bands; `depth`
-# ignores the bands, `depth_first` sees them. The paper's resolution and spp: --resolution 2448x2048 --spp 64.
+# ignores the bands, `depth_first` sees them. This recipe holds the paper's 2448x2048 at 64 spp; make shelf-dataset
+# renders it at 612x512, 36 spp (--resolution / --spp) so 6 scenes take about 10 minutes on 2 cores.
 name: shelf
 layout: shelf
 render:
-  spp: 36                  # multijitter takes square counts
+  spp: 64                  # multijitter takes square counts
   max_depth: 16
   exposure: 1.0
 camera:
-  resolution: [612, 512]        # a quarter of the paper's 2448x2048 per side: make shelf-dataset runs in ~10 min
+  resolution: [2448, 2048]      # the paper's industrial stereo camera (5 MP)
   fov_deg: 50
   stereo: {baseline: {uniform: [0.06, 0.1]}}
 shelf:
