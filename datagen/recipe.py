@@ -251,7 +251,7 @@ class BinsCfg(Frozen):
                                                             description="weights of fabric bins and hard shelves")
     fabric_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.003, 0.006))
     hard_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.012, 0.02))
-    fabric_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 1.0})
+    fabric_materials: FamilyWeights = Field(default_factory=lambda: {"fabric": 1.0})
     hard_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 2.0, "specular": 1.0},
                                           description="hard shelves, and a shelf model's surfaces")
     frame_color: D(lo=0, hi=1, size=3) = Uniform(uniform=((0.05, 0.05, 0.05), (0.5, 0.5, 0.5)))
