@@ -1,10 +1,14 @@
-"""Barrier geometry: a pure function of a BarrierSpec's kind and params, in world coordinates."""
+"""Barrier geometry in world coordinates: a pure function of a BarrierSpec's kind and params (and, for packaging,
+of the wrapped item's mesh and pose)."""
 from __future__ import annotations
 
 import numpy as np
 
+import trimesh
+
 from .assets import Part
-from .spec import BarrierSpec
+from .packaging import as_part, package_mesh
+from .spec import BarrierSpec, SceneSpec
 
 BAND_SEGMENTS = 64          # quads along a band: smooth sag and twist at 2448 px across a bay
 
@@ -37,7 +41,19 @@ def band_part(params: dict) -> Part:
                 normals=np.concatenate([normal, normal]).astype(np.float32))
 
 
-def barrier_part(barrier: BarrierSpec) -> Part:
+def packaging_local(barrier: BarrierSpec, spec: SceneSpec, catalog) -> trimesh.Trimesh:
+    """A packaging barrier's surface in its item's object coordinates."""
+    from .geometry import object_geometry
+
+    item = next(o for o in spec.objects if o.instance_id == barrier.item_id)
+    return package_mesh(barrier.kind, object_geometry(item, catalog).vertices, barrier.params)
+
+
+def barrier_part(barrier: BarrierSpec, spec: SceneSpec, catalog) -> Part:
+    """A barrier's surface in world coordinates: a band from its anchors, packaging where its item lies."""
     if barrier.kind == "elastic_band":
         return band_part(barrier.params)
-    raise ValueError(f"barrier {barrier.instance_id}: unknown kind {barrier.kind!r}")
+    item = next(o for o in spec.objects if o.instance_id == barrier.item_id)
+    mesh = packaging_local(barrier, spec, catalog)
+    mesh.apply_transform(np.asarray(item.pose))
+    return as_part(mesh, barrier.kind, smooth=barrier.kind != "card")

@@ -107,7 +107,7 @@ def rerender(scene_json, out, variant, library):
     try:
         catalog = load_catalog(library)
         for k, obj in enumerate(spec.objects):
-            if obj.primitive is None:
+            if obj.primitive is None and obj.role != "packaging":
                 catalog.item(obj.asset_id, where=f"{scene_json}: objects[{k}].asset_id")
                 catalog.stored(obj.asset_id)
     except AssetError as e:

@@ -21,6 +21,7 @@ class GroundTruth:
     depth_first: np.ndarray | None = None  # H x W float32 z of the first surface of any kind (scenes with barriers)
     barrier_mask: np.ndarray | None = None # H x W uint8 1 where depth_first hit an ignored barrier
     disparity: np.ndarray | None = None    # H x W float32 fx * baseline / depth (stereo views), 0 where no hit
+    packaging: np.ndarray | None = None    # H x W uint8 packaging type of the first surface: 0 none, 1 soft, 2 hard
 
 
 @dataclass(frozen=True)
@@ -126,19 +127,33 @@ def label_table(loaded: LoadedScene, scene) -> np.ndarray:
     return table
 
 
+PACKAGING_TYPES = {"soft_wrap": 1, "hard_shell": 2, "card": 2}   # packaging.png: 0 none, 1 soft film, 2 hard plastic
+
+
 def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.ndarray):
-    """(depth_first, barrier_mask) flat: the first surface of any kind, and where it was an ignored barrier.
-    Where no ignored barrier is hit first, the first surface is the `depth` surface itself, so depth_first
-    takes depth's value there exactly."""
+    """(depth_first, barrier_mask, packaging) flat: the first surface of any kind, where it was an ignored barrier,
+    and which packaging type it was (scenes with packaging; else None). Where no ignored barrier is hit first,
+    the first surface is the `depth` surface itself, so depth_first takes depth's value there exactly."""
     hits = intersect(loaded.scene, origin, directions)
     table = label_table(loaded, loaded.scene)
     instance = table[np.where(hits.valid, hits.shape, len(table) - 1), 0]
-    ignored = [b.instance_id for b in loaded.spec.barriers if b.ignored]
+    barriers = loaded.spec.barriers
+    ignored = [b.instance_id for b in barriers if b.ignored]
     z = (hits.points - origin) @ forward
     # a ray grazing an edge can hit it in one scene's BVH and pass it in the other's: where `depth` found a nearer
     # surface than the barrier, that surface is the first one
-    mask = hits.valid & (z > 0) & np.isin(instance, ignored) & ((depth == 0) | (z < depth))
-    return np.where(mask, z, depth), mask
+    nearest = hits.valid & (z > 0) & ((depth == 0) | (z < depth))
+    mask = nearest & np.isin(instance, ignored)
+    packaging = None
+    if any(b.kind in PACKAGING_TYPES for b in barriers):
+        kind_of = {b.instance_id: PACKAGING_TYPES.get(b.kind, 0) for b in barriers}
+        lut = np.zeros(int(instance.max(initial=0)) + 1, dtype=np.uint8)
+        for iid, t in kind_of.items():
+            if iid < len(lut):
+                lut[iid] = t
+        packaging = np.where(hits.valid & (z > 0), lut[instance], 0).astype(np.uint8)
+        packaging[(packaging == 1) & ~mask] = 0      # film counts where barrier_mask does (the same first surface)
+    return np.where(mask, z, depth), mask, packaging
 
 
 def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> GroundTruth:
@@ -170,17 +185,18 @@ def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> G
         instance_of[-1] = -1
         back = exit_depth(loaded, instance_of, origin, directions, hits, forward)
         back = np.where(valid, np.maximum(back, z), 0.0).astype(np.float32).reshape(H, W)
-    first = mask = None
+    first = mask = packaging = None
     if loaded.spec.barriers:
-        first, mask = first_surface(loaded, origin, directions, forward, depth)
+        first, mask, packaging = first_surface(loaded, origin, directions, forward, depth)
         first, mask = first.astype(np.float32).reshape(H, W), mask.astype(np.uint8).reshape(H, W)
+        packaging = None if packaging is None else packaging.reshape(H, W)
     depth = depth.astype(np.float32).reshape(H, W)
     disparity = None
     if camera.baseline is not None:
         with np.errstate(divide="ignore"):
             disparity = np.where(depth > 0, K[0, 0] * camera.baseline / depth.astype(np.float64), 0.0).astype(np.float32)
     return GroundTruth(
-        depth_back=back, depth_first=first, barrier_mask=mask, disparity=disparity,
+        depth_back=back, depth_first=first, barrier_mask=mask, disparity=disparity, packaging=packaging,
         depth=depth,
         instance=np.where(valid, labels[:, 0], 0).astype(np.uint16).reshape(H, W),
         semantic=np.where(valid, labels[:, 1], 0).astype(np.uint16).reshape(H, W),

@@ -105,6 +105,8 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     labels["floor"] = Label(floor.instance_id, floor.semantic_id, floor.material_class)
 
     for obj in spec.objects:
+        if obj.role == "packaging":   # drawn from its barrier below
+            continue
         key = shape_key(obj.instance_id)
         geo = object_geometry(obj, catalog)
         pose = np.asarray(obj.pose, dtype=np.float64)
@@ -120,7 +122,8 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
 
     for barrier in spec.barriers:
         key = barrier_key(barrier.instance_id)
-        scene[key] = _mesh(key, barrier_part(barrier), np.eye(4), to_mitsuba(barrier.material))
+        part = barrier_part(barrier, spec, catalog)
+        scene[key] = _mesh(key, part, np.eye(4), to_mitsuba(barrier.material, part))
         labels[key] = Label(barrier.instance_id, barrier.semantic_id, barrier.material_class)
 
     light = spec.lights.sphere

@@ -48,6 +48,18 @@ def collider(geo: ObjectGeometry) -> Collider:
     return Collider(tuple(geo.hulls), np.asarray(m.com), axes, np.asarray(m.inertia), float(m.mass), geo.sphere_radius)
 
 
+def packaged(c: Collider, obj, spec: SceneSpec, catalog: Catalog) -> Collider:
+    """A wrapped item collides as its packaging (film or shell and card, the outermost surface), with the item's
+    own mass: the package lies on the table and the item rests inside it."""
+    from .barriers import packaging_local
+
+    wraps = [packaging_local(b, spec, catalog) for b in spec.barriers if b.item_id == obj.instance_id]
+    if not wraps:
+        return c
+    hulls = tuple(np.asarray(trimesh.convex.convex_hull(w.vertices).vertices) for w in wraps)
+    return Collider(hulls, c.com, c.axes, c.inertia, c.mass, None)
+
+
 def _collision_shape(c: Collider, client: int) -> int:
     if c.sphere_radius is not None:
         return p.createCollisionShape(p.GEOM_SPHERE, radius=c.sphere_radius, physicsClientId=client)
@@ -96,7 +108,7 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
         _front_plate(container, client)
     bodies = {}
     for obj in spec.items():
-        c = collider(object_geometry(obj, catalog))
+        c = packaged(collider(object_geometry(obj, catalog)), obj, spec, catalog)
         pose = np.asarray(obj.pose)
         body_pose = pose @ c.body_to_object
         body = p.createMultiBody(c.mass, _collision_shape(c, client), basePosition=body_pose[:3, 3].tolist(),
@@ -152,8 +164,12 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
         poses = {iid: body_pose(body, c, client) for iid, (body, c) in bodies.items()}
     finally:
         p.disconnect(client)
+    # packaging objects follow the item they wrap
+    moved = {o.instance_id: poses[o.item_id] for o in spec.objects if o.role == "packaging" and o.item_id in poses}
+    poses.update(moved)
     objects = tuple(o.model_copy(update={"pose": matrix(poses[o.instance_id])}) if o.instance_id in poses else o
                     for o in spec.objects)
+    objects = lift_packages(spec.model_copy(update={"objects": objects}), catalog)
     settled_spec = spec.model_copy(update={"objects": objects, "physics": PhysicsRecord(
         steps=step, settled=True, require_inside=cfg.require_inside, time_step=cfg.time_step, friction=cfg.friction,
         rolling_friction=cfg.rolling_friction)})
@@ -166,6 +182,35 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
         if strays:
             raise SceneRejected(f"items {strays} rolled more than {cfg.scatter_limit} m from the centre")
     return settled_spec
+
+
+LIFT_CLEARANCE = 1e-4      # m a lifted package keeps above the surface it rests on
+
+
+def lift_packages(spec: SceneSpec, catalog: Catalog) -> tuple:
+    """Objects with each packaged item (and its packaging objects) raised out of the static surface beneath it:
+    Bullet lets resting contacts sink a fraction of a millimetre, but a film or shell must not enter the table."""
+    from .barriers import barrier_part
+
+    lifts = {}
+    for item in spec.items():
+        wraps = [b for b in spec.barriers if b.item_id == item.instance_id]
+        if not wraps:
+            continue
+        points = np.vstack([barrier_part(b, spec, catalog).vertices for b in wraps])
+        low = points[np.argmin(points[:, 2])]
+        tops = [centre[2] + half[2] for o in spec.objects if o.role == "container" and o.primitive.boxes
+                for centre, half in o.primitive.boxes
+                if abs(low[0] - centre[0]) <= half[0] and abs(low[1] - centre[1]) <= half[1] and centre[2] + half[2] <= low[2] + 0.005]
+        if tops and max(tops) + LIFT_CLEARANCE > low[2]:
+            lifts[item.instance_id] = max(tops) + LIFT_CLEARANCE - low[2]
+    out = []
+    for o in spec.objects:
+        dz = lifts.get(o.instance_id if o.role == "item" else o.item_id, 0.0)
+        pose = np.asarray(o.pose).copy()
+        pose[2, 3] += dz
+        out.append(o.model_copy(update={"pose": matrix(pose)}) if dz else o)
+    return tuple(out)
 
 
 def _at_rest(bodies, cfg: PhysicsCfg, client: int) -> bool:

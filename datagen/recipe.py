@@ -308,11 +308,94 @@ class ShelfCfg(Frozen):
     crops: CropsCfg = CropsCfg()
 
 
+class TableCfg(Frozen):
+    """The surface items lie on: a table (top and legs) or a conveyor (belt between side rails)."""
+
+    kinds: dict[Literal["table", "conveyor"], float] = Field(default_factory=lambda: {"table": 1.0, "conveyor": 1.0})
+    size: D(lo=0.2, size=2) = Uniform(uniform=((0.9, 0.6), (1.4, 0.9)))       # m, table top (x, y)
+    height: D(lo=0.1) = Uniform(uniform=(0.7, 0.85))                          # m, top surface above the floor
+    conveyor_width: D(lo=0.2) = Uniform(uniform=(0.5, 0.75))                 # m, belt across y
+    table_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 2.0, "specular": 1.0})
+    belt_color: D(lo=0, hi=1, size=3) = Uniform(uniform=((0.02, 0.02, 0.02), (0.12, 0.12, 0.12)))
+
+
+class SoftWrapCfg(Frozen):
+    """Film a few mm off the item: tight shrink wrap, or a loose bag with sealed ends and an optional header."""
+
+    bag_probability: float = Field(0.6, ge=0, le=1, description="share of soft wraps that are bags (else shrink wrap)")
+    offset_shrink: D(lo=0.0005) = Uniform(uniform=(0.001, 0.003))           # m off the item's hull
+    offset_bag: D(lo=0.0005) = Uniform(uniform=(0.003, 0.012))
+    wrinkles: D(lo=0) = Choice(choice=[3, 4, 5, 6, 8])                       # |sin| ridge families
+    wrinkle_amplitude_shrink: D(lo=0) = Uniform(uniform=(0.0002, 0.001))     # m per ridge
+    wrinkle_amplitude_bag: D(lo=0) = Uniform(uniform=(0.0008, 0.004))
+    wrinkle_frequency: D(lo=0, strict_lo=True) = Uniform(uniform=(15.0, 90.0))   # ridges per metre
+    seal_length: D(lo=0) = Uniform(uniform=(0.01, 0.035))                    # m a bag runs past the item's ends
+    header_probability: float = Field(0.3, ge=0, le=1, description="share of bags with a header past one seal")
+    header_length: D(lo=0) = Uniform(uniform=(0.02, 0.05))
+    edge: float = Field(0.006, gt=0.001, description="m, longest triangle edge before displacement")
+    materials: FamilyWeights = Field(default_factory=lambda: {"soft_plastic": 1.0})
+
+    @field_validator("wrinkles")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "wrinkle count")
+
+
+class HardShellCfg(Frozen):
+    """A rigid clear shell (rounded box) around the item: a clamshell, or a blister on a printed card."""
+
+    blister_probability: float = Field(0.5, ge=0, le=1, description="share of hard packs on a card backing")
+    margin: D(lo=0.001) = Uniform(uniform=(0.004, 0.012))                    # m between item box and shell outside
+    wall: D(lo=0.0002) = Uniform(uniform=(0.0004, 0.001))                    # m wall thickness
+    corner_radius: D(lo=0.0005) = Uniform(uniform=(0.004, 0.015))
+    card_margin: D(lo=0) = Uniform(uniform=(0.01, 0.03))                     # m of card around the shell
+    card_thickness: D(lo=0.0002) = Uniform(uniform=(0.0006, 0.0015))
+    materials: FamilyWeights = Field(default_factory=lambda: {"hard_plastic": 1.0})
+    card_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 1.0})
+
+
+class PackagingCfg(Frozen):
+    types: dict[Literal["soft", "hard", "none"], float] = Field(
+        default_factory=lambda: {"soft": 2.0, "hard": 1.0, "none": 0.0},
+        description="weights of soft film, hard plastic and unwrapped items (the paper: 2/3 soft, 1/3 hard)")
+    soft: SoftWrapCfg = SoftWrapCfg()
+    hard: HardShellCfg = HardShellCfg()
+
+    @field_validator("types")
+    @classmethod
+    def _weights(cls, v):
+        return _family_weights(v)
+
+
+class TableViewCfg(Frozen):
+    """The (stereo) camera looking down at the table's centre from a random direction."""
+
+    distance: D(lo=0.1) = Uniform(uniform=(0.45, 0.75))      # m from the target
+    elevation_deg: D(lo=10, hi=90) = Uniform(uniform=(45.0, 85.0))
+    azimuth_deg: D() = Uniform(uniform=(0.0, 360.0))
+    target_jitter: D(size=3) = Uniform(uniform=((-0.04, -0.04, 0.0), (0.04, 0.04, 0.0)))
+
+
+class TabletopCfg(Frozen):
+    table: TableCfg = TableCfg()
+    count: D(lo=1) = Choice(choice=[1, 2, 3])
+    spread: float = Field(0.18, ge=0, description="m: items start within this of the table's centre")
+    packaging: PackagingCfg = PackagingCfg()
+    view: TableViewCfg = TableViewCfg()
+
+    @field_validator("count")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "item count")
+
+
 class Recipe(Frozen):
     name: str
-    layout: Literal["tote", "shelf"] = Field("tote", description="tote: items in a tote on the floor; "
-                                             "shelf: compartments of a shelf behind elastic bands")
+    layout: Literal["tote", "shelf", "tabletop"] = Field(
+        "tote", description="tote: items in a tote on the floor; shelf: compartments of a shelf behind elastic "
+                            "bands; tabletop: packaged items on a table or conveyor")
     shelf: ShelfCfg = ShelfCfg()
+    tabletop: TabletopCfg = TabletopCfg()
     render: RenderCfg = RenderCfg()
     camera: CameraCfg = CameraCfg()
     tote: ToteCfg = ToteCfg()
@@ -344,6 +427,12 @@ def _material_keys(recipe: Recipe) -> list[tuple[str, str]]:
         keys += [(f"shelf.bins.fabric_materials.{k}", k) for k in shelf.bins.fabric_materials]
         keys += [(f"shelf.bins.hard_materials.{k}", k) for k in shelf.bins.hard_materials]
         keys += [(f"shelf.bands.materials.{k}", k) for k in shelf.bands.materials]
+    if recipe.layout == "tabletop":
+        top = recipe.tabletop
+        keys += [(f"tabletop.table.table_materials.{k}", k) for k in top.table.table_materials]
+        keys += [(f"tabletop.packaging.soft.materials.{k}", k) for k in top.packaging.soft.materials]
+        keys += [(f"tabletop.packaging.hard.materials.{k}", k) for k in top.packaging.hard.materials]
+        keys += [(f"tabletop.packaging.hard.card_materials.{k}", k) for k in top.packaging.hard.card_materials]
     return keys
 
 

@@ -160,6 +160,11 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
         shelf = sample_shelf(recipe, catalog, layout, mats, cams)
         objects, containers, barriers, cameras, crops = (shelf.objects, shelf.containers, shelf.barriers,
                                                          shelf.cameras, shelf.crops)
+    elif recipe.layout == "tabletop":
+        from .tabletop import sample_tabletop
+
+        top = sample_tabletop(recipe, catalog, layout, mats, cams)
+        objects, barriers, cameras, containers, crops = top.objects, top.barriers, top.cameras, (), ()
     else:
         objects, cameras = _tote_layout(recipe, catalog, layout, mats, cams)
         containers, barriers, crops = (), (), ()

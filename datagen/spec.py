@@ -73,13 +73,15 @@ class ObjectSpec(Spec):
     category: str
     semantic_id: int
     material_class: int
-    role: Literal["item", "container"] = "item"
+    role: Literal["item", "container", "packaging"] = "item"   # packaging: a solid barrier (hard plastic), its
+                                                               # shape in `barriers` under the same instance id
     scale: float = 1.0                      # applied to the catalog mesh before `pose`
     asset_key: str | None = None            # import key of the stored asset used (None: primitive)
     pose: Matrix4                           # mesh coordinates (after scale) -> world
     material: MaterialSpec
     primitive: Primitive | None = None
     container_id: int | None = None         # items: the ContainerSpec they were placed in (shelf scenes)
+    item_id: int | None = None              # packaging: the item it wraps (it moves with that item's pose)
 
 
 class ContainerSpec(Spec):
@@ -111,13 +113,15 @@ class BarrierSpec(Spec):
     Its geometry is a pure function of `kind` and `params` (datagen/barriers.py)."""
 
     instance_id: int
-    kind: Literal["elastic_band"]
+    kind: Literal["elastic_band", "soft_wrap", "hard_shell", "card"]
     ignored: bool
     semantic_id: int
     material_class: int
     material: MaterialSpec
-    params: dict[str, Any]                  # elastic_band: start, end, width, thickness, sag, bow, twist_deg
+    params: dict[str, Any]                  # elastic_band: start, end, width, thickness, sag, bow, twist_deg;
+                                            # packaging: its shape parameters (datagen/packaging.py)
     container_id: int | None = None
+    item_id: int | None = None              # packaging: the item it wraps; its geometry follows the item's pose
 
 
 class FloorSpec(Spec):
@@ -255,7 +259,9 @@ class SceneSpec(Spec):
     def _consistent(self):
         if self.views != tuple(c.name for c in self.cameras):
             raise ValueError(f"views {self.views} must list the cameras' names in order")
-        ids = [o.instance_id for o in self.objects] + [b.instance_id for b in self.barriers]
+        packaging = {o.instance_id for o in self.objects if o.role == "packaging"}
+        ids = [o.instance_id for o in self.objects] + [b.instance_id for b in self.barriers
+                                                       if b.instance_id not in packaging]
         if len(set(ids)) != len(ids) or any(not 0 < i < 65536 for i in ids):
             raise ValueError(f"instance ids must be unique in 1..65535, got {ids}")
         return self

@@ -27,7 +27,8 @@ MV_MEDIAN_MAX = 1e-3                # m, cross-view reprojection, like gtcheck
 DISP_TOL = 1e-3                     # px
 REST_SECONDS = 0.25                 # re-simulated after loading the recorded poses
 REST_MOVE_MAX = 0.005               # m an item may move in that time
-BARRIER_OUTSIDE_MAX = 3.0           # mean |rgb - rgb_nobarrier| (8-bit) allowed outside the barrier mask
+BARRIER_OUTSIDE_MAX = 2.0           # median |rgb - rgb_nobarrier| (8-bit) allowed outside the barrier and packaging
+                                    # masks (a same-seed pair; the mean also carries the barrier's shadows)
 
 
 @dataclass(frozen=True)
@@ -110,6 +111,8 @@ def _load(scene: _Scene) -> bool:
             data["depth_first"] = scene.read(v, "depth_first.exr", "exr")
             data["barrier_mask"] = scene.read(v, "barrier_mask.png", "png")
             data["rgb_nobarrier"] = scene.read(v, "rgb_nobarrier.png", "png")
+        if (scene.path / v / "packaging.png").is_file():
+            data["packaging"] = scene.read(v, "packaging.png", "png")
         if (scene.path / v / "disparity.exr").is_file():
             data["disparity"] = scene.read(v, "disparity.exr", "exr", ("D",))
         expected = {"rgb": (np.uint8, 3), "instance": (np.uint16, 2), "semantic": (np.uint16, 2),
@@ -168,7 +171,8 @@ def check_depth(scene: _Scene) -> None:
 def check_ids(scene: _Scene) -> None:
     spec = scene.spec
     objects = {o.instance_id: o for o in spec.objects}
-    objects.update({b.instance_id: None for b in spec.barriers})
+    for b in spec.barriers:
+        objects.setdefault(b.instance_id, None)
     for v, d in scene.views.items():
         inst, sem, mat = d["instance"], d["semantic"], d["material"]
         if inst is None:
@@ -272,8 +276,11 @@ def check_barrier_pair(scene: _Scene) -> None:
             continue
         diff = np.abs(rgb.astype(np.float64) - other.astype(np.float64)).mean(-1)
         outside = mask == 0
-        if outside.any() and diff[outside].mean() > BARRIER_OUTSIDE_MAX:
-            scene.fail(v, "barrier", f"rgb and rgb_nobarrier differ by {diff[outside].mean():.1f} outside the barrier")
+        if d.get("packaging") is not None:   # hard plastic is left out of rgb_nobarrier too, but not masked
+            outside &= d["packaging"] == 0
+        if outside.any() and np.median(diff[outside]) > BARRIER_OUTSIDE_MAX:
+            scene.fail(v, "barrier", f"rgb and rgb_nobarrier differ by {np.median(diff[outside]):.1f} (median) "
+                                     "outside the barrier")
 
 
 def check_physics(scene: _Scene, catalog) -> None:

@@ -79,6 +79,8 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
     if view.gt.depth_first is not None:
         write_depth(vdir / "depth_first.exr", view.gt.depth_first)
         write_png(vdir / "barrier_mask.png", view.gt.barrier_mask)
+    if view.gt.packaging is not None:
+        write_png(vdir / "packaging.png", view.gt.packaging)
     if view.gt.disparity is not None:
         write_disparity(vdir / "disparity.exr", view.gt.disparity)
     if view.gt.depth_back is not None:
