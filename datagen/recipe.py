@@ -324,11 +324,11 @@ class SoftWrapCfg(Frozen):
 
     bag_probability: float = Field(0.6, ge=0, le=1, description="share of soft wraps that are bags (else shrink wrap)")
     offset_shrink: D(lo=0.0005) = Uniform(uniform=(0.001, 0.003))           # m off the item's hull
-    offset_bag: D(lo=0.0005) = Uniform(uniform=(0.003, 0.012))
+    offset_bag: D(lo=0.0005) = Uniform(uniform=(0.002, 0.006))    # looser bags float their item off the table
     wrinkles: D(lo=0) = Choice(choice=[3, 4, 5, 6, 8])                       # |sin| ridge families
     wrinkle_amplitude_shrink: D(lo=0) = Uniform(uniform=(0.0002, 0.001))     # m per ridge
-    wrinkle_amplitude_bag: D(lo=0) = Uniform(uniform=(0.0008, 0.004))
-    wrinkle_frequency: D(lo=0, strict_lo=True) = Uniform(uniform=(15.0, 90.0))   # ridges per metre
+    wrinkle_amplitude_bag: D(lo=0) = Uniform(uniform=(0.0005, 0.0025))
+    wrinkle_frequency: D(lo=0, strict_lo=True) = Uniform(uniform=(8.0, 60.0))    # ridges per metre
     seal_length: D(lo=0) = Uniform(uniform=(0.01, 0.035))                    # m a bag runs past the item's ends
     header_probability: float = Field(0.3, ge=0, le=1, description="share of bags with a header past one seal")
     header_length: D(lo=0) = Uniform(uniform=(0.02, 0.05))
