@@ -69,3 +69,29 @@ def pick(weights: dict[str, float], rng: np.random.Generator) -> str:
     keys = sorted(weights)
     p = np.array([weights[k] for k in keys], dtype=np.float64)
     return keys[int(rng.choice(len(keys), p=p / p.sum()))]
+
+
+def spawn_points(radii: np.ndarray, footprint, z0: float, gap: float, rng: np.random.Generator,
+                  tries: int = 40) -> np.ndarray:
+    """Spawn centres (tote frame) for bounding spheres of `radii`, in layers from z0 up: each sphere takes a random
+    spot over the footprint that clears the spheres already in its layer, else opens the next layer. Layers
+    never overlap, so nothing starts interpenetrating, and a layer holds as many items as fit side by side."""
+    half = np.asarray(footprint, dtype=np.float64) / 2
+    points, layer, layer_z, layer_r = [], [], z0, 0.0
+    for r in radii:
+        slack = np.maximum(half - r, 0.0)
+        spot = None
+        for _ in range(tries):
+            xy = rng.uniform(-slack, slack)
+            if all(np.hypot(*(xy - q)) >= r + rq + gap for q, rq in layer):
+                spot = xy
+                break
+        if spot is None:                       # the layer is full: start the next one above it
+            layer_z += 2 * layer_r + gap
+            layer, layer_r = [], 0.0
+            spot = rng.uniform(-slack, slack)
+        layer.append((spot, r))
+        layer_r = max(layer_r, r)
+        points.append((spot, r, layer_z))
+    # every sphere of a layer sits on the layer's floor
+    return np.array([[*xy, z + r] for xy, r, z in points])

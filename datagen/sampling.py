@@ -7,56 +7,18 @@ import numpy as np
 
 from . import __version__
 from .assets import Catalog
-from .cameras import intrinsics, look_at, stereo_right
+from .camera_poses import single_or_stereo
+from .cameras import intrinsics, look_at
+from .item_sampling import item_material, item_shape, spawn_points
 from .lighting import sample_lights
-from .material_families import sample_family
-from .materials import asset_material, diffuse
+from .materials import diffuse
 from .recipe import CameraCfg, Recipe
-from .item_sampling import item_material, item_shape
 from .seeding import render_seed, sensor_seed, stream
-from .spec import (MATERIAL_CLASSES, ActiveStereoSpec, CameraSpec, FloorSpec, MaterialSpec, NoiseSpec, ObjectSpec, Primitive,
+from .shelf import sample_shelf
+from .tabletop import sample_tabletop
+from .spec import (MATERIAL_CLASSES, ActiveStereoSpec, CameraSpec, FloorSpec, NoiseSpec, ObjectSpec, Primitive,
                    RenderSpec, SceneSpec, SensorSpec, matrix)
 from .transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
-
-
-def _spawn_points(radii: np.ndarray, footprint, z0: float, gap: float, rng: np.random.Generator,
-                  tries: int = 40) -> np.ndarray:
-    """Spawn centres (tote frame) for bounding spheres of `radii`, in layers from z0 up: each sphere takes a random
-    spot over the footprint that clears the spheres already in its layer, else opens the next layer. Layers
-    never overlap, so nothing starts interpenetrating, and a layer holds as many items as fit side by side."""
-    half = np.asarray(footprint, dtype=np.float64) / 2
-    points, layer, layer_z, layer_r = [], [], z0, 0.0
-    for r in radii:
-        slack = np.maximum(half - r, 0.0)
-        spot = None
-        for _ in range(tries):
-            xy = rng.uniform(-slack, slack)
-            if all(np.hypot(*(xy - q)) >= r + rq + gap for q, rq in layer):
-                spot = xy
-                break
-        if spot is None:                       # the layer is full: start the next one above it
-            layer_z += 2 * layer_r + gap
-            layer, layer_r = [], 0.0
-            spot = rng.uniform(-slack, slack)
-        layer.append((spot, r))
-        layer_r = max(layer_r, r)
-        points.append((spot, r, layer_z))
-    # every sphere of a layer sits on the layer's floor
-    return np.array([[*xy, z + r] for xy, r, z in points])
-
-
-def single_or_stereo(cfg: CameraCfg, rng: np.random.Generator, world_to_camera: np.ndarray) -> tuple[CameraSpec, ...]:
-    """cam0 at a pose, or, with camera.stereo, the rectified pair left (at the pose) and right (+baseline along x)."""
-    width, height = cfg.resolution
-    K = matrix(intrinsics(width, height, cfg.fov_deg))
-    if cfg.stereo is None:
-        return (CameraSpec(name="cam0", width=width, height=height, fov_x_deg=cfg.fov_deg, K=K,
-                           world_to_camera=matrix(world_to_camera)),)
-    b = float(cfg.stereo.baseline.sample(rng))
-    poses = {"left": world_to_camera, "right": stereo_right(world_to_camera, b)}
-    return tuple(CameraSpec(name=name, width=width, height=height, fov_x_deg=cfg.fov_deg, K=K,
-                            world_to_camera=matrix(w2c), baseline=b, stereo_pair=("left", "right"))
-                 for name, w2c in poses.items())
 
 
 def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tuple[CameraSpec, ...]:
@@ -122,7 +84,7 @@ def _tote_layout(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
                        quat_to_matrix(random_quaternion(layout))))
     drop = recipe.objects.drop_height
     floor_z = (drop - wall) if drop is not None else inner[2] + recipe.objects.drop_gap
-    spots = _spawn_points(np.array([s[4] for s in shapes]), inner[:2], floor_z, recipe.objects.drop_gap, layout)
+    spots = spawn_points(np.array([s[4] for s in shapes]), inner[:2], floor_z, recipe.objects.drop_gap, layout)
 
     objects = []
     for k, ((asset_id, scale, prim, centre, radius, stored, rotation), spot_local) in enumerate(zip(shapes, spots)):
@@ -155,14 +117,10 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     lighting = stream(dataset_seed, index, "lighting", attempt)
     cams = stream(dataset_seed, index, "cameras", attempt)
     if recipe.layout == "shelf":
-        from .shelf import sample_shelf
-
         shelf = sample_shelf(recipe, catalog, layout, mats, cams)
         objects, containers, barriers, cameras, crops = (shelf.objects, shelf.containers, shelf.barriers,
                                                          shelf.cameras, shelf.crops)
     elif recipe.layout == "tabletop":
-        from .tabletop import sample_tabletop
-
         top = sample_tabletop(recipe, catalog, layout, mats, cams)
         objects, barriers, cameras, containers, crops = top.objects, top.barriers, top.cameras, (), ()
     else:

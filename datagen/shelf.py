@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assets import Catalog
+from .camera_poses import single_or_stereo
 from .cameras import look_at, roll
 from .crops import shelf_crops
 from .item_sampling import half_extents, item_material, item_shape, item_volume, pick
@@ -214,8 +215,6 @@ def cell_bands(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, 
 
 def shelf_cameras(recipe: Recipe, cells: list[Cell], rng: np.random.Generator) -> tuple[CameraSpec, ...]:
     """The camera (or stereo pair) in front of a random compartment, looking into the shelf."""
-    from .sampling import single_or_stereo
-
     view = recipe.shelf.view
     cell = cells[int(rng.integers(len(cells)))]
     target = np.array([(cell.lo[0] + cell.hi[0]) / 2, 0.0, (cell.lo[2] + cell.hi[2]) / 2])

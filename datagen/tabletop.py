@@ -9,9 +9,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assets import Catalog
+from .camera_poses import single_or_stereo
 from .cameras import look_at
 from .geometry import primitive_geometry
-from .item_sampling import item_material, item_shape, pick
+from .item_sampling import item_material, item_shape, pick, spawn_points
 from .materials import diffuse
 from .packaging import package_mesh
 from .recipe import HardShellCfg, Recipe, SoftWrapCfg
@@ -120,8 +121,6 @@ def packages(recipe: Recipe, catalog: Catalog, kind: str, item_id: int, mats, la
 
 
 def table_cameras(recipe: Recipe, height: float, rng: np.random.Generator) -> tuple[CameraSpec, ...]:
-    from .sampling import single_or_stereo
-
     view = recipe.tabletop.view
     target = np.array([0.0, 0.0, height]) + np.asarray(view.target_jitter.sample(rng))
     distance = float(view.distance.sample(rng))
@@ -133,8 +132,6 @@ def table_cameras(recipe: Recipe, height: float, rng: np.random.Generator) -> tu
 
 def sample_tabletop(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
                     cams: np.random.Generator) -> TabletopLayout:
-    from .sampling import _spawn_points
-
     cfg = recipe.tabletop
     statics, height = table_objects(recipe, catalog, layout, mats, first_id=1)
     pool = catalog.resolve_pool(recipe.objects.pool)
@@ -154,7 +151,7 @@ def sample_tabletop(recipe: Recipe, catalog: Catalog, layout: np.random.Generato
         radius = float(np.linalg.norm(outline - centre, axis=1).max())
         drawn.append((asset_id, scale, prim, centre, stored, radius, quat_to_matrix(random_quaternion(layout))))
         barriers += wraps
-    spots = _spawn_points(np.array([d[5] for d in drawn]), (2 * cfg.spread, 2 * cfg.spread), height + DROP_GAP,
+    spots = spawn_points(np.array([d[5] for d in drawn]), (2 * cfg.spread, 2 * cfg.spread), height + DROP_GAP,
                           DROP_GAP, layout)
     objects = list(statics)
     for k, ((asset_id, scale, prim, centre, stored, _, rotation), spot) in enumerate(zip(drawn, spots)):
