@@ -152,5 +152,5 @@ def test_single_view_scenes_are_refused_by_name(backend, catalog, tmp_path):
     from conftest import tiny_recipe
 
     run_local(tiny_recipe(), catalog, 0, [0], tmp_path / "single", {}, progress=False)
-    with pytest.raises(ExportError, match=r"000000: .*1 view\(s\); multi-view stereo needs at least 2"):
+    with pytest.raises(ExportError, match=r"000000: .*1 view\(s\); multi-view stereo needs at least 3"):
         export_mvsnet(tmp_path / "single", tmp_path / "out")

@@ -63,10 +63,14 @@ def _jpeg(rgb: np.ndarray) -> bytes:
     return buffer.getvalue()
 
 
+MIN_VIEWS = 3      # a source view and two more: IterMVS trains only on views with 4 sources, MVSFormer pads
+
+
 def _views(scene: Path, size: tuple[int, int] | None) -> list[View]:
     names = scene_json(scene)["views"]
-    if len(names) < 2:
-        raise ExportError(f"{scene}: {len(names)} view(s); multi-view stereo needs at least 2")
+    if len(names) < MIN_VIEWS:
+        kind = "a stereo pair (export it with sceneflow or crestereo)" if len(names) == 2 else f"{len(names)} view(s)"
+        raise ExportError(f"{scene}: {kind}; multi-view stereo needs at least {MIN_VIEWS} views")
     views = [load_view(scene, n) for n in names]
     if size is not None:
         views = [_fitted(v, size) for v in views]
