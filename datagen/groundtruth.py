@@ -145,7 +145,7 @@ def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.nd
     nearest = hits.valid & (z > 0) & ((depth == 0) | (z < depth))
     mask = nearest & np.isin(instance, ignored)
     packaging = None
-    if any(b.kind in PACKAGING_TYPES for b in barriers):
+    if loaded.spec.render.packaging_mask or any(b.kind in PACKAGING_TYPES for b in barriers):
         kind_of = {b.instance_id: PACKAGING_TYPES.get(b.kind, 0) for b in barriers}
         lut = np.zeros(int(instance.max(initial=0)) + 1, dtype=np.uint8)
         for iid, t in kind_of.items():
@@ -186,7 +186,7 @@ def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> G
         back = exit_depth(loaded, instance_of, origin, directions, hits, forward)
         back = np.where(valid, np.maximum(back, z), 0.0).astype(np.float32).reshape(H, W)
     first = mask = packaging = None
-    if loaded.spec.barriers:
+    if loaded.spec.barriers or loaded.spec.render.paired:
         first, mask, packaging = first_surface(loaded, origin, directions, forward, depth)
         first, mask = first.astype(np.float32).reshape(H, W), mask.astype(np.uint8).reshape(H, W)
         packaging = None if packaging is None else packaging.reshape(H, W)

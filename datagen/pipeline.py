@@ -25,15 +25,40 @@ log = logging.getLogger("datagen.pipeline")
 @dataclass
 class Timer:
     seconds: dict[str, float] = field(default_factory=dict)
+    _nested: list[float] = field(default_factory=list, repr=False)   # per open stage: seconds of stages inside it
 
     @contextmanager
     def stage(self, name: str):
-        """Adds the wall time of the block to `seconds[name]`."""
+        """Adds the wall time of the block to `seconds[name]`. A stage opened inside another (asset_load during
+        sample) is taken out of the outer one, so no second is counted twice and the shares of stages add up."""
         t0 = time.perf_counter()
+        self._nested.append(0.0)
         try:
             yield
         finally:
-            self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - t0
+            elapsed = time.perf_counter() - t0
+            self.seconds[name] = self.seconds.get(name, 0.0) + elapsed - self._nested.pop()
+            if self._nested:
+                self._nested[-1] += elapsed
+
+    def timing_assets(self, catalog: Catalog) -> "_AssetTiming":
+        """`catalog` with the time spent reading stored assets counted as the stage `asset_load`."""
+        return _AssetTiming(catalog, self)
+
+
+class _AssetTiming:
+    """A catalog stand-in: everything is the catalog's, except that `stored` runs as the timer's `asset_load`
+    stage. Assets are read wherever a stage first needs them, so this is the only cheap way to time the reads."""
+
+    def __init__(self, catalog: Catalog, timer: Timer):
+        self._catalog, self._timer = catalog, timer
+
+    def __getattr__(self, name):
+        return getattr(self._catalog, name)
+
+    def stored(self, asset_id: str):
+        with self._timer.stage("asset_load"):
+            return self._catalog.stored(asset_id)
 
 
 def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -> Sample:
@@ -45,7 +70,10 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         loaded = load(spec, catalog)
     with timer.stage("render"):
         images = render_views(loaded)
-        paired = render_views(loaded, loaded.nobarrier) if loaded.nobarrier is not None else [None] * len(images)
+        if loaded.nobarrier is not None:
+            paired = render_views(loaded, loaded.nobarrier)
+        else:   # no barrier in this scene: the paired render is the render itself (same scene, same seed)
+            paired = [rgb.copy() if spec.render.paired else None for rgb in images]
     views = []
     for k, (camera, rgb, rgb_nobarrier) in enumerate(zip(spec.cameras, images, paired)):
         with timer.stage("ground_truth"):
@@ -65,13 +93,21 @@ class Outcome:
     attempts: int
     seconds: dict[str, float]
     error: str | None = None
-    skipped: bool = False
+    skipped: bool = False             # ok, but another worker had already written the scene
+    worker: int | None = None         # pid of the process that ran it (set by the executor)
+    peak_rss_mb: float | None = None  # that process's peak resident memory so far (set by the executor)
+
+    @property
+    def status(self) -> str:
+        """ok / failed / skipped, as the run log and `datagen report` name it."""
+        return "failed" if not self.ok else "skipped" if self.skipped else "ok"
 
 
 def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out: Path,
                    recipe_hash: str | None = None) -> Outcome:
     """Make scene `index` into `out`; each failed attempt retries with a derived sub-seed, then it is recorded."""
     timer = Timer()
+    catalog = timer.timing_assets(catalog)
     errors = []
     for attempt in range(recipe.max_attempts):
         try:

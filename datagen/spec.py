@@ -197,6 +197,9 @@ class RenderSpec(Spec):
     depth_back: bool = False        # also write depth_back.exr and object_depth.exr
     integrator: str = "auto"        # path, datagen_path, or auto: datagen_path when the scene has thin sheets
     sampler: str = "independent"    # Mitsuba sampler of the sensors (recipes default to the measured best)
+    paired: bool = False            # write rgb_nobarrier / depth_first / barrier_mask even with no barrier
+                                    # (shelf, tabletop: every sample of the dataset has the same files)
+    packaging_mask: bool = False    # write packaging.png (tabletop)
 
 
 class ActiveStereoSpec(Spec):

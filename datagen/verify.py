@@ -107,7 +107,7 @@ def _load(scene: _Scene) -> bool:
             data["object_depth"] = scene.read(v, "object_depth.exr", "exr")
         if spec.sensor is not None:
             data["depth_sensor"] = scene.read(v, "depth_sensor.exr", "exr")
-        if spec.barriers:
+        if spec.barriers or spec.render.paired:
             data["depth_first"] = scene.read(v, "depth_first.exr", "exr")
             data["barrier_mask"] = scene.read(v, "barrier_mask.png", "png")
             data["rgb_nobarrier"] = scene.read(v, "rgb_nobarrier.png", "png")

@@ -73,7 +73,8 @@ def test_without_bands_depth_is_unchanged_and_mask_is_empty(shelf_sample, catalo
     for with_bands, without in zip(sample.views, bare.views):
         assert np.array_equal(with_bands.gt.depth, without.gt.depth)
         assert np.array_equal(with_bands.gt.instance, without.gt.instance)
-        assert without.gt.barrier_mask is None and without.rgb_nobarrier is None
+        assert not without.gt.barrier_mask.any() and np.array_equal(without.gt.depth_first, without.gt.depth)
+        assert np.array_equal(without.rgb_nobarrier, without.rgb)    # no band: the paired render is the same
         # the paired render differs from the banded one where the bands are
         diff = np.abs(with_bands.rgb - with_bands.rgb_nobarrier).mean(-1)
         mask = with_bands.gt.barrier_mask.astype(bool)
