@@ -10,7 +10,7 @@ render:
 camera:
   resolution: [640, 512]
   fov_deg: 55
-  stereo: {baseline: {uniform: [0.05, 0.08]}}
+  stereo: {baseline: {uniform: [0.03, 0.05]}}   # 35-80 px of disparity at 640 px: inside every matcher's range
 tabletop:
   count: {choice: [1, 2, 3]}
   packaging:
