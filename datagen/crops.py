@@ -74,4 +74,5 @@ def crop_view(view: ViewSample, box: tuple[int, int, int, int]) -> ViewSample:
     x0, y0, x1, y1 = box
     cut = (lambda a: None if a is None else a[y0:y1, x0:x1].copy())
     gt = replace(view.gt, **{f.name: cut(getattr(view.gt, f.name)) for f in fields(view.gt)})
-    return ViewSample(crop_camera(view.camera, box), cut(view.rgb), gt, None, cut(view.rgb_nobarrier))
+    return ViewSample(crop_camera(view.camera, box), cut(view.rgb), gt, None, cut(view.rgb_nobarrier),
+                      cut(view.rgb_nopackaging))

@@ -173,8 +173,9 @@ def integrator_dict(spec: SceneSpec, scene: dict) -> dict:
 
 
 def without_barriers(scene: dict, spec: SceneSpec, only_ignored: bool = False) -> dict:
-    """The same scene dict less its barrier shapes (or only the ignored ones); meshes are shared, not copied, and
-    the integrator stays the one the full scene chose, so paired renders differ only by the barriers."""
+    """The same scene dict less its barrier shapes (or only the ignored ones: the scene `depth` describes);
+    meshes are shared, not copied, and the integrator stays the one the full scene chose, so paired renders
+    differ only by the barriers."""
     drop = {barrier_key(b.instance_id) for b in spec.barriers if b.ignored or not only_ignored}
     return {k: v for k, v in scene.items() if k not in drop}
 

@@ -70,19 +70,24 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         loaded = load(spec, catalog)
     with timer.stage("render"):
         images = render_views(loaded)
+        # no ignored barrier (no hard plastic) in this scene: the paired render is the one already made
         if loaded.nobarrier is not None:
             paired = render_views(loaded, loaded.nobarrier)
-        else:   # no barrier in this scene: the paired render is the render itself (same scene, same seed)
+        else:
             paired = [rgb.copy() if spec.render.paired else None for rgb in images]
+        if loaded.bare is not None:
+            bare = render_views(loaded, loaded.bare)
+        else:
+            bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
     views = []
-    for k, (camera, rgb, rgb_nobarrier) in enumerate(zip(spec.cameras, images, paired)):
+    for k, (camera, rgb, rgb_nobarrier, rgb_bare) in enumerate(zip(spec.cameras, images, paired, bare)):
         with timer.stage("ground_truth"):
             gt = cast(loaded, camera, depth_back=spec.render.depth_back)
         sensor = None
         if spec.sensor is not None:
             with timer.stage("sensor_depth"):
                 sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
-        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier))
+        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare))
     return Sample(spec, tuple(views))
 
 

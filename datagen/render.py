@@ -16,12 +16,14 @@ class LoadedScene:
     labels: dict[str, Label]      # shape id -> ground-truth labels
     spec: SceneSpec
     object_scenes: dict = field(default_factory=dict)   # instance -> scene of its shapes alone (groundtruth)
-    nobarrier: object | None = None   # the scene less its barriers (rgb_nobarrier); None when it has none
-    truth: object | None = None       # the scene less its ignored barriers: what `depth` sees; None: `scene`
+    nobarrier: object | None = None   # the scene less its ignored barriers (rgb_nobarrier; what `depth` sees);
+                                      # None when it has none
+    bare: object | None = None        # the scene less every barrier, hard plastic too (rgb_nopackaging); None
+                                      # when that is `nobarrier` or the scene itself
 
     @property
     def truth_scene(self):
-        return self.scene if self.truth is None else self.truth
+        return self.scene if self.nobarrier is None else self.nobarrier
 
 
 def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
@@ -30,12 +32,10 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
     scene_dict, labels = build_scene_dict(spec, catalog)
     # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md)
     loaded = LoadedScene(mi.load_dict(scene_dict, optimize=False), labels, spec)
-    if spec.barriers:
-        loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec), optimize=False)
-        if all(b.ignored for b in spec.barriers):
-            loaded.truth = loaded.nobarrier
-        elif any(b.ignored for b in spec.barriers):
-            loaded.truth = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False)
+    if any(b.ignored for b in spec.barriers):
+        loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False)
+    if any(not b.ignored for b in spec.barriers):
+        loaded.bare = mi.load_dict(without_barriers(scene_dict, spec), optimize=False)
     return loaded
 
 

@@ -16,7 +16,8 @@ class ViewSample:
     rgb: np.ndarray          # H x W x 3 float32 linear radiance
     gt: GroundTruth
     sensor: SensorDepth | None = None   # sensor-like depth, when the spec asks for it
-    rgb_nobarrier: np.ndarray | None = None   # same camera and seed, barrier shapes removed (scenes with barriers)
+    rgb_nobarrier: np.ndarray | None = None   # same camera and seed, ignored barriers (bands, film) removed
+    rgb_nopackaging: np.ndarray | None = None # same camera and seed, all packaging removed, hard plastic too
 
 
 @dataclass(frozen=True)

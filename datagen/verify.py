@@ -276,8 +276,7 @@ def check_barrier_pair(scene: _Scene) -> None:
             continue
         diff = np.abs(rgb.astype(np.float64) - other.astype(np.float64)).mean(-1)
         outside = mask == 0
-        if d.get("packaging") is not None:   # hard plastic is left out of rgb_nobarrier too, but not masked
-            outside &= d["packaging"] == 0
+
         if outside.any() and np.median(diff[outside]) > BARRIER_OUTSIDE_MAX:
             scene.fail(v, "barrier", f"rgb and rgb_nobarrier differ by {np.median(diff[outside]):.1f} (median) "
                                      "outside the barrier")

@@ -10,6 +10,7 @@ import yaml
 from datagen.barriers import barrier_part, packaging_local
 from datagen.executors import run_local
 from datagen.geometry import object_geometry
+from datagen.imageio import read_png
 from datagen.packaging import clearance
 from datagen.physics import settle
 from datagen.pipeline import render_spec
@@ -113,7 +114,14 @@ def test_written_tabletop_scene_passes_gtcheck(backend, catalog, tmp_path):
     scene = scene_dir(tmp_path, 0)
     spec = json.loads((scene / "scene.json").read_text())
     for view in ("left", "right"):
-        assert (scene / view / "packaging.png").is_file() and (scene / view / "rgb_nobarrier.png").is_file()
+        names = {p.name for p in (scene / view).iterdir()}
+        assert {"packaging.png", "rgb_nobarrier.png", "rgb_nopackaging.png", "barrier_mask.png"} <= names
+        # rgb_nobarrier leaves out the film only; rgb_nopackaging also the shells: they differ on hard plastic
+        hard = read_png(scene / view / "packaging.png") == 2
+        no_film = read_png(scene / view / "rgb_nobarrier.png").astype(float)
+        bare = read_png(scene / view / "rgb_nopackaging.png").astype(float)
+        if hard.sum() > 50:
+            assert np.abs(no_film - bare).mean(-1)[hard].mean() > 3 * np.abs(no_film - bare).mean(-1)[~hard].mean()
     packaging_objects = {o["instance_id"] for o in spec["objects"] if o["role"] == "packaging"}
     assert packaging_objects == {b["instance_id"] for b in spec["barriers"] if not b["ignored"]}
     if not GTCHECK.is_file():

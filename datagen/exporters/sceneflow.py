@@ -100,7 +100,8 @@ def export_sceneflow(root: Path, out: Path, *, crops: bool = False, cleanpass: b
 
 
 CLEAN = """- `FlyingThings3D/frames_cleanpass/.../{left,right}/0000.png`: the same views rendered without barriers
-  (datagen `rgb_nobarrier.png`; in tabletop scenes hard plastic shells are left out of it too). RAFT-Stereo
+  (datagen `rgb_nobarrier.png`: bands and soft film removed, hard plastic kept, exactly the surfaces the disparity
+  describes). RAFT-Stereo
   trains on cleanpass and finalpass; IGEV on finalpass only.
 """
 
@@ -120,5 +121,5 @@ by scene with a fixed seed (`export.json`); a scene's crops share a split.
   (u + d, v). Pixels where the ray hits nothing hold 0 (no loader reads a mask: they train toward 0).
   **The disparity is the ground-truth surface behind ignored barriers** (bands, soft film) for every image
   pass: in finalpass the image shows the barrier while the disparity does not. Hard plastic (tabletop shells)
-  is solid in the disparity, so in cleanpass, where the shell is not rendered, the disparity still holds it.
+  is solid in the disparity and rendered in both passes.
 """

@@ -73,6 +73,8 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
     write_png(vdir / "rgb.png", to_srgb8(view.rgb, exposure))
     if view.rgb_nobarrier is not None:
         write_png(vdir / "rgb_nobarrier.png", to_srgb8(view.rgb_nobarrier, exposure))
+    if view.rgb_nopackaging is not None:
+        write_png(vdir / "rgb_nopackaging.png", to_srgb8(view.rgb_nopackaging, exposure))
     if linear_exr:
         write_rgb_exr(vdir / "rgb.exr", view.rgb)
     write_depth(vdir / "depth.exr", view.gt.depth)
