@@ -345,6 +345,8 @@ class HardShellCfg(Frozen):
     """A rigid clear shell (rounded box) around the item: a clamshell, or a blister on a printed card."""
 
     blister_probability: float = Field(0.5, ge=0, le=1, description="share of hard packs on a card backing")
+    max_item_size: float = Field(0.2, gt=0, description="m: larger items (cereal boxes) get soft film instead; "
+                                                        "clamshells are for small goods")
     margin: D(lo=0.001) = Uniform(uniform=(0.004, 0.012))                    # m between item box and shell outside
     wall: D(lo=0.0002) = Uniform(uniform=(0.0004, 0.001))                    # m wall thickness
     corner_radius: D(lo=0.0005) = Uniform(uniform=(0.004, 0.015))

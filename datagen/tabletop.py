@@ -144,9 +144,11 @@ def sample_tabletop(recipe: Recipe, catalog: Catalog, layout: np.random.Generato
         scale, prim, centre, _, stored = item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
                                                     float(recipe.objects.scale.sample(layout)), layout)
         kind = pick(cfg.packaging.types, layout)
+        vertices = item_vertices(prim, stored, scale)
+        if kind == "hard" and np.ptp(vertices, axis=0).max() > cfg.packaging.hard.max_item_size:
+            kind = "soft"
         wraps = packages(recipe, catalog, kind, first_item + k, mats, layout, next_barrier)
         next_barrier += len(wraps)
-        vertices = item_vertices(prim, stored, scale)
         outline = np.vstack([vertices, *(package_mesh(w.kind, vertices, w.params).vertices for w in wraps)])
         radius = float(np.linalg.norm(outline - centre, axis=1).max())
         drawn.append((asset_id, scale, prim, centre, stored, radius, quat_to_matrix(random_quaternion(layout))))
