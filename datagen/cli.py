@@ -13,6 +13,7 @@ from .cli_assets import LIBRARY_OPTION, assets
 from .cli_check import stats, verify
 from .cli_export import export
 from .cli_materials import materials
+from .cli_report import report
 
 
 def _resolution(ctx, param, value):
@@ -52,14 +53,26 @@ def main(verbose: bool) -> None:
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="dataset seed")
 @click.option("--resolution", callback=_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
 @click.option("--variant", default=None, help="Mitsuba variant (default: cuda, else llvm, else scalar spectral)")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="worker processes (default: the usable cores on CPU variants, 1 on a GPU); 1 renders in this process")
+@click.option("--scenes-per-worker", type=click.IntRange(min=1), default=50, show_default=True,
+              help="scenes a worker process renders before it is replaced by a fresh one")
+@click.option("--shard", "shard_text", default=None, metavar="k/K",
+              help="render only the scenes i with i % K == k (run K of these, anywhere, into one OUT)")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @LIBRARY_OPTION
-def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress, library):
-    """Generate scenes 0..SCENES-1 of RECIPE into OUT/scenes/; complete scenes are skipped (resume)."""
+def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, scenes_per_worker, shard_text,
+           no_progress, library):
+    """Generate scenes 0..SCENES-1 of RECIPE (or one shard of them) into OUT/scenes/; complete scenes are skipped
+    (resume). OUT/runs/*.jsonl logs every scene; `datagen report OUT` sums them up."""
     from .assets import AssetError, load_catalog
-    from .executors import DatasetMismatch, run_local
+    from .executors import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
     from .recipe import RecipeError, load_recipe
 
+    try:
+        shard = parse_shard(shard_text) if shard_text is not None else None
+    except ValueError as e:
+        raise click.BadParameter(str(e), param_hint="--shard") from None
     try:
         recipe = load_recipe(recipe_path).with_overrides(spp=spp, resolution=resolution)
         catalog = load_catalog(library)
@@ -68,17 +81,21 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, no_progress
     except (RecipeError, AssetError) as e:
         raise click.ClickException(str(e)) from None
     backend = _setup_backend(variant)
-    header = {"recipe": str(recipe_path), "recipe_hash": recipe.digest(), "seed": seed, "variant": backend.variant}
+    indices = shard_indices(scenes, shard)
+    header = {"recipe": str(recipe_path), "recipe_hash": recipe.digest(), "seed": seed, "variant": backend.variant,
+              "shard": shard_text}
     started = time.perf_counter()
     try:
-        outcomes = run_local(recipe, catalog, seed, list(range(scenes)), out, header, progress=not no_progress)
+        outcomes = run_local(recipe, catalog, seed, indices, out, header, progress=not no_progress,
+                             workers=workers or default_workers(backend.variant), scenes_per_worker=scenes_per_worker,
+                             variant=backend.variant)
     except DatasetMismatch as e:
         raise click.ClickException(str(e)) from None
     failed = [o for o in outcomes if not o.ok]
     written = [o for o in outcomes if o.ok and not o.skipped]
     elapsed = time.perf_counter() - started
     click.echo(f"{len(written)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
-               f"{scenes - len(written) - len(failed)} already complete, in {elapsed / 60:.1f} min "
+               f"{len(indices) - len(written) - len(failed)} already complete, in {elapsed / 60:.1f} min "
                f"({elapsed / max(len(written), 1):.0f} s per scene written)")
     if failed:
         click.echo(f"failed scenes {[o.index for o in failed]}: see {out / 'runs'}", err=True)
@@ -183,6 +200,7 @@ main.add_command(materials)
 main.add_command(export)
 main.add_command(verify)
 main.add_command(stats)
+main.add_command(report)
 
 if __name__ == "__main__":
     main()

@@ -1,14 +1,30 @@
-"""Run many scenes: skip complete ones (resume), retry inside each scene, log every outcome, show progress."""
+"""Run many scenes: skip complete ones (resume), retry inside each scene, log every outcome, show progress.
+
+Scenes run in this process (one worker) or in a pool of spawned worker processes, each replaced after a bounded
+number of scenes (long-lived renderer processes grow). Scene i depends only on the dataset seed and i, so the
+worker count, the shard and the order in which scenes finish never change a byte of the output.
+"""
 from __future__ import annotations
 
+import functools
 import json
 import logging
+import multiprocessing
+import os
+import resource
+import signal
+import sys
 import time
+from collections import deque
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import replace
 from pathlib import Path
+from typing import Iterable, Iterator
 
 from tqdm import tqdm
 
-from .assets import Catalog
+from .assets import Catalog, load_catalog
 from .pipeline import Outcome, generate_scene
 from .recipe import Recipe
 from .runlog import RunLog
@@ -22,6 +38,42 @@ class DatasetMismatch(ValueError):
     """OUT already holds scenes of another recipe or seed: resuming into it would mix two datasets."""
 
 
+def usable_cores() -> int:
+    """Cores this process may run on (a container or `taskset` can allow fewer than the machine has)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:   # not on Linux
+        return os.cpu_count() or 1
+
+
+def default_workers(variant: str) -> int:
+    """One process per core on the CPU backends; one on a GPU (several processes would share one device)."""
+    return 1 if variant.startswith("cuda") else usable_cores()
+
+
+def parse_shard(text: str) -> tuple[int, int]:
+    """'k/K' -> (k, K) with 0 <= k < K; ValueError says what was expected."""
+    try:
+        k, total = (int(v) for v in text.split("/"))
+    except ValueError:
+        raise ValueError(f"expected k/K such as 0/4, got {text!r}") from None
+    if total < 1 or not 0 <= k < total:
+        raise ValueError(f"expected k/K with 0 <= k < K, got {text!r}")
+    return k, total
+
+
+def shard_indices(scenes: int, shard: tuple[int, int] | None) -> list[int]:
+    """Scene indices 0..scenes-1 that shard (k, K) owns: i % K == k. The K shards together hold each index once."""
+    k, total = shard or (0, 1)
+    return list(range(k, scenes, total))
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process so far, in MB (ru_maxrss is KiB on Linux, bytes on macOS)."""
+    kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / (1024 if sys.platform == "darwin" else 1)
+    return round(kib / 1024, 1)
+
+
 def check_same_dataset(out: Path, recipe_hash: str, seed: int) -> None:
     """Resume only into a directory made by the same recipe (after overrides) and seed."""
     for path in sorted((Path(out) / "scenes").glob("[0-9]" * 6 + "/scene.json"))[:1]:
@@ -32,11 +84,131 @@ def check_same_dataset(out: Path, recipe_hash: str, seed: int) -> None:
                 f"seed {spec.get('dataset_seed')}; this run: {recipe_hash[:12]}, seed {seed}); use another --out")
 
 
-def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: list[int], out: Path, header: dict,
-              progress: bool = True) -> list[Outcome]:
-    """Generate `indices` into `out` in this process, in order. Complete scenes are skipped, so a killed run
-    started again continues where it stopped; partial temp dirs from the killed run are removed first."""
+def _with_process(outcome: Outcome) -> Outcome:
+    """The outcome, stamped with the process that made it and that process's peak memory."""
+    return replace(outcome, worker=os.getpid(), peak_rss_mb=peak_rss_mb())
+
+
+def _in_process(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: Path,
+                recipe_hash: str) -> Iterator[Outcome]:
+    """One scene after another in this process (the backend must already be active here)."""
+    for index in todo:
+        yield _with_process(generate_scene(recipe, catalog, seed, index, out, recipe_hash))
+
+
+@functools.lru_cache(maxsize=1)
+def _worker_catalog(library: Path | None) -> Catalog:
+    """The catalog, read once per worker process: a Catalog holds builder functions that cannot be pickled."""
+    return load_catalog(library)
+
+
+def _leave_terminal_group(parent: int) -> None:
+    """Keep the terminal's Ctrl-C away from this worker, and die with the parent.
+
+    Mitsuba catches SIGINT during a render and returns the partial image as if it were complete, which a worker
+    would then write as a finished scene. So a worker leaves the terminal's process group: Ctrl-C reaches the
+    parent alone, which stops handing out scenes and waits for the ones in flight. Linux kills the worker when its
+    parent dies, so killing the parent (even with SIGKILL) still ends the whole run."""
+    os.setpgrp()
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+    if os.getppid() != parent:   # the parent died before prctl took effect
+        os._exit(1)
+
+
+def _start_worker(variant: str | None, threads: int, library: Path | None, parent: int) -> None:
+    """Pool initializer, once per worker process: the parent's Mitsuba variant (a spawned process starts bare),
+    this worker's share of the cores for the renderer's threads, and the catalog."""
+    import drjit
+
+    from . import backend
+
+    _leave_terminal_group(parent)
+    backend.activate(variant)
+    drjit.set_thread_count(threads)
+    _worker_catalog(library)
+
+
+def _worker_scene(recipe: Recipe, seed: int, out: Path, recipe_hash: str, library: Path | None, index: int) -> Outcome:
+    """One pool task: scene `index`, start to finish, in the worker process."""
+    return _with_process(generate_scene(recipe, _worker_catalog(library), seed, index, out, recipe_hash))
+
+
+def _drain(pool: ProcessPoolExecutor, queue: deque, in_flight: int, task: tuple) -> Iterator[Outcome]:
+    """Run `queue`'s scenes on `pool`, `in_flight` at a time, yielding outcomes as scenes finish.
+
+    A new scene is submitted only when one finishes, never a backlog: CPython 3.11-3.14's pool with
+    max_tasks_per_child stops replacing workers that exited while tasks wait in its queue, and hangs (gh-115634).
+    Ctrl-C empties the queue, lets the scenes in flight finish, then raises KeyboardInterrupt.
+    A worker that dies (killed, out of memory, crashed) breaks the pool: the scenes then running are recorded as
+    failed, and the caller starts a new pool for the rest."""
+    running = {}
+
+    def submit() -> None:
+        index = queue.popleft()
+        running[pool.submit(*task, index)] = index
+
+    while queue and len(running) < in_flight:
+        submit()
+    broken = interrupted = False
+    while running:
+        try:
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+        except KeyboardInterrupt:
+            if interrupted:
+                raise
+            log.warning("interrupted: finishing the %d scene(s) in flight, then stopping", len(running))
+            interrupted = True
+            queue.clear()
+            continue
+        for future in done:
+            index = running.pop(future)
+            try:
+                yield future.result()
+            except BrokenProcessPool as e:
+                broken = True
+                yield Outcome(index, False, 0, {}, error=f"worker process died while this scene ran: {e}")
+            except Exception as e:  # noqa: BLE001 - e.g. the catalog failed to load in the worker: record, go on
+                yield Outcome(index, False, 0, {}, error=f"{type(e).__name__}: {e}")
+            if queue and not broken:
+                submit()
+    if interrupted:
+        raise KeyboardInterrupt
+
+
+def _in_pool(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: Path, recipe_hash: str,
+             workers: int, scenes_per_worker: int, variant: str | None) -> Iterator[Outcome]:
+    """`workers` spawned processes (fork would copy the parent's renderer and JIT state), each replaced after
+    `scenes_per_worker` scenes; together their renderer threads use the usable cores once."""
+    threads = max(1, usable_cores() // workers)
+    log.info("%d worker processes x %d renderer threads, each worker replaced after %d scenes",
+             workers, threads, scenes_per_worker)
+    queue = deque(todo)
+    task = (_worker_scene, recipe, seed, out, recipe_hash, catalog.library)
+    while queue:   # a new pool after a worker died; normally one pass
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_start_worker,
+                                 initargs=(variant, threads, catalog.library, os.getpid()),
+                                 max_tasks_per_child=scenes_per_worker) as pool:
+            yield from _drain(pool, queue, workers, task)
+
+
+def _progress_bar(total: int, progress: bool) -> tqdm:
+    return tqdm(total=total, unit="scene", disable=not progress or not total, dynamic_ncols=True,
+                bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} scenes [{elapsed}<{remaining}{postfix}]")
+
+
+def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int], out: Path, header: dict,
+              progress: bool = True, workers: int = 1, scenes_per_worker: int = 50,
+              variant: str | None = None) -> list[Outcome]:
+    """Generate `indices` into `out`. Complete scenes are skipped, so a killed run started again continues where
+    it stopped; partial temp dirs from the killed run are removed first.
+
+    workers=1 renders here, in order, with the backend already active in this process; more start a pool of
+    worker processes that activate `variant` themselves (None: choose as `backend.activate` does)."""
     out = Path(out)
+    indices = list(indices)
     recipe_hash = recipe.digest()
     check_same_dataset(out, recipe_hash, seed)
     try:
@@ -49,22 +221,26 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: list[int], o
     todo = [i for i in indices if not is_complete(out, i)]
     if len(todo) < len(indices):
         log.info("%d of %d scenes already complete in %s: skipping them", len(indices) - len(todo), len(indices), out)
-    runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo)})
+    workers = max(1, min(workers, len(todo)))
+    runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo), "workers": workers})
+    if workers == 1:
+        scenes = _in_process(recipe, catalog, seed, todo, out, recipe_hash)
+    else:
+        scenes = _in_pool(recipe, catalog, seed, todo, out, recipe_hash, workers, scenes_per_worker, variant)
     outcomes = []
     started = time.perf_counter()
-    bar = tqdm(total=len(todo), unit="scene", disable=not progress or not todo, dynamic_ncols=True,
-               bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} scenes [{elapsed}<{remaining}{postfix}]")
+    bar = _progress_bar(len(todo), progress)
     try:
-        for index in todo:
-            outcome = generate_scene(recipe, catalog, seed, index, out, recipe_hash)
+        for outcome in scenes:
             outcomes.append(outcome)
             runlog.scene(outcome)
             if not outcome.ok:
-                log.warning("scene %d failed after %d attempts: %s", index, outcome.attempts, outcome.error)
+                log.warning("scene %d failed after %d attempts: %s", outcome.index, outcome.attempts, outcome.error)
             bar.update(1)
             bar.set_postfix_str(f"{60 * len(outcomes) / (time.perf_counter() - started):.2f} scenes/min", refresh=True)
     finally:
         bar.close()
+        scenes.close()
         failed = [o.index for o in outcomes if not o.ok]
         runlog.close({"done": sum(o.ok for o in outcomes), "failed": failed,
                       "seconds": time.perf_counter() - started})

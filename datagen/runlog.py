@@ -1,4 +1,9 @@
-"""Run logs: OUT/runs/<utc time>-<pid>.jsonl, one JSON line per scene (hosts and times live here, not in scene.json)."""
+"""Run logs: OUT/runs/<utc time>-<pid>.jsonl, one JSON line per scene (hosts and times live here, not in scene.json).
+
+Lines: one `start` (host, pid, recipe, recipe_hash, seed, variant, workers, shard, scenes, todo), one `scene` per
+scene this run worked on (index, worker, attempts, seconds per stage, peak_rss_mb, outcome, error), and `end` unless
+the run was killed. `datagen report` reads them (datagen/report.py).
+"""
 from __future__ import annotations
 
 import json
@@ -24,7 +29,7 @@ class RunLog:
         self._file.write(json.dumps(record, sort_keys=True) + "\n")
 
     def scene(self, outcome: Outcome) -> None:
-        self._write({"event": "scene", "time": time.time(), **asdict(outcome)})
+        self._write({"event": "scene", "time": time.time(), "outcome": outcome.status, **asdict(outcome)})
 
     def close(self, summary: dict) -> None:
         self._write({"event": "end", "time": time.time(), **summary})

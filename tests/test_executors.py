@@ -1,0 +1,163 @@
+"""Parallel and sharded generation on tiny renders (smoke recipe, 32x32, 2 spp): the worker count and the shards
+never change a byte, every scene is made once, run logs and `datagen report` account for each scene, and a run
+killed with its whole process group resumes cleanly."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from datagen import pipeline
+from datagen.cli import main
+from datagen.executors import parse_shard, run_local, shard_indices
+from datagen.recipe import load_recipe
+from datagen.writers.scene_dir import scene_dir
+
+from conftest import ROOT
+
+SMOKE = ROOT / "scenes" / "smoke.yaml"
+TINY = ["--recipe", str(SMOKE), "--spp", "2", "--resolution", "32x32", "--no-progress"]
+
+
+def tiny():
+    return load_recipe(SMOKE).with_overrides(spp=2, resolution=(32, 32))
+
+
+def files(out: Path) -> dict[str, bytes]:
+    """Every file of a dataset but its run logs (hosts, pids and times live there)."""
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
+            if p.is_file() and p.relative_to(out).parts[0] != "runs"}
+
+
+def records(out: Path) -> list[dict]:
+    return [json.loads(line) for path in sorted((out / "runs").glob("*.jsonl"))
+            for line in path.read_text().splitlines()]
+
+
+def scene_names(out: Path) -> list[str]:
+    return sorted(p.name for p in (out / "scenes").iterdir())
+
+
+def test_shards_partition_the_indices():
+    assert parse_shard("1/3") == (1, 3)
+    for bad in ("3/3", "-1/2", "1/0", "a/b", "1", "1/2/3"):
+        with pytest.raises(ValueError, match="k/K"):
+            parse_shard(bad)
+    parts = [shard_indices(10, (k, 3)) for k in range(3)]
+    assert sorted(i for p in parts for i in p) == list(range(10))
+    assert parts[1] == [1, 4, 7]
+    assert shard_indices(4, None) == [0, 1, 2, 3]
+
+
+def test_bad_shard_fails_before_any_work(tmp_path):
+    done = CliRunner().invoke(main, ["render", *TINY, "--scenes", "4", "--out", str(tmp_path / "o"), "--shard", "2/2"])
+    assert done.exit_code == 2
+    assert "--shard" in done.output and "0 <= k < K" in done.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_two_workers_write_the_same_bytes_as_one(backend, catalog, tmp_path):
+    one = run_local(tiny(), catalog, 3, range(3), tmp_path / "one", {}, progress=False)
+    two = run_local(tiny(), catalog, 3, range(3), tmp_path / "two", {}, progress=False, workers=2,
+                    scenes_per_worker=1, variant=backend.variant)
+    assert all(o.ok and not o.skipped for o in one + two), [o.error for o in one + two]
+    assert files(tmp_path / "one") == files(tmp_path / "two")
+    assert len(files(tmp_path / "one")) > 3 * 5
+    assert {o.worker for o in one} == {os.getpid()}
+    assert len({o.worker for o in two}) == 3 and os.getpid() not in {o.worker for o in two}   # recycled each scene
+    start = records(tmp_path / "two")[0]
+    assert start["event"] == "start" and start["workers"] == 2
+
+
+def test_shards_then_everything_make_each_scene_once_and_report_it(backend, tmp_path):
+    out, n = tmp_path / "out", 4
+    runner = CliRunner()
+    for args in (["--shard", "0/2"], ["--shard", "1/2"], ["--workers", "2"]):
+        done = runner.invoke(main, ["render", *TINY, "--scenes", str(n), "--out", str(out), "--seed", "7", *args])
+        assert done.exit_code == 0, done.output
+    assert "0 scene(s) written" in done.output and f"{n} already complete" in done.output
+    assert scene_names(out) == [f"{i:06d}" for i in range(n)]
+    scenes = [r for r in records(out) if r["event"] == "scene"]
+    assert sorted(r["index"] for r in scenes) == list(range(n))   # the last run rendered nothing
+    assert {r["outcome"] for r in scenes} == {"ok"}
+    for r in scenes:
+        assert r["worker"] > 0 and r["attempts"] >= 1 and r["peak_rss_mb"] > 50 and r["error"] is None
+        assert {"sample", "physics", "scene_build", "render", "ground_truth", "write"} <= set(r["seconds"])
+    starts = [r for r in records(out) if r["event"] == "start"]
+    assert [s["shard"] for s in starts] == ["0/2", "1/2", None]
+    assert {"recipe", "recipe_hash", "seed", "variant", "workers"} <= set(starts[0])
+
+    summary = json.loads(runner.invoke(main, ["report", str(out), "--json"]).output)
+    assert (summary["runs"], summary["done"], summary["failed"], summary["skipped"]) == (3, n, 0, n)
+    assert summary["scenes_per_hour"] > 0 and summary["peak_rss_mb"] > 50
+    assert abs(sum(s["share"] for s in summary["stages"].values()) - 1) < 1e-9
+    text = runner.invoke(main, ["report", str(out)]).output
+    assert f"{n} done, 0 failed, {n} skipped" in text and "render" in text and "scenes per hour" in text
+
+
+def test_report_lists_failed_scenes_with_their_reason(backend, catalog, tmp_path, monkeypatch):
+    def unstable(spec, physics, catalog):
+        if spec.scene_index == 1:
+            raise RuntimeError("objects left the tote")
+        return settle(spec, physics, catalog)
+
+    settle = pipeline.settle
+    monkeypatch.setattr(pipeline, "settle", unstable)
+    outcomes = run_local(tiny(), catalog, 0, [0, 1], tmp_path, {}, progress=False)
+    assert [o.status for o in outcomes] == ["ok", "failed"]
+    text = CliRunner().invoke(main, ["report", str(tmp_path)]).output
+    assert "1 done, 1 failed, 0 skipped" in text
+    assert f"failed scene 1 ({tiny().max_attempts} attempts): attempt 0: RuntimeError: objects left the tote" in text
+
+
+def test_report_counts_a_killed_run_to_its_last_line_and_forgives_scenes_done_later(tmp_path):
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    scene = {"event": "scene", "attempts": 1, "seconds": {"render": 3.0, "physics": 1.0}, "peak_rss_mb": 300.0}
+    (runs / "a.jsonl").write_text("\n".join(json.dumps(r) for r in [
+        {"event": "start", "time": 100.0, "scenes": 3, "todo": 3},
+        {**scene, "time": 110.0, "index": 0, "outcome": "ok"},
+        {**scene, "time": 130.0, "index": 1, "outcome": "failed", "error": "boom"},
+        {**scene, "time": 136.0, "index": 2, "outcome": "failed", "error": "bang"}]) + '\n{"event": "sce')
+    (runs / "b.jsonl").write_text("\n".join(json.dumps(r) for r in [
+        {"event": "start", "time": 200.0, "scenes": 3, "todo": 2},
+        {**scene, "time": 210.0, "index": 1, "outcome": "ok", "peak_rss_mb": 500.0},
+        {**scene, "time": 214.0, "index": 2, "outcome": "failed", "error": "bang again"},
+        {"event": "end", "time": 220.0}]) + "\n")
+    summary = json.loads(CliRunner().invoke(main, ["report", str(tmp_path), "--json"]).output)
+    assert (summary["done"], summary["failed"], summary["skipped"]) == (2, 1, 1)
+    assert summary["wall_seconds"] == pytest.approx(36 + 20)
+    assert summary["scenes_per_hour"] == pytest.approx(2 * 3600 / 56)
+    assert summary["stages"]["render"] == {"mean_seconds": 3.0, "share": 0.75}
+    assert summary["peak_rss_mb"] == 500.0
+    assert summary["failures"] == [{"index": 2, "attempts": 1, "error": "bang again"}]
+
+
+def test_killed_process_group_resumes_with_each_scene_once(tmp_path):
+    n = 6
+    cmd = [sys.executable, "-m", "datagen.cli", "render", *TINY, "--scenes", str(n), "--out", str(tmp_path),
+           "--seed", "2", "--workers", "2"]
+    # its own process group, killed whole below (the workers leave it, and die with their parent)
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 60
+    scenes = tmp_path / "scenes"
+    while time.time() < deadline and proc.poll() is None and not any(
+            p.name[0] != "." for p in (scenes.iterdir() if scenes.is_dir() else [])):
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    first = [name for name in scene_names(tmp_path) if not name.startswith(".")]
+    assert first and len(first) < n, first
+    kept = {name: (scenes / name / "scene.json").stat().st_mtime_ns for name in first}
+    (scenes / f".tmp-{n - 1:06d}-{proc.pid}-deadbeef").mkdir(exist_ok=True)   # what a kill mid-write leaves
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert scene_names(tmp_path) == [f"{i:06d}" for i in range(n)]   # no .tmp-* left, no gaps
+    assert all((scene_dir(tmp_path, i) / "scene.json").is_file() for i in range(n))
+    assert {name: (scenes / name / "scene.json").stat().st_mtime_ns for name in first} == kept   # not redone
+    assert f"{n - len(first)} scene(s) written" in done.stdout
