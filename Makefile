@@ -33,6 +33,7 @@ smoke: setup
 
 bench: setup
 	$(BIN)/python tools/bench.py
+	$(BIN)/python tools/bench_scale.py
 	$(BIN)/python tools/bench_integrator.py
 
 # A small default dataset: $(SCENES) tote scenes into $(OUT), then a contact sheet per scene.
