@@ -71,11 +71,12 @@ def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
 
 
 def render(scene, spp: int, seed: int):
+    """(image, seconds, samples per pixel actually taken): multijitter rounds some counts up (128 -> 132)."""
     import mitsuba as mi
 
     t0 = time.perf_counter()
     image = np.array(mi.render(scene, spp=spp, seed=seed), dtype=np.float64)[..., :3]
-    return image, time.perf_counter() - t0
+    return image, time.perf_counter() - t0, int(scene.sensors()[0].sampler().sample_count())
 
 
 def rel_mse(x: np.ndarray, ref: np.ndarray) -> float:
@@ -88,8 +89,10 @@ def series(scene, ref, ref_noise: float, max_spp: int, seed: int):
     render(scene, 1, seed)          # compile the kernels before timing
     rows, spp = [], 4
     while spp <= max_spp:
-        image, seconds = render(scene, spp, seed + spp)
-        rows.append({"spp": spp, "seconds": seconds, "relmse": max(rel_mse(image, ref) - ref_noise, 1e-9)})
+        image, seconds, taken = render(scene, spp, seed + spp)
+        # "spp" is what was taken: noise and cost both follow the samples actually rendered
+        rows.append({"spp": taken, "requested_spp": spp, "seconds": seconds,
+                     "relmse": max(rel_mse(image, ref) - ref_noise, 1e-9)})
         spp *= 2
     return rows
 
@@ -124,8 +127,8 @@ def main() -> None:
     ours_independent = load_with(scene_dict, "datagen_path", args.max_depth, "independent")
     stock = load_with(scene_dict, "path", args.max_depth, "independent")              # Mitsuba's defaults
     half = args.reference_spp // 2
-    ref_a, t_a = render(ours, half, 10_000)
-    ref_b, t_b = render(ours, half, 20_000)
+    ref_a, t_a, _ = render(ours, half, 10_000)
+    ref_b, t_b, _ = render(ours, half, 20_000)
     ref = (ref_a + ref_b) / 2
     ref_noise = rel_mse(ref_a, ref_b) / 4          # relMSE of the averaged reference against the truth (approx.)
     results = {"variant": chosen.variant, "size": args.size, "reference_spp": args.reference_spp,

@@ -21,7 +21,7 @@ def measure(scene, ref, spp, repeats=2):
     render(scene, 1, 99)
     out = []
     for k in range(repeats):
-        image, seconds = render(scene, spp, 1000 + k)
+        image, seconds, _ = render(scene, spp, 1000 + k)
         out.append((rel_mse(image, ref), seconds))
     e, s = np.mean(out, axis=0)
     return e, s
@@ -35,7 +35,7 @@ def main():
     args = ap.parse_args()
     chosen = backend.activate()
     scene_dict, _ = benchmark_scene(args.size)
-    ref, _ = render(load(scene_dict, max_depth=32), args.reference_spp, 7)
+    ref, _, _ = render(load(scene_dict, max_depth=32), args.reference_spp, 7)
     print(f"{chosen.variant}, {args.size}x{args.size}, {args.spp} spp, reference {args.reference_spp} spp at depth 32")
     for sampler in ("independent", "stratified", "multijitter", "ldsampler"):
         e, s = measure(load(scene_dict, sampler=sampler), ref, args.spp)
