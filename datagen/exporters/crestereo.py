@@ -13,8 +13,7 @@ import numpy as np
 from PIL import Image
 
 from ..imageio import write_png
-from .scene_export import (ExportSummary, Skip, Unit, barrier_free_rgb, crop_folders, read_channel, read_rgb,
-                           require, run_export, stereo_pair)
+from .scene_export import ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb, run_export, stereo_plan
 
 DISP_SCALE = 32            # CREStereo reads cv2.imread(IMREAD_UNCHANGED) / 32
 JPEG_QUALITY = 95
@@ -36,17 +35,8 @@ def _jpeg(rgb: np.ndarray) -> bytes:
 
 
 def _plan(crops: bool, nobarrier: bool):
-    def plan(scene: Path, spec: dict) -> list[Unit]:
-        views = stereo_pair(spec)
-        units = []
-        for folder in (crop_folders(scene) if crops else [scene]):
-            for v in views:
-                rgb = barrier_free_rgb(folder / v, spec) if nobarrier else "rgb.png"
-                require(folder / v, [rgb, "disparity.exr"], scene)
-            units.append(Unit(scene.name if folder == scene else f"{scene.name}_{folder.name}", scene, folder,
-                              views, spec))
-        return units
-    return plan
+    return stereo_plan(crops, lambda vdir, spec: [barrier_free_rgb(vdir, spec) if nobarrier else "rgb.png",
+                                                  "disparity.exr"])
 
 
 def _load(nobarrier: bool):

@@ -81,6 +81,21 @@ def barrier_free_rgb(folder: Path, spec: dict) -> str:
     return "rgb_nobarrier.png" if spec.get("barriers") or (folder / "rgb_nobarrier.png").is_file() else "rgb.png"
 
 
+def stereo_plan(crops: bool, needed: Callable[[Path, dict], list[str]]):
+    """A plan giving one unit per scene (or per shelf crop) of a stereo pair, after checking that each view
+    folder holds the files `needed(view_folder, spec)` names."""
+    def plan(scene: Path, spec: dict) -> list[Unit]:
+        views = stereo_pair(spec)
+        units = []
+        for folder in (crop_folders(scene) if crops else [scene]):
+            for v in views:
+                require(folder / v, needed(folder / v, spec), scene)
+            name = scene.name if folder == scene else f"{scene.name}_{folder.name}"
+            units.append(Unit(name, scene, folder, views, spec))
+        return units
+    return plan
+
+
 def crop_folders(scene: Path) -> list[Path]:
     folders = sorted(p for p in (scene / "crops").glob("c[0-9][0-9][0-9]") if (p / "crop.json").is_file())
     if not folders:

@@ -18,8 +18,7 @@ import numpy as np
 from ..imageio import write_png
 from .mvsnet import ExportError
 from .pfm import pfm_bytes
-from .scene_export import (ExportSummary, Skip, Unit, barrier_free_rgb, crop_folders, read_channel, read_rgb,
-                           require, run_export, stereo_pair)
+from .scene_export import ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb, run_export, stereo_plan
 
 FORBIDDEN_IN_OUT = ("left", "frames_finalpass", "frames_cleanpass", "disparity", ".png")
 SPLITS = {"train": "TRAIN", "val": "TEST", "test": "TEST"}   # SceneFlow has no val: it validates on TEST
@@ -37,18 +36,8 @@ def check_out_path(out: Path) -> None:
 
 
 def _plan(crops: bool, cleanpass: bool):
-    def plan(scene: Path, spec: dict) -> list[Unit]:
-        views = stereo_pair(spec)
-        folders = crop_folders(scene) if crops else [scene]
-        units = []
-        for folder in folders:
-            for v in views:
-                needed = ["rgb.png", "disparity.exr"] + ([barrier_free_rgb(folder / v, spec)] if cleanpass else [])
-                require(folder / v, needed, scene)
-            name = scene.name if folder == scene else f"{scene.name}_{folder.name}"
-            units.append(Unit(name, scene, folder, views, spec))
-        return units
-    return plan
+    return stereo_plan(crops, lambda vdir, spec: ["rgb.png", "disparity.exr"]
+                       + ([barrier_free_rgb(vdir, spec)] if cleanpass else []))
 
 
 def _load(cleanpass: bool):
