@@ -173,19 +173,22 @@ def read_ply(path):
     return vertices.astype(np.float64), faces["i"]
 
 
+def bop_scenes(mixed, out, summary):
+    """(scene dir, scene.json, its items, BOP folder, scene_camera, scene_gt, scene_gt_info) per exported scene."""
+    for name in summary.exported:
+        scene = scene_dir(mixed, int(name))
+        spec = json.loads((scene / "scene.json").read_text())
+        folder = out / "train_pbr" / name
+        yield (scene, spec, [o for o in spec["objects"] if o["role"] == "item"], folder,
+               *(json.loads((folder / f).read_text()) for f in ("scene_camera.json", "scene_gt.json", "scene_gt_info.json")))
+
+
 def test_bop_depth_masks_and_ids(mixed, bop_export):
     out, summary = bop_export
     assert len(summary.exported) == 5 and not summary.skipped       # every kind has items
     obj_ids = json.loads((out / "obj_ids.json").read_text())
     assert sorted(obj_ids.values()) == list(range(1, len(obj_ids) + 1))
-    for name in summary.exported:
-        scene = scene_dir(mixed, int(name))
-        spec = json.loads((scene / "scene.json").read_text())
-        items = [o for o in spec["objects"] if o["role"] == "item"]
-        folder = out / "train_pbr" / name
-        cams = json.loads((folder / "scene_camera.json").read_text())
-        gts = json.loads((folder / "scene_gt.json").read_text())
-        infos = json.loads((folder / "scene_gt_info.json").read_text())
+    for scene, spec, items, folder, cams, gts, infos in bop_scenes(mixed, out, summary):
         assert sorted(cams, key=int) == [str(i) for i in range(len(spec["views"]))]
         for im, view in enumerate(spec["views"]):
             depth_mm = read_png(folder / "depth" / f"{im:06d}.png").astype(np.float64) * cams[str(im)]["depth_scale"]
@@ -206,13 +209,7 @@ def test_bop_poses_reproject_models_consistently_with_k(mixed, bop_export):
     out, summary = bop_export
     info = json.loads((out / "models" / "models_info.json").read_text())
     covered = []
-    for name in summary.exported:
-        scene = scene_dir(mixed, int(name))
-        spec = json.loads((scene / "scene.json").read_text())
-        items = [o for o in spec["objects"] if o["role"] == "item"]
-        folder = out / "train_pbr" / name
-        cams = json.loads((folder / "scene_camera.json").read_text())
-        gts = json.loads((folder / "scene_gt.json").read_text())
+    for scene, spec, items, folder, cams, gts, _ in bop_scenes(mixed, out, summary):
         for im, view in enumerate(spec["views"]):
             camera = json.loads((scene / view / "camera.json").read_text())
             K, w2c = np.asarray(cams[str(im)]["cam_K"]).reshape(3, 3), np.asarray(camera["world_to_camera"])
