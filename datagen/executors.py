@@ -241,6 +241,7 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     finally:
         bar.close()
         scenes.close()
+        remove_stale_temps(out)   # left by a killed run's orphaned workers that died while this run worked
         failed = [o.index for o in outcomes if not o.ok]
         runlog.close({"done": sum(o.ok for o in outcomes), "failed": failed,
                       "seconds": time.perf_counter() - started})

@@ -161,3 +161,32 @@ def test_killed_process_group_resumes_with_each_scene_once(tmp_path):
     assert all((scene_dir(tmp_path, i) / "scene.json").is_file() for i in range(n))
     assert {name: (scenes / name / "scene.json").stat().st_mtime_ns for name in first} == kept   # not redone
     assert f"{n - len(first)} scene(s) written" in done.stdout
+
+
+def test_a_killed_writers_temp_dir_is_removed_even_while_it_is_a_zombie(tmp_path):
+    """A worker killed with its parent lingers as an unreaped zombie (a live pid) until init reaps it; its temp dir
+    must still count as stale. A live writer's temp dir must be kept."""
+    from datagen.writers.scene_dir import remove_stale_temps
+
+    scenes = tmp_path / "scenes"
+    scenes.mkdir()
+    # the temp dir carries its writer's pid, as write_scene names it
+    script = ("import os, sys, time; from pathlib import Path; from datagen.writers.atomic import claimed_dir\n"
+              "tmp = Path(sys.argv[1]) / f'.tmp-000007-{os.getpid()}-cafef00d'\n"
+              "with claimed_dir(tmp):\n    print('held', flush=True); time.sleep(600)\n")
+    proc = subprocess.Popen([sys.executable, "-c", script, str(scenes)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "held"
+        assert remove_stale_temps(tmp_path) == 0                       # live writer: kept
+        assert [p.name for p in scenes.iterdir()] == [f".tmp-000007-{proc.pid}-cafef00d"]
+        os.kill(proc.pid, signal.SIGKILL)
+        deadline = time.time() + 10
+        while Path(f"/proc/{proc.pid}").exists() and time.time() < deadline:
+            if Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z":
+                break   # a zombie: not reaped, since nobody has called wait() yet
+            time.sleep(0.01)
+        assert remove_stale_temps(tmp_path) == 1
+        assert list(scenes.iterdir()) == []
+    finally:
+        proc.kill()
+        proc.wait()

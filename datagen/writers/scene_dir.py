@@ -10,7 +10,7 @@ from pathlib import Path
 from ..imageio import write_depth, write_disparity, write_normals, write_png, write_rgb_exr
 from ..render import to_srgb8
 from ..sample import Sample, ViewSample
-from .atomic import TMP_PREFIX, atomic_write_text
+from .atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
 from .dataset_readme import write_dataset_readme
 
 def scene_dir(out: Path, index: int) -> Path:
@@ -22,25 +22,31 @@ def is_complete(out: Path, index: int) -> bool:
     return (scene_dir(out, index) / "scene.json").is_file()
 
 
-def _pid_alive(pid: int) -> bool:
+def _pid_running(pid: int) -> bool:
+    """A live, not-yet-dead process on this host (a zombie has exited: its pid lingers until it is reaped)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
-    return True
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True   # no /proc (not Linux): trust kill(0)
 
 
 def remove_stale_temps(out: Path) -> int:
-    """Delete temp dirs left by killed runs (never complete); a live process's temp dir (.tmp-INDEX-PID-*) is kept.
+    """Delete temp dirs left by killed runs (never complete). A temp dir (.tmp-INDEX-PID-*) is kept while its
+    writer holds its lock, or while its pid still runs here (the lock is taken a moment after the mkdir).
     Returns how many were removed."""
     scenes = Path(out) / "scenes"
     removed = 0
     for p in scenes.glob(TMP_PREFIX + "*") if scenes.is_dir() else []:
         parts = p.name[len(TMP_PREFIX):].split("-")
         pid = int(parts[1]) if len(parts) > 2 and parts[1].isdigit() else None
-        if pid is None or pid == os.getpid() or not _pid_alive(pid):
+        live_pid = pid is not None and pid != os.getpid() and _pid_running(pid)
+        if not is_claimed(p) and not live_pid:
             shutil.rmtree(p, ignore_errors=True)
             removed += 1
     return removed
@@ -127,7 +133,12 @@ def write_scene(out: Path, sample: Sample) -> Path | None:
     if final.exists():   # a directory without scene.json was not made by this writer's rename: replace it
         shutil.rmtree(final)
     tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-    tmp.mkdir()
+    with claimed_dir(tmp):
+        return _fill_and_rename(tmp, final, sample)
+
+
+def _fill_and_rename(tmp: Path, final: Path, sample: Sample) -> Path | None:
+    spec = sample.spec
     try:
         for view in sample.views:
             _write_view(tmp / view.camera.name, view, spec.render.exposure, spec.render.linear_exr)
