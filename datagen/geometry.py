@@ -8,6 +8,7 @@ import numpy as np
 import trimesh
 
 from .assets import Catalog, Part, primitive_part
+from .assets.collision import reduced_hull
 from .assets.primitives import box_uv
 from .assets.inertia import MassProperties, mass_properties
 from .spec import ObjectSpec, Primitive
@@ -25,7 +26,7 @@ class Box:
 class ObjectGeometry:
     parts: tuple[Part, ...]                      # render triangles in object coordinates (scale applied)
     texture_files: tuple[Path | None, ...]       # per part, for Mitsuba's bitmap texture
-    hulls: tuple[np.ndarray, ...] = ()           # convex collision pieces, object coordinates
+    hulls: tuple[np.ndarray, ...] = ()           # convex collision pieces (reduced_hull), object coordinates
     mass: MassProperties | None = None           # None for static scenery
     sphere_radius: float | None = None           # analytic sphere: render and collide as the exact sphere
     boxes: tuple[Box, ...] = ()                  # static boxes (the tote), for collision
@@ -59,7 +60,8 @@ def boxes_part(boxes: tuple[Box, ...]) -> Part:
 
 def _solid(part: Part, **kw) -> ObjectGeometry:
     hull = np.asarray(trimesh.convex.convex_hull(part.vertices).vertices)
-    return ObjectGeometry((part,), (None,), hulls=(hull,), mass=mass_properties([hull], PRIMITIVE_DENSITY), **kw)
+    return ObjectGeometry((part,), (None,), hulls=(reduced_hull(hull),), mass=mass_properties([hull], PRIMITIVE_DENSITY),
+                          **kw)
 
 
 def primitive_geometry(p: Primitive) -> ObjectGeometry:
@@ -104,6 +106,6 @@ def object_geometry(obj: ObjectSpec, catalog: Catalog) -> ObjectGeometry:
     return ObjectGeometry(
         parts=tuple(replace(p, vertices=p.vertices * s) for p in stored.parts),
         texture_files=stored.texture_files,
-        hulls=tuple(h * s for h in stored.hulls),
+        hulls=tuple(h * s for h in stored.physics_hulls),
         mass=scaled_mass(mass, s),
     )

@@ -10,6 +10,7 @@ import pybullet as p
 import trimesh
 
 from .assets import Catalog, cache_dir
+from .assets.collision import reduced_hull
 from .geometry import ObjectGeometry, object_geometry, primitive_geometry
 from .recipe import PhysicsCfg
 from .spec import PhysicsRecord, SceneSpec, matrix
@@ -56,7 +57,7 @@ def packaged(c: Collider, obj, spec: SceneSpec, catalog: Catalog) -> Collider:
     wraps = [packaging_local(b, spec, catalog) for b in spec.barriers if b.item_id == obj.instance_id]
     if not wraps:
         return c
-    hulls = tuple(np.asarray(trimesh.convex.convex_hull(w.vertices).vertices) for w in wraps)
+    hulls = tuple(reduced_hull(trimesh.convex.convex_hull(w.vertices).vertices) for w in wraps)
     return Collider(hulls, c.com, c.axes, c.inertia, c.mass, None)
 
 

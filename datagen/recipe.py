@@ -196,7 +196,8 @@ class PhysicsCfg(Frozen):
     linear_threshold: float = Field(0.005, gt=0, description="m/s below which a body counts as at rest")
     angular_threshold: float = Field(0.05, gt=0, description="rad/s")
     friction: float = Field(0.6, ge=0)
-    rolling_friction: float = Field(1e-4, ge=0, description="rolling and spinning resistance of items (Bullet units: m)")
+    # 1e-4 let a 6 cm cylinder roll round a tote for the whole step budget (1 scene in 10 rejected after 20 s)
+    rolling_friction: float = Field(1e-3, ge=0, description="rolling and spinning resistance of items (Bullet units: m)")
     containment_tolerance: float = Field(0.005, ge=0, description="m an object may reach past the tote's inner walls")
     require_inside: bool = Field(True, description="reject a scene when an item ends outside its tote")
     scatter_limit: float = Field(0.35, gt=0, description="m from the centre an item's centre may end up when it "

@@ -60,3 +60,30 @@ def test_settled_bundled_items_do_not_sink_into_each_other(catalog, seed):
     else:
         pytest.fail(f"no attempt of seed {seed} settled inside the tote")
     assert max_penetration(spec, catalog) < 0.003
+    # PyBullet collides reduced hulls (inside the full ones): the full hulls must not sink into the tote floor either
+    from datagen.transforms import apply
+
+    tote = next(o for o in spec.objects if o.role == "container")
+    floor_z = np.asarray(tote.pose)[2, 3]       # the tote's origin is its inner floor's top face
+    for obj in spec.items():
+        full = np.vstack(catalog.stored(obj.asset_id).hulls) * obj.scale
+        assert apply(np.asarray(obj.pose), full)[:, 2].min() > floor_z - 0.003, obj.asset_id
+
+
+def test_reduced_hull_keeps_extreme_points_within_a_small_fraction_of_the_size():
+    from datagen.assets.collision import reduced_hull
+    import trimesh
+
+    rng = np.random.default_rng(0)
+    directions = rng.normal(size=(4000, 3))
+    points = directions / np.linalg.norm(directions, axis=1, keepdims=True) * (0.05, 0.03, 0.01)   # a 10 cm ellipsoid
+    full = trimesh.convex.convex_hull(points)
+    reduced = reduced_hull(full.vertices, 128)
+    assert 4 <= len(reduced) <= 128 < len(full.vertices)
+    assert {tuple(v) for v in reduced} <= {tuple(v) for v in full.vertices}   # original points: inside the hull
+    hull = trimesh.convex.convex_hull(reduced)
+    beyond = ((full.vertices[:, None] - hull.triangles[None, :, 0]) * hull.face_normals[None]).sum(-1).max(axis=1)
+    size = np.ptp(full.vertices, axis=0).max()
+    assert 0 < beyond.max() < 0.025 * size, beyond.max() / size   # 2.2 % here; 32 vertices would give about 5 %
+    assert np.array_equal(reduced_hull(full.vertices, 128), reduced)    # deterministic
+

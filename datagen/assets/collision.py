@@ -21,7 +21,8 @@ QUALITY = {
                  mcts_iterations=150, mcts_depth=3, mcts_nodes=20),
 }
 SEED = 0                 # CoACD's own sampler: fixed, so imports are reproducible
-MAX_HULL_VERTICES = 64   # PyBullet is fastest with small hulls
+MAX_HULL_VERTICES = 64   # asked of CoACD (it applies the cap only when decimating, so its hulls can be larger)
+PHYSICS_HULL_VERTICES = 128   # what PyBullet gets: its contact cost grows with hull vertices (see reduced_hull)
 
 
 def collision_key(vertices: np.ndarray, faces: np.ndarray, method: str, quality: str) -> str:
@@ -36,6 +37,25 @@ def collision_key(vertices: np.ndarray, faces: np.ndarray, method: str, quality:
 
 def _hull(points: np.ndarray) -> np.ndarray:
     return np.asarray(trimesh.convex.convex_hull(points).vertices, dtype=np.float64)
+
+
+def reduced_hull(points: np.ndarray, max_vertices: int = PHYSICS_HULL_VERTICES) -> np.ndarray:
+    """A convex hull of at most `max_vertices` of `points`, chosen by farthest-point sampling (from the point
+    farthest from the centroid). Its vertices are original points, so it lies inside the original hull; on the
+    bundled items at 11 cm the original reaches at most 2.0 mm beyond it (spread-direction extremes: 3.6 mm on
+    flat pouches).
+
+    Why: stepping a tote of hulls with up to 3632 vertices cost 1.3 ms per PyBullet step (about 1 s of physics per
+    scene); capped at 128 vertices it costs 0.3 ms."""
+    points = np.asarray(points, dtype=np.float64)
+    if len(points) <= max_vertices:
+        return points
+    chosen = [int(np.argmax(np.linalg.norm(points - points.mean(axis=0), axis=1)))]
+    nearest = np.linalg.norm(points - points[chosen[0]], axis=1)   # each point's distance to the chosen set
+    for _ in range(max_vertices - 1):
+        chosen.append(int(np.argmax(nearest)))
+        nearest = np.minimum(nearest, np.linalg.norm(points - points[chosen[-1]], axis=1))
+    return _hull(points[np.unique(chosen)])
 
 
 def convex_hulls(vertices: np.ndarray, faces: np.ndarray, method: str, quality: str, cache_dir: Path | None

@@ -49,6 +49,14 @@ class StoredAsset:
     texture_files: tuple[Path | None, ...]
     hulls: tuple[np.ndarray, ...]     # convex hull vertices in asset coordinates
 
+    @functools.cached_property
+    def physics_hulls(self) -> tuple[np.ndarray, ...]:
+        """The hulls PyBullet collides: each cut to PHYSICS_HULL_VERTICES, once per process (stored assets are
+        cached). Uniform scaling commutes with the cut, so scaled items need no new one."""
+        from .collision import reduced_hull
+
+        return tuple(reduced_hull(h) for h in self.hulls)
+
 
 def write_entry(folder: Path, entry: AssetEntry, parts: list[Part], textures: dict[int, bytes],
                 hulls: list[np.ndarray]) -> None:
