@@ -28,6 +28,16 @@ def _resolution(ctx, param, value):
         raise click.BadParameter(f"expected WIDTHxHEIGHT with positive integers, got {value!r}") from None
 
 
+def _out_path_or_url(ctx, param, value):
+    """A folder, or a URL that fsspec opens (s3://bucket/ds, file:///shared/ds): Path would fold its '//'."""
+    if value is None or "://" in value:
+        return value
+    path = Path(value)
+    if path.exists() and not path.is_dir():
+        raise click.BadParameter(f"{value!r} is a file, not a folder")
+    return path
+
+
 def _setup_backend(variant: str | None):
     from . import backend
 
@@ -48,7 +58,8 @@ def main(verbose: bool) -> None:
 @main.command()
 @click.option("--recipe", "recipe_path", required=True, type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--scenes", type=click.IntRange(min=1), required=True, help="number of scenes (indices 0..N-1)")
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
+@click.option("--out", callback=_out_path_or_url, required=True,
+              help="output folder, or a URL fsspec opens (s3://..., gs://..., file://...)")
 @click.option("--spp", type=click.IntRange(min=1), default=None, help="samples per pixel (overrides the recipe)")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="dataset seed")
 @click.option("--resolution", callback=_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
@@ -59,16 +70,33 @@ def main(verbose: bool) -> None:
               help="scenes a worker process renders before it is replaced by a fresh one")
 @click.option("--shard", "shard_text", default=None, metavar="k/K",
               help="render only the scenes i with i % K == k (run K of these, anywhere, into one OUT)")
+@click.option("--executor", type=click.Choice(["local", "ray"]), default="local", show_default=True,
+              help="local: worker processes on this machine; ray: one Ray task per scene on a Ray cluster")
+@click.option("--ray-address", default=None, metavar="auto|HOST:PORT",
+              help="the Ray cluster to join (default: start Ray on this machine for the run)")
+@click.option("--cpus-per-task", type=click.IntRange(min=1), default=1, show_default=True,
+              help="ray: CPUs each scene task reserves (its renderer threads)")
+@click.option("--max-retries", type=click.IntRange(min=0), default=3, show_default=True,
+              help="ray: re-runs of a scene task whose worker process or node died")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @LIBRARY_OPTION
 def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, scenes_per_worker, shard_text,
-           no_progress, library):
+           executor, ray_address, cpus_per_task, max_retries, no_progress, library):
     """Generate scenes 0..SCENES-1 of RECIPE (or one shard of them) into OUT/scenes/; complete scenes are skipped
     (resume). OUT/runs/*.jsonl logs every scene; `datagen report OUT` sums them up."""
     from .assets import AssetError, load_catalog
+    from .executor_ray import RayOptions, ray_available
     from .executors import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
     from .recipe import RecipeError, load_recipe
 
+    if executor == "ray" and not ray_available():
+        raise click.UsageError("--executor ray needs Ray: pip install 'datagen[ray]'")
+    if executor == "local" and ray_address is not None:
+        raise click.UsageError("--ray-address needs --executor ray")
+    if executor == "ray" and workers is not None:
+        raise click.UsageError("--workers is for --executor local; Ray runs as many tasks as the cluster has CPUs "
+                               "(see --cpus-per-task)")
+    ray = RayOptions(ray_address, cpus_per_task, max_retries) if executor == "ray" else None
     try:
         shard = parse_shard(shard_text) if shard_text is not None else None
     except ValueError as e:
@@ -83,22 +111,22 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
     backend = _setup_backend(variant)
     indices = shard_indices(scenes, shard)
     header = {"recipe": str(recipe_path), "recipe_hash": recipe.digest(), "seed": seed, "variant": backend.variant,
-              "shard": shard_text}
+              "shard": shard_text, **({"ray_address": ray_address} if ray else {})}
     started = time.perf_counter()
     try:
         outcomes = run_local(recipe, catalog, seed, indices, out, header, progress=not no_progress,
                              workers=workers or default_workers(backend.variant), scenes_per_worker=scenes_per_worker,
-                             variant=backend.variant)
+                             variant=backend.variant, ray=ray)
     except DatasetMismatch as e:
         raise click.ClickException(str(e)) from None
     failed = [o for o in outcomes if not o.ok]
     written = [o for o in outcomes if o.ok and not o.skipped]
     elapsed = time.perf_counter() - started
-    click.echo(f"{len(written)} scene(s) written to {out / 'scenes'}, {len(failed)} failed, "
+    click.echo(f"{len(written)} scene(s) written to {out}/scenes, {len(failed)} failed, "
                f"{len(indices) - len(written) - len(failed)} already complete, in {elapsed / 60:.1f} min "
                f"({elapsed / max(len(written), 1):.0f} s per scene written)")
     if failed:
-        click.echo(f"failed scenes {[o.index for o in failed]}: see {out / 'runs'}", err=True)
+        click.echo(f"failed scenes {[o.index for o in failed]}: see {out}/runs", err=True)
         sys.exit(1)
 
 

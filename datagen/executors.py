@@ -13,6 +13,7 @@ import multiprocessing
 import os
 import resource
 import signal
+import socket
 import sys
 import time
 from collections import deque
@@ -24,7 +25,10 @@ from typing import Iterable, Iterator
 
 from tqdm import tqdm
 
+from . import destination
 from .assets import Catalog, load_catalog
+from .destination import is_url
+from .executor_ray import RayOptions, in_ray
 from .pipeline import Outcome, generate_scene
 from .recipe import Recipe
 from .runlog import RunLog
@@ -74,26 +78,64 @@ def peak_rss_mb() -> float:
     return round(kib / 1024, 1)
 
 
-def check_same_dataset(out: Path, recipe_hash: str, seed: int) -> None:
-    """Resume only into a directory made by the same recipe (after overrides) and seed."""
+def _first_scene(out) -> tuple[str, dict] | None:
+    """(where, content) of the lowest complete scene's scene.json in OUT (a path or a URL), or None."""
+    if is_url(out):
+        return destination.first_scene_json(out)
     for path in sorted((Path(out) / "scenes").glob("[0-9]" * 6 + "/scene.json"))[:1]:
-        spec = json.loads(path.read_text())
+        return str(path), json.loads(path.read_text())
+    return None
+
+
+def check_same_dataset(out, recipe_hash: str, seed: int) -> None:
+    """Resume only into a directory made by the same recipe (after overrides) and seed."""
+    first = _first_scene(out)
+    if first is not None:
+        where, spec = first
         if spec.get("recipe_hash") != recipe_hash or spec.get("dataset_seed") != seed:
             raise DatasetMismatch(
-                f"{out} holds scenes of another recipe or seed ({path}: recipe_hash {spec.get('recipe_hash', '?')[:12]}, "
+                f"{out} holds scenes of another recipe or seed ({where}: recipe_hash {spec.get('recipe_hash', '?')[:12]}, "
                 f"seed {spec.get('dataset_seed')}; this run: {recipe_hash[:12]}, seed {seed}); use another --out")
 
 
+def _check_classes(out, classes: dict) -> None:
+    """OUT's classes.json, written now or compared: one dataset, one class table."""
+    if not is_url(out):
+        write_classes(out, classes)
+        return
+    text = destination.read_text(out, "classes.json")
+    if text is None:
+        destination.put_text(out, "classes.json", json.dumps(classes, indent=1) + "\n")
+    elif json.loads(text) != classes:
+        raise ValueError(f"{out}/classes.json: holds a different class table; write this dataset to another --out")
+
+
+def make_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out, recipe_hash: str) -> Outcome:
+    """generate_scene into OUT; for a URL, into a local staging folder that is then uploaded (destination.py)."""
+    if not is_url(out):
+        return generate_scene(recipe, catalog, seed, index, Path(out), recipe_hash)
+    with destination.staging_dir() as stage:
+        outcome = generate_scene(recipe, catalog, seed, index, Path(stage), recipe_hash)
+        if not outcome.ok:
+            return outcome
+        t0 = time.perf_counter()
+        try:
+            destination.publish_scene(Path(stage), out, index)
+        except Exception as e:  # noqa: BLE001 - a failed upload fails this scene, not the run
+            return replace(outcome, ok=False, error=f"upload to {out}: {type(e).__name__}: {e}")
+        return replace(outcome, seconds={**outcome.seconds, "upload": time.perf_counter() - t0})
+
+
 def _with_process(outcome: Outcome) -> Outcome:
-    """The outcome, stamped with the process that made it and that process's peak memory."""
-    return replace(outcome, worker=os.getpid(), peak_rss_mb=peak_rss_mb())
+    """The outcome, stamped with the host and process that made it and that process's peak memory."""
+    return replace(outcome, host=socket.gethostname(), worker=os.getpid(), peak_rss_mb=peak_rss_mb())
 
 
 def _in_process(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: Path,
                 recipe_hash: str) -> Iterator[Outcome]:
     """One scene after another in this process (the backend must already be active here)."""
     for index in todo:
-        yield _with_process(generate_scene(recipe, catalog, seed, index, out, recipe_hash))
+        yield _with_process(make_scene(recipe, catalog, seed, index, out, recipe_hash))
 
 
 @functools.lru_cache(maxsize=1)
@@ -133,7 +175,7 @@ def _start_worker(variant: str | None, threads: int, library: Path | None, paren
 
 def _worker_scene(recipe: Recipe, seed: int, out: Path, recipe_hash: str, library: Path | None, index: int) -> Outcome:
     """One pool task: scene `index`, start to finish, in the worker process."""
-    return _with_process(generate_scene(recipe, _worker_catalog(library), seed, index, out, recipe_hash))
+    return _with_process(make_scene(recipe, _worker_catalog(library), seed, index, out, recipe_hash))
 
 
 def _drain(pool: ProcessPoolExecutor, queue: deque, in_flight: int, task: tuple) -> Iterator[Outcome]:
@@ -201,29 +243,40 @@ def _progress_bar(total: int, progress: bool) -> tqdm:
 
 def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int], out: Path, header: dict,
               progress: bool = True, workers: int = 1, scenes_per_worker: int = 50,
-              variant: str | None = None) -> list[Outcome]:
+              variant: str | None = None, ray: RayOptions | None = None) -> list[Outcome]:
     """Generate `indices` into `out`. Complete scenes are skipped, so a killed run started again continues where
     it stopped; partial temp dirs from the killed run are removed first.
 
     workers=1 renders here, in order, with the backend already active in this process; more start a pool of
-    worker processes that activate `variant` themselves (None: choose as `backend.activate` does)."""
-    out = Path(out)
+    worker processes that activate `variant` themselves (None: choose as `backend.activate` does). With `ray`, the
+    scenes run as Ray tasks instead (executor_ray.py) and `workers` is not used."""
+    out = out if is_url(out) else Path(out)
     indices = list(indices)
     recipe_hash = recipe.digest()
     check_same_dataset(out, recipe_hash, seed)
     try:
-        write_classes(out, dataset_classes(catalog))
+        _check_classes(out, dataset_classes(catalog))
     except ValueError as e:
         raise DatasetMismatch(str(e)) from None
-    removed = remove_stale_temps(out)
-    if removed:
-        log.info("removed %d incomplete scene dir(s) left by an earlier run", removed)
-    todo = [i for i in indices if not is_complete(out, i)]
+    if is_url(out):
+        complete = destination.complete_indices(out)
+        todo = [i for i in indices if i not in complete]
+    else:
+        removed = remove_stale_temps(out)
+        if removed:
+            log.info("removed %d incomplete scene dir(s) left by an earlier run", removed)
+        todo = [i for i in indices if not is_complete(out, i)]
     if len(todo) < len(indices):
         log.info("%d of %d scenes already complete in %s: skipping them", len(indices) - len(todo), len(indices), out)
     workers = max(1, min(workers, len(todo)))
-    runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo), "workers": workers})
-    if workers == 1:
+    runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo), "workers": workers,
+                          "executor": "ray" if ray else "local"})
+    if ray is not None:
+        from .backend import choose
+
+        scenes = in_ray(recipe, catalog, seed, todo, out, recipe_hash, ray, scenes_per_worker,
+                        variant or choose().variant)
+    elif workers == 1:
         scenes = _in_process(recipe, catalog, seed, todo, out, recipe_hash)
     else:
         scenes = _in_pool(recipe, catalog, seed, todo, out, recipe_hash, workers, scenes_per_worker, variant)
@@ -241,7 +294,8 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     finally:
         bar.close()
         scenes.close()
-        remove_stale_temps(out)   # left by a killed run's orphaned workers that died while this run worked
+        if not is_url(out):
+            remove_stale_temps(out)   # left by a killed run's orphaned workers that died while this run worked
         failed = [o.index for o in outcomes if not o.ok]
         runlog.close({"done": sum(o.ok for o in outcomes), "failed": failed,
                       "seconds": time.perf_counter() - started})

@@ -99,6 +99,7 @@ class Outcome:
     seconds: dict[str, float]
     error: str | None = None
     skipped: bool = False             # ok, but another worker had already written the scene
+    host: str | None = None           # host name of the machine that ran it (set by the executor)
     worker: int | None = None         # pid of the process that ran it (set by the executor)
     peak_rss_mb: float | None = None  # that process's peak resident memory so far (set by the executor)
 

@@ -190,3 +190,47 @@ def test_a_killed_writers_temp_dir_is_removed_even_while_it_is_a_zombie(tmp_path
     finally:
         proc.kill()
         proc.wait()
+
+
+@pytest.fixture(scope="module")
+def ray_here(backend):
+    """Ray started on this machine (2 CPUs), once for the Ray tests; a run finds it and leaves it running."""
+    from datagen.executor_ray import RayOptions, _connect, ray_available
+
+    if not ray_available():
+        pytest.skip("ray is not installed (pip install 'datagen[ray]')")
+    import ray
+
+    started = _connect(RayOptions(num_cpus=2))
+    yield RayOptions()
+    if started:
+        ray.shutdown()
+
+
+def test_ray_writes_the_same_bytes_as_the_pool_to_a_path_and_to_a_url(backend, catalog, ray_here, tmp_path):
+    pool = run_local(tiny(), catalog, 4, range(3), tmp_path / "pool", {}, progress=False, workers=2,
+                     variant=backend.variant)
+    on_ray = run_local(tiny(), catalog, 4, range(3), tmp_path / "ray", {}, progress=False, ray=ray_here,
+                       variant=backend.variant)
+    # a URL (fsspec): the first run makes 0 and 2, the second only 1, each scene uploaded once
+    url = (tmp_path / "url").as_uri()
+    first = run_local(tiny(), catalog, 4, [0, 2], url, {}, progress=False, ray=ray_here, variant=backend.variant)
+    second = run_local(tiny(), catalog, 4, range(3), url, {}, progress=False, ray=ray_here, variant=backend.variant)
+    assert all(o.ok and not o.skipped for o in pool + on_ray + first + second)
+    assert sorted(o.index for o in second) == [1]
+    assert files(tmp_path / "ray") == files(tmp_path / "pool") == files(tmp_path / "url")
+    assert all(o.worker not in (None, os.getpid()) and o.host for o in on_ray)
+    starts = [r for r in records(tmp_path / "url") if r["event"] == "start"]
+    assert [r["executor"] for r in starts] == ["ray", "ray"] and [r["todo"] for r in starts] == [2, 1]
+    assert all("upload" in o.seconds for o in first + second)
+
+
+def test_ray_options_are_checked_before_any_work(tmp_path):
+    runner = CliRunner()
+    done = runner.invoke(main, ["render", *TINY, "--scenes", "1", "--out", str(tmp_path / "o"),
+                                "--ray-address", "auto"])
+    assert done.exit_code == 2 and "--ray-address needs --executor ray" in done.output
+    done = runner.invoke(main, ["render", *TINY, "--scenes", "1", "--out", str(tmp_path / "o"), "--executor", "ray",
+                                "--workers", "2"])
+    assert done.exit_code == 2 and "--workers is for --executor local" in done.output
+    assert not (tmp_path / "o").exists()

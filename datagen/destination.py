@@ -1,0 +1,94 @@
+"""Where a run's scenes go when OUT is a URL (s3://, gs://, file://, ... anything fsspec opens) instead of a path.
+
+A scene is made exactly as for a path, into a local staging folder, then uploaded: every file but scene.json
+first, scene.json last. An object store has no rename, so scene.json's presence is what "complete" means there,
+as it is on disk (writers/scene_dir.py); a run killed mid-upload leaves a prefix without scene.json, which the
+next run overwrites. classes.json and README.md are uploaded once. The run log is written locally and uploaded
+every RUNLOG_SYNC_SECONDS and at the end, so a killed run keeps all but its last minute.
+fsspec (and the filesystem's own package, such as s3fs or gcsfs) is needed only for URL outputs.
+"""
+from __future__ import annotations
+
+import json
+import tempfile
+import time
+from pathlib import Path
+
+SCENE_FILE = "scene.json"
+RUNLOG_SYNC_SECONDS = 60.0
+
+
+def is_url(out) -> bool:
+    return isinstance(out, str) and "://" in out
+
+
+def _fs(url: str):
+    try:
+        import fsspec
+    except ImportError:
+        raise RuntimeError(f"{url}: writing to a URL needs fsspec: pip install 'datagen[ray]'") from None
+    fs, root = fsspec.core.url_to_fs(url)
+    return fs, root.rstrip("/")
+
+
+def complete_indices(url: str) -> set[int]:
+    """Indices of the scenes under URL/scenes/ that have their scene.json."""
+    fs, root = _fs(url)
+    found = fs.glob(f"{root}/scenes/[0-9][0-9][0-9][0-9][0-9][0-9]/{SCENE_FILE}")
+    return {int(Path(p).parent.name) for p in found}
+
+
+def first_scene_json(url: str) -> tuple[str, dict] | None:
+    """(its URL, its content) for the lowest complete scene, or None."""
+    done = sorted(complete_indices(url))
+    if not done:
+        return None
+    fs, root = _fs(url)
+    path = f"{root}/scenes/{done[0]:06d}/{SCENE_FILE}"
+    return path, json.loads(fs.cat_file(path))
+
+
+def read_text(url: str, name: str) -> str | None:
+    fs, root = _fs(url)
+    try:
+        return fs.cat_file(f"{root}/{name}").decode()
+    except FileNotFoundError:
+        return None
+
+
+def publish_scene(stage: Path, url: str, index: int) -> None:
+    """Upload staged OUT files for scene `index`: its directory (scene.json last), then the dataset files
+    (classes.json, README.md) that URL does not have yet."""
+    fs, root = _fs(url)
+    scene = Path(stage) / "scenes" / f"{index:06d}"
+    files = sorted(p for p in scene.rglob("*") if p.is_file())
+    for path in sorted(files, key=lambda p: p.name == SCENE_FILE):   # stable: scene.json moves to the end
+        target = f"{root}/scenes/{index:06d}/{path.relative_to(scene).as_posix()}"
+        fs.makedirs(target.rsplit("/", 1)[0], exist_ok=True)
+        fs.put_file(str(path), target)
+    for name in ("classes.json", "README.md"):
+        if (Path(stage) / name).is_file() and not fs.exists(f"{root}/{name}"):
+            fs.put_file(str(Path(stage) / name), f"{root}/{name}")
+
+
+def put_text(url: str, name: str, text: str) -> None:
+    fs, root = _fs(url)
+    fs.makedirs(f"{root}/{name}".rsplit("/", 1)[0], exist_ok=True)
+    fs.pipe_file(f"{root}/{name}", text.encode())
+
+
+def staging_dir() -> tempfile.TemporaryDirectory:
+    """A local folder a scene is made in before it is uploaded."""
+    return tempfile.TemporaryDirectory(prefix="datagen-stage-")
+
+
+class SyncedFile:
+    """A local copy of URL/name, uploaded whole at most every RUNLOG_SYNC_SECONDS (object stores cannot append)."""
+
+    def __init__(self, url: str, name: str, local: Path):
+        self.url, self.name, self.local, self._last = url, name, Path(local), 0.0
+
+    def sync(self, force: bool = False) -> None:
+        if force or time.monotonic() - self._last >= RUNLOG_SYNC_SECONDS:
+            put_text(self.url, self.name, self.local.read_text())
+            self._last = time.monotonic()
