@@ -11,6 +11,7 @@ i, so Ray and the pool write the same bytes.
 from __future__ import annotations
 
 import functools
+import importlib.util
 import logging
 import os
 from collections import deque
@@ -34,11 +35,7 @@ class RayOptions:
 
 
 def ray_available() -> bool:
-    try:
-        import ray  # noqa: F401 - only whether it imports
-    except ImportError:
-        return False
-    return True
+    return importlib.util.find_spec("ray") is not None
 
 
 @functools.lru_cache(maxsize=None)
