@@ -153,11 +153,18 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
         bodies = build_world(spec, catalog, client)
         set_friction(bodies, cfg.friction, cfg.rolling_friction, client)
         min_steps = int(0.25 / cfg.time_step)   # items start at rest in the air: do not call that settled
+        watch = _tote_watch(spec) if cfg.require_inside and not spec.containers else None
         settled, step = False, 0
         while step < cfg.max_steps:
             p.stepSimulation(physicsClientId=client)
             step += 1
-            if step >= min_steps and step % cfg.check_every == 0 and _at_rest(bodies, cfg, client):
+            if step % cfg.check_every:
+                continue
+            if watch is not None:
+                gone = watch(bodies, client)
+                if gone:   # the end check would fail: stop now (rejected attempts were half of all physics time)
+                    raise SceneRejected(f"items {gone} fell out of the tote")
+            if step >= min_steps and _at_rest(bodies, cfg, client):
                 settled = True
                 break
         if not settled:
@@ -212,6 +219,28 @@ def lift_packages(spec: SceneSpec, catalog: Catalog) -> tuple:
         pose[2, 3] += dz
         out.append(o.model_copy(update={"pose": matrix(pose)}) if dz else o)
     return tuple(out)
+
+
+def _tote_watch(spec: SceneSpec):
+    """A check, for scenes whose items must end in the tote, that names the items already beside it: centre of
+    mass beyond the outer walls and below the rim. To get back in such an item would have to climb over a wall,
+    so the check after settling would reject the scene anyway; finding it early saves simulating the rest."""
+    tote = next((o for o in spec.objects if o.role == "container"), None)
+    if tote is None or tote.primitive is None or tote.primitive.type != "tote":
+        return None
+    to_tote = np.linalg.inv(np.asarray(tote.pose))
+    half = np.asarray(tote.primitive.inner_size[:2]) / 2 + tote.primitive.wall_thickness
+    rim = tote.primitive.inner_size[2]
+
+    def beside(bodies, client: int) -> list[int]:
+        gone = []
+        for iid, (body, _) in bodies.items():
+            com = apply(to_tote, np.array([p.getBasePositionAndOrientation(body, physicsClientId=client)[0]]))[0]
+            if com[2] < rim and (np.abs(com[:2]) > half).any():
+                gone.append(iid)
+        return gone
+
+    return beside
 
 
 def _at_rest(bodies, cfg: PhysicsCfg, client: int) -> bool:
