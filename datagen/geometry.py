@@ -1,6 +1,7 @@
 """Object geometry in object coordinates, shared by physics and rendering so both see the same shape."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -64,7 +65,21 @@ def _solid(part: Part, **kw) -> ObjectGeometry:
                           **kw)
 
 
+@functools.lru_cache(maxsize=256)
 def primitive_geometry(p: Primitive) -> ObjectGeometry:
+    """Geometry of an analytic primitive. Cached: one scene asks for each of its primitives in physics, in the
+    containment checks, in the scene build and in ground truth. Its arrays are read-only, as the cache is shared."""
+    geo = _primitive_geometry(p)
+    for part in geo.parts:
+        for array in (part.vertices, part.faces, part.normals, part.uv, part.colors):
+            if isinstance(array, np.ndarray):
+                array.flags.writeable = False
+    for hull in geo.hulls:
+        hull.flags.writeable = False
+    return geo
+
+
+def _primitive_geometry(p: Primitive) -> ObjectGeometry:
     if p.type == "tote":
         boxes = tote_boxes(p.inner_size, p.wall_thickness)
         return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)

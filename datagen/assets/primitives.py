@@ -1,6 +1,8 @@
 """Analytic primitives (box, sphere, cylinder) as Parts, with sharp edges kept sharp."""
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import trimesh
 
@@ -12,20 +14,34 @@ CREASE_DEG = 30.0   # edges sharper than this get split normals (box edges, cyli
 
 def primitive_part(primitive: str, size: tuple[float, float, float]) -> Part:
     """Triangle mesh of a primitive centred at its origin with full extents `size` (cylinder axis = z)."""
+    unit_vertices, faces, unit_normals = _unit_mesh(primitive)
+    scale = np.asarray(size, dtype=np.float64)
+    vertices = unit_vertices * scale
+    normals = unit_normals / scale            # normals of a stretched surface: the inverse stretch, renormalised
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return Part(name=primitive, vertices=vertices, faces=faces.copy(), normals=normals.astype(np.float32),
+                uv=box_uv(vertices, normals))
+
+
+@functools.lru_cache(maxsize=None)
+def _unit_mesh(primitive: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(vertices, faces, normals) at unit extents, shaded once per process: stretching keeps which edges are
+    creases (box edges and cylinder rims stay 90 degrees), so every size reuses it (shading cost 5 ms a call)."""
     if primitive == "box":
-        mesh = trimesh.creation.box(extents=size)
+        mesh = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
     elif primitive == "cylinder":
-        mesh = trimesh.creation.cylinder(radius=size[0] / 2, height=size[2], sections=64)
+        mesh = trimesh.creation.cylinder(radius=0.5, height=1.0, sections=64)
     elif primitive == "sphere":
-        mesh = trimesh.creation.icosphere(subdivisions=4, radius=size[0] / 2)
+        mesh = trimesh.creation.icosphere(subdivisions=4, radius=0.5)
     else:
         raise AssetError(f"unknown primitive {primitive!r}; expected one of box, sphere, cylinder")
     shaded = trimesh.graph.smooth_shade(mesh, angle=np.radians(CREASE_DEG))
     normals = np.array(shaded.vertex_normals, dtype=np.float64)
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    vertices = np.asarray(shaded.vertices, dtype=np.float64)
-    return Part(name=primitive, vertices=vertices, faces=np.asarray(shaded.faces, dtype=np.int64),
-                normals=normals.astype(np.float32), uv=box_uv(vertices, normals))
+    arrays = (np.asarray(shaded.vertices, dtype=np.float64), np.asarray(shaded.faces, dtype=np.int64), normals)
+    for a in arrays:
+        a.flags.writeable = False
+    return arrays
 
 
 def box_uv(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
