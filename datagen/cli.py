@@ -65,7 +65,7 @@ def main(verbose: bool) -> None:
 @click.option("--resolution", callback=_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
 @click.option("--variant", default=None, help="Mitsuba variant (default: cuda, else llvm, else scalar spectral)")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
-              help="worker processes (default: the usable cores on CPU variants, 1 on a GPU); 1 renders in this process")
+              help="worker processes (default: the usable cores on CPU variants, 1 on a GPU)")
 @click.option("--scenes-per-worker", type=click.IntRange(min=1), default=50, show_default=True,
               help="scenes a worker process renders before it is replaced by a fresh one")
 @click.option("--shard", "shard_text", default=None, metavar="k/K",
@@ -116,7 +116,7 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
     try:
         outcomes = run_local(recipe, catalog, seed, indices, out, header, progress=not no_progress,
                              workers=workers or default_workers(backend.variant), scenes_per_worker=scenes_per_worker,
-                             variant=backend.variant, ray=ray)
+                             variant=backend.variant, ray=ray, in_process=False)
     except DatasetMismatch as e:
         raise click.ClickException(str(e)) from None
     failed = [o for o in outcomes if not o.ok]

@@ -243,13 +243,15 @@ def _progress_bar(total: int, progress: bool) -> tqdm:
 
 def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int], out: Path, header: dict,
               progress: bool = True, workers: int = 1, scenes_per_worker: int = 50,
-              variant: str | None = None, ray: RayOptions | None = None) -> list[Outcome]:
+              variant: str | None = None, ray: RayOptions | None = None, in_process: bool = True) -> list[Outcome]:
     """Generate `indices` into `out`. Complete scenes are skipped, so a killed run started again continues where
     it stopped; partial temp dirs from the killed run are removed first.
 
-    workers=1 renders here, in order, with the backend already active in this process; more start a pool of
-    worker processes that activate `variant` themselves (None: choose as `backend.activate` does). With `ray`, the
-    scenes run as Ray tasks instead (executor_ray.py) and `workers` is not used."""
+    workers=1 with `in_process` renders here, in order, with the backend already active in this process; otherwise
+    a pool of `workers` processes activates `variant` itself (None: choose as `backend.activate` does). The command
+    line always uses the pool: Ctrl-C then reaches only the parent, never a render in progress (Mitsuba would end
+    it early and return the partial image). With `ray`, the scenes run as Ray tasks instead (executor_ray.py) and
+    `workers` is not used."""
     out = out if is_url(out) else Path(out)
     indices = list(indices)
     recipe_hash = recipe.digest()
@@ -276,7 +278,7 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
 
         scenes = in_ray(recipe, catalog, seed, todo, out, recipe_hash, ray, scenes_per_worker,
                         variant or choose().variant)
-    elif workers == 1:
+    elif workers == 1 and in_process:
         scenes = _in_process(recipe, catalog, seed, todo, out, recipe_hash)
     else:
         scenes = _in_pool(recipe, catalog, seed, todo, out, recipe_hash, workers, scenes_per_worker, variant)

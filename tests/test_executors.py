@@ -234,3 +234,29 @@ def test_ray_options_are_checked_before_any_work(tmp_path):
                                 "--workers", "2"])
     assert done.exit_code == 2 and "--workers is for --executor local" in done.output
     assert not (tmp_path / "o").exists()
+
+
+def test_ctrl_c_with_one_worker_finishes_the_scene_in_flight_instead_of_writing_a_partial_render(backend, catalog,
+                                                                                                  tmp_path):
+    """A terminal's Ctrl-C goes to the whole foreground process group. Mitsuba catches SIGINT and returns the image
+    rendered so far; the command line's worker leaves the group, so the scene in flight is finished whole."""
+    args = ["--recipe", str(SMOKE), "--spp", "64", "--resolution", "96x96", "--no-progress", "--seed", "6"]
+    cmd = [sys.executable, "-m", "datagen.cli", "render", *args, "--scenes", "4", "--out", str(tmp_path / "cut"),
+           "--workers", "1"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    while not scene_dir(tmp_path / "cut", 0).exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.02)
+    time.sleep(0.3)                                   # scene 1 is rendering now
+    os.killpg(proc.pid, signal.SIGINT)
+    output = proc.communicate(timeout=120)[0]
+    assert proc.returncode != 0 and "interrupted" in output, output
+    made = scene_names(tmp_path / "cut")
+    assert made and all(not n.startswith(".") for n in made) and len(made) < 4, made
+    recipe = load_recipe(SMOKE).with_overrides(spp=64, resolution=(96, 96))
+    indices = [int(n) for n in made]
+    run_local(recipe, catalog, 6, indices, tmp_path / "whole", {}, progress=False)
+    for n in made:   # byte-identical to an uninterrupted render of the same scenes
+        rel = Path("scenes") / n / "cam0" / "rgb.png"
+        assert (tmp_path / "cut" / rel).read_bytes() == (tmp_path / "whole" / rel).read_bytes(), n
