@@ -1,6 +1,7 @@
-"""`make bench`, scale figures (the scale issue): for the tote recipe at its defaults, seconds per scene and per
-megapixel-sample, the share of wall time outside the path tracer, the speed-up from 1 to 2 workers, the kernel
-compile share of later scenes in one process, and peak RSS of one worker at 768x768 and at 2448x2048, 64 spp.
+"""`make bench`, scale figures (the scale issue): for the tote recipe at its defaults and a default run (one worker
+per core), seconds per scene and per megapixel-sample, the share of a scene's time outside the path tracer, the
+speed-up from 1 to 2 workers, the kernel compile share of later scenes in one process, and peak RSS of one worker
+at 768x768 and at 2448x2048, 64 spp.
 Prints figures and merges them into bench/results.json; asserts nothing.
 
 Usage: python tools/bench_scale.py [--scenes 4] [--no-large]
@@ -17,7 +18,7 @@ from pathlib import Path
 
 from datagen import backend
 from datagen.assets import load_catalog
-from datagen.executors import run_local
+from datagen.executors import default_workers, run_local
 from datagen.pipeline import Timer, render_spec
 from datagen.physics import SceneRejected, settle
 from datagen.recipe import load_recipe
@@ -40,21 +41,42 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 
 
-def stage_figures(recipe, catalog, scenes: int) -> dict:
-    """Per-scene stage seconds in one process after a warm-up scene: the path tracer's share and the rest."""
+def _steady(outcomes) -> list:
+    """Scenes after each worker's first (which compiles the kernels: jit_figures measures that separately)."""
+    seen, later = set(), []
+    for o in outcomes:
+        if o.ok and (o.host, o.worker) in seen:
+            later.append(o)
+        seen.add((o.host, o.worker))
+    return later
+
+
+def stage_figures(recipe, catalog, scenes: int, workers: int, variant: str) -> dict:
+    """A default run (`workers` processes, cores / workers renderer threads each): per-scene seconds of each stage
+    in the worker that ran it, the path tracer's share of them, and scenes per second of the whole run."""
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        outcomes = run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False,
+                             workers=workers, variant=variant)
+        wall = (time.perf_counter() - t0) / scenes
+    ok = _steady(outcomes)
+    stages = {k: sum(o.seconds.get(k, 0.0) for o in ok) / len(ok) for k in sorted({k for o in ok for k in o.seconds})}
+    total = sum(stages.values())
+    width, height = recipe.camera.resolution
+    return {"seconds_per_scene": wall, "render_seconds_per_scene": stages["render"],
+            "overhead_fraction": 1 - stages["render"] / total, "workers": workers,
+            "seconds_per_megapixel_sample": wall / (width * height * recipe.render.spp / 1e6),
+            "stage_seconds": stages}
+
+
+def one_process_overhead(recipe, catalog, scenes: int) -> dict:
+    """The same share in one process whose renderer has every core: serial stages then weigh twice as much."""
     with tempfile.TemporaryDirectory() as tmp:
         run_local(recipe, catalog, 999, [0], Path(tmp) / "warm", {}, progress=False)
-        t0 = time.perf_counter()
         outcomes = run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False)
-        wall = (time.perf_counter() - t0) / scenes
     ok = [o for o in outcomes if o.ok]
-    render = sum(o.seconds.get("render", 0.0) for o in ok) / len(ok)
-    width, height = recipe.camera.resolution
-    return {"seconds_per_scene": wall, "render_seconds_per_scene": render,
-            "overhead_fraction": 1 - render / wall,
-            "seconds_per_megapixel_sample": render / (width * height * recipe.render.spp / 1e6),
-            "stage_seconds": {k: sum(o.seconds.get(k, 0.0) for o in ok) / len(ok)
-                              for k in sorted({k for o in ok for k in o.seconds})}}
+    render, total = (sum(o.seconds.get("render", 0.0) for o in ok), sum(sum(o.seconds.values()) for o in ok))
+    return {"overhead_fraction_1_worker_all_threads": 1 - render / total}
 
 
 def jit_figures(recipe, catalog, scenes: int) -> dict:
@@ -79,15 +101,26 @@ def jit_figures(recipe, catalog, scenes: int) -> dict:
 
 
 def speedup(recipe, catalog, scenes: int, variant: str) -> dict:
+    """Scenes per second of a default run on 2 cores (2 workers x 1 renderer thread) against 1 worker on 1 core
+    (how the executor scales with processes), and against 1 worker with both cores' threads (what a second
+    process adds to a threaded one). Every run starts its workers cold, as the command line does."""
+    import os
+
+    cores = sorted(os.sched_getaffinity(0))
     times = {}
-    for workers in (1, 2):
-        with tempfile.TemporaryDirectory() as tmp:
-            run_local(recipe, catalog, 999, [0], Path(tmp) / "warm", {}, progress=False, workers=workers, variant=variant)
-            t0 = time.perf_counter()
-            run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False, workers=workers,
-                      variant=variant)
-            times[workers] = time.perf_counter() - t0
-    return {"seconds_1_worker": times[1], "seconds_2_workers": times[2], "speedup_2_workers": times[1] / times[2]}
+    for name, workers, allowed in (("1x1", 1, cores[:1]), ("1x2", 1, cores[:2]), ("2x1", 2, cores[:2])):
+        os.sched_setaffinity(0, allowed)   # spawned workers inherit it: usable_cores() sets their threads
+        try:
+            with tempfile.TemporaryDirectory() as tmp:
+                t0 = time.perf_counter()
+                run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False,
+                          workers=workers, variant=variant, in_process=False)
+                times[name] = time.perf_counter() - t0
+        finally:
+            os.sched_setaffinity(0, cores)
+    return {"seconds_1_worker_1_core": times["1x1"], "seconds_1_worker_2_threads": times["1x2"],
+            "seconds_2_workers": times["2x1"], "speedup_2_workers": times["1x1"] / times["2x1"],
+            "speedup_2_workers_vs_1_worker_2_threads": times["1x2"] / times["2x1"]}
 
 
 def peak_rss_gb(resolution: str) -> float:
@@ -107,8 +140,12 @@ def main() -> None:
     recipe = load_recipe(RECIPE)
     catalog = load_catalog()
     catalog.prepare(catalog.resolve_pool(recipe.objects.pool))
-    results = {"variant": chosen.variant, **stage_figures(recipe, catalog, args.scenes),
-               **jit_figures(recipe, catalog, 3), **speedup(recipe, catalog, 2 * args.scenes, chosen.variant),
+    workers = default_workers(chosen.variant)
+    results = {"variant": chosen.variant,
+               **jit_figures(recipe, catalog, 3),   # first: nothing has compiled in this process yet
+               **stage_figures(recipe, catalog, 2 * args.scenes, workers, chosen.variant),
+               **one_process_overhead(recipe, catalog, args.scenes),
+               **speedup(recipe, catalog, 2 * args.scenes, chosen.variant),
                "peak_rss_gb_768": peak_rss_gb("768x768")}
     if not args.no_large:
         results["peak_rss_gb_2448x2048_64spp"] = peak_rss_gb("2448x2048")
