@@ -87,3 +87,16 @@ def test_reduced_hull_keeps_extreme_points_within_a_small_fraction_of_the_size()
     assert 0 < beyond.max() < 0.025 * size, beyond.max() / size   # 2.2 % here; 32 vertices would give about 5 %
     assert np.array_equal(reduced_hull(full.vertices, 128), reduced)    # deterministic
 
+
+
+def test_an_item_dropped_beside_the_tote_rejects_the_attempt_while_it_falls(catalog):
+    from scenes_for_tests import sphere
+
+    inside, beside = sphere(1, (0.0, 0.0, 0.05), 0.02), sphere(2, (0.45, 0.0, 0.1), 0.02)
+    spec = analytic_spec([camera((0, 0, 0.8), (0, 0, 0))], objects=[inside, beside, _tote(3)])
+    cfg = tiny_recipe().physics
+    with pytest.raises(SceneRejected, match=r"items \[2\] fell out of the tote"):
+        settle(spec, cfg, catalog)
+    # the same ball inside the tote settles: the watch names only items beyond the walls
+    inside_too = sphere(2, (0.1, 0.0, 0.1), 0.02)
+    settle(analytic_spec([camera((0, 0, 0.8), (0, 0, 0))], objects=[inside, inside_too, _tote(3)]), cfg, catalog)

@@ -4,7 +4,7 @@ speed-up from 1 to 2 workers, the kernel compile share of later scenes in one pr
 at 768x768 and at 2448x2048, 64 spp.
 Prints figures and merges them into bench/results.json; asserts nothing.
 
-Usage: python tools/bench_scale.py [--scenes 4] [--no-large]
+Usage: python tools/bench_scale.py [--scenes 24] [--no-large]
 """
 from __future__ import annotations
 
@@ -51,21 +51,17 @@ def _steady(outcomes) -> list:
     return later
 
 
-def stage_figures(recipe, catalog, scenes: int, workers: int, variant: str) -> dict:
-    """A default run (`workers` processes, cores / workers renderer threads each): per-scene seconds of each stage
-    in the worker that ran it, the path tracer's share of them, and scenes per second of the whole run."""
-    with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        outcomes = run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False,
-                             workers=workers, variant=variant)
-        wall = (time.perf_counter() - t0) / scenes
+def stage_figures(outcomes, wall: float, recipe, workers: int) -> dict:
+    """From a default run (`workers` processes, cores / workers renderer threads each): per-scene seconds of each
+    stage in the worker that ran it, the path tracer's share of them, and the run's wall seconds per scene."""
     ok = _steady(outcomes)
     stages = {k: sum(o.seconds.get(k, 0.0) for o in ok) / len(ok) for k in sorted({k for o in ok for k in o.seconds})}
     total = sum(stages.values())
     width, height = recipe.camera.resolution
-    return {"seconds_per_scene": wall, "render_seconds_per_scene": stages["render"],
+    per_scene = wall / len(outcomes)
+    return {"seconds_per_scene": per_scene, "render_seconds_per_scene": stages["render"],
             "overhead_fraction": 1 - stages["render"] / total, "workers": workers,
-            "seconds_per_megapixel_sample": wall / (width * height * recipe.render.spp / 1e6),
+            "seconds_per_megapixel_sample": per_scene / (width * height * recipe.render.spp / 1e6),
             "stage_seconds": stages}
 
 
@@ -100,26 +96,28 @@ def jit_figures(recipe, catalog, scenes: int) -> dict:
     return {"jit_fraction_first_scene": shares[0], "jit_fraction_later_scenes": sum(shares[1:]) / max(len(shares) - 1, 1)}
 
 
-def speedup(recipe, catalog, scenes: int, variant: str) -> dict:
-    """Scenes per second of a default run on 2 cores (2 workers x 1 renderer thread) against 1 worker on 1 core
-    (how the executor scales with processes), and against 1 worker with both cores' threads (what a second
-    process adds to a threaded one). Every run starts its workers cold, as the command line does."""
+def worker_runs(recipe, catalog, scenes: int, variant: str) -> dict:
+    """The same scenes three ways, each run starting its workers cold as the command line does: 1 worker on 1
+    core, 1 worker with both cores' threads, and the default 2 workers x 1 thread. speedup_2_workers is the last
+    against the first (how the executor scales with processes); the stage figures come from the default run."""
     import os
 
     cores = sorted(os.sched_getaffinity(0))
-    times = {}
+    times, outcomes = {}, {}
     for name, workers, allowed in (("1x1", 1, cores[:1]), ("1x2", 1, cores[:2]), ("2x1", 2, cores[:2])):
         os.sched_setaffinity(0, allowed)   # spawned workers inherit it: usable_cores() sets their threads
         try:
             with tempfile.TemporaryDirectory() as tmp:
                 t0 = time.perf_counter()
-                run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {}, progress=False,
-                          workers=workers, variant=variant, in_process=False)
+                outcomes[name] = run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {},
+                                           progress=False, workers=workers, variant=variant, in_process=False)
                 times[name] = time.perf_counter() - t0
         finally:
             os.sched_setaffinity(0, cores)
-    return {"seconds_1_worker_1_core": times["1x1"], "seconds_1_worker_2_threads": times["1x2"],
-            "seconds_2_workers": times["2x1"], "speedup_2_workers": times["1x1"] / times["2x1"],
+    return {**stage_figures(outcomes["2x1"], times["2x1"], recipe, 2),
+            "scenes_per_speedup_run": scenes, "seconds_1_worker_1_core": times["1x1"],
+            "seconds_1_worker_2_threads": times["1x2"], "seconds_2_workers": times["2x1"],
+            "speedup_2_workers": times["1x1"] / times["2x1"],
             "speedup_2_workers_vs_1_worker_2_threads": times["1x2"] / times["2x1"]}
 
 
@@ -133,19 +131,20 @@ def peak_rss_gb(resolution: str) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--scenes", type=int, default=4)
+    ap.add_argument("--scenes", type=int, default=24, help="scenes per worker run (startup and the last scene's "
+                    "tail weigh less the more there are)")
     ap.add_argument("--no-large", action="store_true", help="skip the 2448x2048 peak-RSS render (minutes)")
     args = ap.parse_args()
     chosen = backend.activate(None)
     recipe = load_recipe(RECIPE)
     catalog = load_catalog()
     catalog.prepare(catalog.resolve_pool(recipe.objects.pool))
-    workers = default_workers(chosen.variant)
+    if default_workers(chosen.variant) != 2:
+        print(f"note: this machine's default is {default_workers(chosen.variant)} workers; the figures use 2")
     results = {"variant": chosen.variant,
                **jit_figures(recipe, catalog, 3),   # first: nothing has compiled in this process yet
-               **stage_figures(recipe, catalog, 2 * args.scenes, workers, chosen.variant),
-               **one_process_overhead(recipe, catalog, args.scenes),
-               **speedup(recipe, catalog, 2 * args.scenes, chosen.variant),
+               **worker_runs(recipe, catalog, args.scenes, chosen.variant),
+               **one_process_overhead(recipe, catalog, 4),
                "peak_rss_gb_768": peak_rss_gb("768x768")}
     if not args.no_large:
         results["peak_rss_gb_2448x2048_64spp"] = peak_rss_gb("2448x2048")
