@@ -39,10 +39,16 @@ def ray_available() -> bool:
 
 
 @functools.lru_cache(maxsize=None)
-def _activate_once(variant: str) -> None:
-    """The Mitsuba variant, set once per Ray worker process (a fresh worker starts bare, as a spawned one does)."""
+def _prepare_worker(variant: str) -> None:
+    """Once per Ray worker process: the Mitsuba variant (a fresh worker starts bare, as a spawned one does), and
+    out of the terminal's process group. Mitsuba ends a render early on SIGINT and returns the partial image, so
+    a Ctrl-C meant for the driver must not reach a worker of a Ray this machine started."""
     from . import backend
 
+    try:
+        os.setpgrp()
+    except OSError:   # already a session or group leader: no terminal's Ctrl-C reaches it anyway
+        pass
     backend.activate(variant)
 
 
@@ -53,7 +59,7 @@ def _ray_scene(recipe: Recipe, seed: int, out: str, recipe_hash: str, library: P
 
     from .executors import _worker_scene
 
-    _activate_once(variant)
+    _prepare_worker(variant)
     drjit.set_thread_count(threads)
     return _worker_scene(recipe, seed, out, recipe_hash, library, index)
 
@@ -76,8 +82,8 @@ def _connect(options: RayOptions) -> bool:
 
 def in_ray(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: str, recipe_hash: str,
            options: RayOptions, scenes_per_worker: int, variant: str) -> Iterator[Outcome]:
-    """Run `todo` as Ray tasks, a bounded number queued at a time, yielding outcomes as scenes finish.
-    Ctrl-C cancels the queued tasks, lets the running ones finish, then raises KeyboardInterrupt."""
+    """Run `todo` as Ray tasks, a bounded number submitted at a time, yielding outcomes as scenes finish.
+    Ctrl-C submits no more, lets the submitted ones finish, then raises KeyboardInterrupt."""
     import ray
 
     started = _connect(options)
@@ -104,18 +110,15 @@ def in_ray(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: st
             except KeyboardInterrupt:
                 if interrupted:
                     raise
-                log.warning("interrupted: finishing the scene(s) running, then stopping")
+                # no ray.cancel: it would interrupt running tasks too; the few submitted ones just finish
+                log.warning("interrupted: finishing the %d scene(s) submitted, then stopping", len(running))
                 interrupted = True
                 queue.clear()
-                for ref in list(running):
-                    ray.cancel(ref)   # only tasks not yet started are cancelled; running ones finish
                 continue
             for ref in done:
                 index = running.pop(ref)
                 try:
                     yield ray.get(ref)
-                except ray.exceptions.TaskCancelledError:
-                    continue
                 except ray.exceptions.RayError as e:   # the worker or node died more than max_retries times
                     yield Outcome(index, False, 0, {}, error=f"ray task failed: {type(e).__name__}: {e}")
         if interrupted:
