@@ -36,4 +36,4 @@ lighting:
     temperature_k: {uniform: [2700, 6500]}
 physics:
   max_steps: 4800
-max_attempts: 4
+max_attempts: 8          # about 4 in 10 layouts lose an item over the rim; 8 tries leave 1 scene in ~1500 unmade

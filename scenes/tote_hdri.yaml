@@ -38,4 +38,4 @@ lighting:
     temperature_k: {uniform: [2700, 6500]}
 physics:
   max_steps: 4800
-max_attempts: 4
+max_attempts: 8          # tote layouts: about 4 in 10 lose an item over the rim (see tote.yaml)

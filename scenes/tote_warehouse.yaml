@@ -37,4 +37,4 @@ lighting:
     spectrum: {choice: [led_cool_white, led_neutral_white, led_warm_white, fluorescent_triband, fluorescent_cool_white]}
 physics:
   max_steps: 4800
-max_attempts: 4
+max_attempts: 8          # tote layouts: about 4 in 10 lose an item over the rim (see tote.yaml)
