@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -16,6 +17,7 @@ from datagen import pipeline
 from datagen.cli import main
 from datagen.executors import parse_shard, run_local, shard_indices
 from datagen.recipe import load_recipe
+from datagen.imageio import read_png
 from datagen.writers.scene_dir import scene_dir
 
 from conftest import ROOT
@@ -257,6 +259,10 @@ def test_ctrl_c_with_one_worker_finishes_the_scene_in_flight_instead_of_writing_
     recipe = load_recipe(SMOKE).with_overrides(spp=64, resolution=(96, 96))
     indices = [int(n) for n in made]
     run_local(recipe, catalog, 6, indices, tmp_path / "whole", {}, progress=False)
-    for n in made:   # byte-identical to an uninterrupted render of the same scenes
+    for n in made:   # the same image as an uninterrupted render of the same scene
         rel = Path("scenes") / n / "cam0" / "rgb.png"
-        assert (tmp_path / "cut" / rel).read_bytes() == (tmp_path / "whole" / rel).read_bytes(), n
+        cut, whole = (read_png(tmp_path / d / rel).astype(int) for d in ("cut", "whole"))
+        # with 2 renderer threads the film's atomic adds run in a varying order: now and then one pixel moves by
+        # one level (1 run in 5 here). A render cut short differs by many levels in most pixels.
+        differ = np.abs(cut - whole).max(axis=-1)
+        assert differ.max() <= 1 and (differ > 0).mean() < 1e-3, (n, differ.max(), (differ > 0).mean())
