@@ -266,3 +266,40 @@ def test_ctrl_c_with_one_worker_finishes_the_scene_in_flight_instead_of_writing_
         # one level (1 run in 5 here). A render cut short differs by many levels in most pixels.
         differ = np.abs(cut - whole).max(axis=-1)
         assert differ.max() <= 1 and (differ > 0).mean() < 1e-3, (n, differ.max(), (differ > 0).mean())
+
+
+def test_ray_reruns_a_scene_whose_worker_process_was_killed(backend, catalog, ray_here, tmp_path):
+    """Ray's per-task retries: SIGKILL the worker process while it renders; the task runs again elsewhere, the
+    killed attempt's temp dir is removed, and the scenes match a pool run byte for byte."""
+    import threading
+
+    recipe = load_recipe(SMOKE).with_overrides(spp=32, resolution=(64, 64))
+    killed = []
+
+    def kill_a_rendering_worker() -> None:
+        deadline = time.time() + 60
+        while not killed and time.time() < deadline:
+            for proc in Path("/proc").iterdir():
+                try:
+                    title = (proc / "cmdline").read_bytes()
+                except OSError:
+                    continue
+                if title.startswith(b"ray::_ray_scene"):   # Ray names a worker after the task it runs: mid-scene
+                    os.kill(int(proc.name), signal.SIGKILL)
+                    killed.append(int(proc.name))
+                    return
+            time.sleep(0.02)
+
+    killer = threading.Thread(target=kill_a_rendering_worker)
+    killer.start()
+    on_ray = run_local(recipe, catalog, 8, range(2), tmp_path / "ray", {}, progress=False, ray=ray_here,
+                       variant=backend.variant)
+    killer.join()
+    assert killed, "no Ray worker was seen rendering"
+    assert all(o.ok for o in on_ray), [o.error for o in on_ray]
+    assert killed[0] not in {o.worker for o in on_ray}
+    pool = run_local(recipe, catalog, 8, range(2), tmp_path / "pool", {}, progress=False, workers=2,
+                     variant=backend.variant)
+    assert all(o.ok for o in pool)
+    assert scene_names(tmp_path / "ray") == ["000000", "000001"]   # no temp dir left by the killed attempt
+    assert files(tmp_path / "ray") == files(tmp_path / "pool")
