@@ -4,7 +4,7 @@ speed-up from 1 to 2 workers, the kernel compile share of later scenes in one pr
 at 768x768 and at 2448x2048, 64 spp.
 Prints figures and merges them into bench/results.json; asserts nothing.
 
-Usage: python tools/bench_scale.py [--scenes 24] [--no-large]
+Usage: python tools/bench_scale.py [--scenes 6] [--rounds 3] [--no-large]
 """
 from __future__ import annotations
 
@@ -26,6 +26,18 @@ from datagen.sampling import sample_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 RECIPE = ROOT / "scenes" / "tote.yaml"
+OBSOLETE_KEYS = ("seconds_1_worker", "seconds_1_worker_1_core", "seconds_1_worker_1_thread", "seconds_1_worker_2_threads",
+                 "seconds_2_workers", "scenes_per_speedup_run")
+JIT_SCRIPT = """
+import json, sys
+sys.path.insert(0, sys.argv[1])
+from bench_scale import RECIPE, jit_figures
+from datagen import backend
+from datagen.assets import load_catalog
+from datagen.recipe import load_recipe
+backend.activate(None)
+print(json.dumps(jit_figures(load_recipe(RECIPE), load_catalog(), 3)))
+"""
 RSS_SCRIPT = """
 import resource, sys
 from pathlib import Path
@@ -76,8 +88,12 @@ def one_process_overhead(recipe, catalog, scenes: int) -> dict:
 
 
 def jit_figures(recipe, catalog, scenes: int) -> dict:
-    """Compile share of each scene rendered in one process: render once, then again with every kernel cached;
-    the difference is compilation (and kernel lookup). Scene 0 is the first, the others are 'later'."""
+    """Kernel compile share of each scene rendered in one process, from Dr.Jit's kernel history: code
+    generation plus LLVM compilation of every kernel the render launched, over the render's wall time. Scene 0
+    is the first, the others are 'later'. Dr.Jit also keeps compiled kernels on disk (~/.drjit), so a fresh
+    worker's first scene compiles little once any process on the machine has rendered the recipe."""
+    import drjit as dr
+
     shares = []
     for index in range(scenes):
         spec = None
@@ -89,36 +105,68 @@ def jit_figures(recipe, catalog, scenes: int) -> dict:
                 continue
         if spec is None:
             continue
-        first, again = Timer(), Timer()
-        render_spec(spec, catalog, first)
-        render_spec(spec, catalog, again)
-        shares.append(max(0.0, 1 - again.seconds["render"] / first.seconds["render"]))
+        timer = Timer()
+        dr.set_flag(dr.JitFlag.KernelHistory, True)
+        dr.kernel_history()   # reading it empties it
+        try:
+            render_spec(spec, catalog, timer)
+            kernels = dr.kernel_history()
+        finally:
+            dr.set_flag(dr.JitFlag.KernelHistory, False)
+        compile_ms = sum(k.get("codegen_time", 0.0) + k.get("backend_time", 0.0) for k in kernels)
+        shares.append(compile_ms / 1000 / timer.seconds["render"])
     return {"jit_fraction_first_scene": shares[0], "jit_fraction_later_scenes": sum(shares[1:]) / max(len(shares) - 1, 1)}
 
 
-def worker_runs(recipe, catalog, scenes: int, variant: str) -> dict:
-    """The same scenes three ways, each run starting its workers cold as the command line does: 1 worker on 1
-    core, 1 worker with both cores' threads, and the default 2 workers x 1 thread. speedup_2_workers is the last
-    against the first (how the executor scales with processes); the stage figures come from the default run."""
+def cold_jit_figures() -> dict:
+    """jit_figures in a fresh process with an empty kernel cache directory: the first scene compiles everything."""
     import os
 
+    with tempfile.TemporaryDirectory() as cache:
+        done = subprocess.run([sys.executable, "-c", JIT_SCRIPT, str(Path(__file__).parent)], capture_output=True,
+                              text=True, check=True, env={**os.environ, "DRJIT_CACHE_DIR": cache})
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def worker_runs(recipe, catalog, scenes: int, variant: str, rounds: int) -> dict:
+    """Each round renders the same 2 x `scenes` new scenes three ways, each starting its workers cold as the
+    command line does: 1 worker on 1 core, 1 worker with both cores' threads, and the default 2 workers x 1
+    thread.
+    speedup_2_workers is the median over rounds of the 2-worker rate against the 1-core rate (how the executor
+    scales with processes); rounds interleave because this shared machine's speed drifts between minutes.
+    The stage figures come from the default runs."""
+    import os
+    import statistics
+
     cores = sorted(os.sched_getaffinity(0))
-    times, outcomes = {}, {}
-    for name, workers, allowed in (("1x1", 1, cores[:1]), ("1x2", 1, cores[:2]), ("2x1", 2, cores[:2])):
-        os.sched_setaffinity(0, allowed)   # spawned workers inherit it: usable_cores() sets their threads
-        try:
-            with tempfile.TemporaryDirectory() as tmp:
-                t0 = time.perf_counter()
-                outcomes[name] = run_local(recipe, catalog, 0, list(range(scenes)), Path(tmp) / "run", {},
-                                           progress=False, workers=workers, variant=variant, in_process=False)
-                times[name] = time.perf_counter() - t0
-        finally:
-            os.sched_setaffinity(0, cores)
-    return {**stage_figures(outcomes["2x1"], times["2x1"], recipe, 2),
-            "scenes_per_speedup_run": scenes, "seconds_1_worker_1_core": times["1x1"],
-            "seconds_1_worker_2_threads": times["1x2"], "seconds_2_workers": times["2x1"],
-            "speedup_2_workers": times["1x1"] / times["2x1"],
-            "speedup_2_workers_vs_1_worker_2_threads": times["1x2"] / times["2x1"]}
+    configs = (("1x1", 1, cores[:1]), ("1x2", 1, cores[:2]), ("2x1", 2, cores[:2]))
+    rates = {name: [] for name, *_ in configs}
+    default_outcomes, default_seconds = [], 0.0
+    for round_ in range(rounds):
+        for name, workers, allowed in configs:
+            os.sched_setaffinity(0, allowed)   # spawned workers inherit it: usable_cores() sets their threads
+            try:
+                with tempfile.TemporaryDirectory() as tmp:
+                    todo = list(range(round_ * 2 * scenes, (round_ + 1) * 2 * scenes))
+                    t0 = time.perf_counter()
+                    outcomes = run_local(recipe, catalog, 0, todo, Path(tmp) / "run", {},
+                                         progress=False, workers=workers, variant=variant, in_process=False)
+                    seconds = time.perf_counter() - t0
+            finally:
+                os.sched_setaffinity(0, cores)
+            rates[name].append(len(todo) / seconds)
+            if name == "2x1":
+                default_outcomes += outcomes
+                default_seconds += seconds
+    ratios = [two / one for two, one in zip(rates["2x1"], rates["1x1"])]
+    threaded = [two / one for two, one in zip(rates["2x1"], rates["1x2"])]
+    return {**stage_figures(default_outcomes, default_seconds, recipe, 2),
+            "scenes_per_hour_1_worker_1_core": 3600 * statistics.median(rates["1x1"]),
+            "scenes_per_hour_1_worker_2_threads": 3600 * statistics.median(rates["1x2"]),
+            "scenes_per_hour_2_workers": 3600 * statistics.median(rates["2x1"]),
+            "speedup_2_workers": statistics.median(ratios), "speedup_2_workers_rounds": ratios,
+            "speedup_2_workers_vs_1_worker_2_threads": statistics.median(threaded),
+            "speedup_2_workers_vs_1_worker_2_threads_rounds": threaded}
 
 
 def peak_rss_gb(resolution: str) -> float:
@@ -131,8 +179,8 @@ def peak_rss_gb(resolution: str) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--scenes", type=int, default=24, help="scenes per worker run (startup and the last scene's "
-                    "tail weigh less the more there are)")
+    ap.add_argument("--scenes", type=int, default=6, help="scenes per worker in the 2-worker runs")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds of the worker runs")
     ap.add_argument("--no-large", action="store_true", help="skip the 2448x2048 peak-RSS render (minutes)")
     args = ap.parse_args()
     chosen = backend.activate(None)
@@ -142,8 +190,8 @@ def main() -> None:
     if default_workers(chosen.variant) != 2:
         print(f"note: this machine's default is {default_workers(chosen.variant)} workers; the figures use 2")
     results = {"variant": chosen.variant,
-               **jit_figures(recipe, catalog, 3),   # first: nothing has compiled in this process yet
-               **worker_runs(recipe, catalog, args.scenes, chosen.variant),
+               **cold_jit_figures(),
+               **worker_runs(recipe, catalog, args.scenes, chosen.variant, args.rounds),
                **one_process_overhead(recipe, catalog, 4),
                "peak_rss_gb_768": peak_rss_gb("768x768")}
     if not args.no_large:
@@ -151,7 +199,9 @@ def main() -> None:
     print(f"scale figures, tote.yaml defaults ({chosen.variant}):")
     for key, value in results.items():
         if key != "stage_seconds":
-            print(f"  {key:<32} {value if isinstance(value, str) else f'{value:.4g}'}")
+            shown = value if isinstance(value, str) else (
+                " ".join(f"{v:.3g}" for v in value) if isinstance(value, list) else f"{value:.4g}")
+            print(f"  {key:<40} {shown}")
     print("  stages: " + ", ".join(f"{k} {v:.3f} s" for k, v in results["stage_seconds"].items()))
     targets = {"overhead_fraction < 0.10": results["overhead_fraction"] < 0.10,
                "speedup_2_workers >= 1.8": results["speedup_2_workers"] >= 1.8,
@@ -161,6 +211,8 @@ def main() -> None:
     out = ROOT / "bench" / "results.json"
     out.parent.mkdir(exist_ok=True)
     merged = json.loads(out.read_text()) if out.is_file() else {}
+    for old in OBSOLETE_KEYS:   # written by earlier versions of this script: they would read as current
+        merged.pop(old, None)
     merged.update(results)
     out.write_text(json.dumps(merged, indent=1) + "\n")
 
