@@ -3,7 +3,7 @@
 A scene is made exactly as for a path, into a local staging folder, then uploaded: every file but scene.json
 first, scene.json last. An object store has no rename, so scene.json's presence is what "complete" means there,
 as it is on disk (writers/scene_dir.py); a run killed mid-upload leaves a prefix without scene.json, which the
-next run overwrites. classes.json and README.md are uploaded once. The run log is written locally and uploaded
+next run overwrites. classes.json is written when the run starts, README.md with the first scene. The run log is written locally and uploaded
 every RUNLOG_SYNC_SECONDS and at the end, so a killed run keeps all but its last minute.
 fsspec (and the filesystem's own package, such as s3fs or gcsfs) is needed only for URL outputs.
 """
@@ -57,8 +57,8 @@ def read_text(url: str, name: str) -> str | None:
 
 
 def publish_scene(stage: Path, url: str, index: int) -> None:
-    """Upload staged OUT files for scene `index`: its directory (scene.json last), then the dataset files
-    (classes.json, README.md) that URL does not have yet."""
+    """Upload staged OUT files for scene `index`: its directory (scene.json last), then the dataset README if URL
+    does not have it yet (the run wrote classes.json before any scene)."""
     fs, root = _fs(url)
     scene = Path(stage) / "scenes" / f"{index:06d}"
     files = sorted(p for p in scene.rglob("*") if p.is_file())
@@ -66,9 +66,9 @@ def publish_scene(stage: Path, url: str, index: int) -> None:
         target = f"{root}/scenes/{index:06d}/{path.relative_to(scene).as_posix()}"
         fs.makedirs(target.rsplit("/", 1)[0], exist_ok=True)
         fs.put_file(str(path), target)
-    for name in ("classes.json", "README.md"):
-        if (Path(stage) / name).is_file() and not fs.exists(f"{root}/{name}"):
-            fs.put_file(str(Path(stage) / name), f"{root}/{name}")
+    readme = Path(stage) / "README.md"
+    if readme.is_file() and not fs.exists(f"{root}/README.md"):
+        fs.put_file(str(readme), f"{root}/README.md")
 
 
 def put_text(url: str, name: str, text: str) -> None:

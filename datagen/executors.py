@@ -98,18 +98,6 @@ def check_same_dataset(out, recipe_hash: str, seed: int) -> None:
                 f"seed {spec.get('dataset_seed')}; this run: {recipe_hash[:12]}, seed {seed}); use another --out")
 
 
-def _check_classes(out, classes: dict) -> None:
-    """OUT's classes.json, written now or compared: one dataset, one class table."""
-    if not is_url(out):
-        write_classes(out, classes)
-        return
-    text = destination.read_text(out, "classes.json")
-    if text is None:
-        destination.put_text(out, "classes.json", json.dumps(classes, indent=1) + "\n")
-    elif json.loads(text) != classes:
-        raise ValueError(f"{out}/classes.json: holds a different class table; write this dataset to another --out")
-
-
 def make_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out, recipe_hash: str) -> Outcome:
     """generate_scene into OUT; for a URL, into a local staging folder that is then uploaded (destination.py)."""
     if not is_url(out):
@@ -257,7 +245,7 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     recipe_hash = recipe.digest()
     check_same_dataset(out, recipe_hash, seed)
     try:
-        _check_classes(out, dataset_classes(catalog))
+        write_classes(out, dataset_classes(catalog))
     except ValueError as e:
         raise DatasetMismatch(str(e)) from None
     if is_url(out):

@@ -52,16 +52,25 @@ def remove_stale_temps(out: Path) -> int:
     return removed
 
 
-def write_classes(out: Path, classes: dict) -> None:
-    """OUT/classes.json; a directory must not mix datasets with different class tables."""
-    path = Path(out) / "classes.json"
+def write_classes(out, classes: dict) -> None:
+    """OUT/classes.json (OUT a path or a URL); a directory must not mix datasets with different class tables."""
+    from .. import destination
+
     text = json.dumps(classes, indent=1) + "\n"
-    if path.exists():
-        if json.loads(path.read_text()) != classes:
-            raise ValueError(f"{path}: holds a different class table; write this dataset to another --out")
+    if destination.is_url(out):
+        where, held = f"{out}/classes.json", destination.read_text(out, "classes.json")
+    else:
+        path = Path(out) / "classes.json"
+        where, held = path, path.read_text() if path.exists() else None
+    if held is not None:
+        if json.loads(held) != classes:
+            raise ValueError(f"{where}: holds a different class table; write this dataset to another --out")
         return
-    path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(path, text)
+    if destination.is_url(out):
+        destination.put_text(out, "classes.json", text)
+    else:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(path, text)
 
 
 def camera_json(camera) -> dict:
