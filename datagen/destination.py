@@ -3,8 +3,9 @@
 A scene is made exactly as for a path, into a local staging folder, then uploaded: every file but scene.json
 first, scene.json last. An object store has no rename, so scene.json's presence is what "complete" means there,
 as it is on disk (writers/scene_dir.py); a run killed mid-upload leaves a prefix without scene.json, which the
-next run overwrites. classes.json is written when the run starts, README.md with the first scene. The run log is written locally and uploaded
-every RUNLOG_SYNC_SECONDS and at the end, so a killed run keeps all but its last minute.
+next run overwrites. classes.json is written when the run starts, README.md with the first scene. The run log
+is written locally and uploaded every RUNLOG_SYNC_SECONDS and at the end, so a killed run keeps all but its
+last minute.
 fsspec (and the filesystem's own package, such as s3fs or gcsfs) is needed only for URL outputs.
 """
 from __future__ import annotations
