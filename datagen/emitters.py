@@ -43,8 +43,9 @@ def environment_dict(env: EnvironmentSpec) -> dict | None:
     if env.type == "hdri":
         return {"type": "envmap", "filename": str(Path(env.path).resolve()), "scale": env.radiance, "to_world": to_world}
     if env.type in ("sky", "studio"):
-        pixels = environment_image(env.type, env.params, env.seed)
-        return {"type": "envmap", "bitmap": mi.Bitmap(pixels), "scale": env.radiance, "to_world": to_world}
+        # the radiance goes into the pixels: Mitsuba compiles `scale` into the render kernel as a constant
+        pixels = environment_image(env.type, env.params, env.seed) * np.float32(env.radiance)
+        return {"type": "envmap", "bitmap": mi.Bitmap(pixels), "to_world": to_world}
     return {"type": "constant", "radiance": {"type": "rgb", "value": [env.radiance] * 3}}
 
 

@@ -4,6 +4,10 @@ Everything here is a pure function of its arguments (no files, no global random 
 records a texture's kind, parameters and seed rebuilds the same pixels anywhere. Colour images are linear
 float32 RGB (Mitsuba upsamples them to spectra); height maps are float32 in [0, 1]; all tile seamlessly,
 since the noise is made in the frequency domain.
+
+`tiles` (a material's uv_scale) is drawn into the image itself, as features `tiles` times as dense, instead of
+being a Mitsuba `to_uv` transform: Mitsuba compiles a `to_uv` into the render kernel as a constant, so every
+scale would be a new kernel to compile (kernel_palette.py).
 """
 from __future__ import annotations
 
@@ -50,30 +54,32 @@ def _rect(img, x0, y0, x1, y1, colour):
     img[int(y0 * h):max(int(y1 * h), int(y0 * h) + 1), int(x0 * w):max(int(x1 * w), int(x0 * w) + 1)] = colour
 
 
-def texture_image(kind: str, params: dict, seed: int, size: int) -> np.ndarray:
-    """H x W x 3 linear RGB of one procedural texture; `params` are the recorded sampled parameters."""
+def texture_image(kind: str, params: dict, seed: int, size: int, tiles: float = 1.0) -> np.ndarray:
+    """H x W x 3 linear RGB of one procedural texture, repeated `tiles` times across the image; `params` are the
+    recorded sampled parameters (their frequencies are per tile)."""
     rng = np.random.default_rng(seed)
     colours = [srgb_to_linear(c) for c in params["colours"]]
     u, v = _grid(size)
+    frequency = params["frequency"] * tiles
     if kind == "noise":
-        n = fractal_noise(rng, size, params["frequency"], params.get("roughness", 1.0))
+        n = fractal_noise(rng, size, frequency, params.get("roughness", 1.0))
         img = _mix(colours[0], colours[1], _smoothstep(0.3, 0.7, n))
         if len(colours) > 2:
-            img = _mix(img.reshape(-1, 3), colours[2], (fractal_noise(rng, size, 2 * params["frequency"]) > 0.7)
+            img = _mix(img.reshape(-1, 3), colours[2], (fractal_noise(rng, size, 2 * frequency) > 0.7)
                        .ravel().astype(np.float32) * 0.8).reshape(size, size, 3)
     elif kind == "stripes":
-        # an integer number of stripes along a lattice direction keeps the tile seamless
+        # an integer number of stripes along a lattice direction keeps the image seamless
         k = np.array(params["direction"], dtype=np.float64)
-        phase = (k[0] * u + k[1] * v) * params["frequency"]
-        wobble = 0.15 * (fractal_noise(rng, size, 4.0) - 0.5)
+        phase = (k[0] * u + k[1] * v) * max(1, round(frequency))
+        wobble = 0.15 * (fractal_noise(rng, size, 4.0 * tiles) - 0.5)
         t = _smoothstep(params["duty"] - 0.04, params["duty"] + 0.04, np.mod(phase + wobble, 1.0))
         img = _mix(colours[0], colours[1], t)
     elif kind == "checks":
-        n = int(params["frequency"])
+        n = max(2, 2 * round(frequency / 2))      # even: the image stays seamless
         cell = (np.floor(u * n) + np.floor(v * n)) % 2
         img = _mix(colours[0], colours[1], cell)
     elif kind == "label":
-        img = _label(rng, colours, size)
+        img = _retiled(_label(rng, colours, size), tiles)
     else:
         raise ValueError(f"unknown texture kind {kind!r}; kinds are {TEXTURE_KINDS}")
     grain = 1.0 + params.get("grain", 0.0) * (fractal_noise(rng, size, size / 8.0) - 0.5)
@@ -110,10 +116,19 @@ def _label(rng: np.random.Generator, colours, size: int) -> np.ndarray:
     return img
 
 
-def height_map(params: dict, seed: int, size: int) -> np.ndarray:
-    """H x W float32 height in [0, 1]: tileable fractal noise."""
+def _retiled(img: np.ndarray, tiles: float) -> np.ndarray:
+    """The image repeated `tiles` times along each axis, at its own size (nearest pixel)."""
+    if tiles == 1.0:
+        return img
+    size = img.shape[0]
+    index = (np.mod((np.arange(size) + 0.5) / size * tiles, 1.0) * size).astype(np.int64)
+    return img[index][:, index]
+
+
+def height_map(params: dict, seed: int, size: int, tiles: float = 1.0) -> np.ndarray:
+    """H x W float32 height in [0, 1]: tileable fractal noise, `params["frequency"]` features per tile."""
     rng = np.random.default_rng(seed)
-    return fractal_noise(rng, size, params["frequency"], params.get("roughness", 1.0))
+    return fractal_noise(rng, size, params["frequency"] * tiles, params.get("roughness", 1.0))
 
 
 def normal_map(height: np.ndarray, tilt_deg: float) -> np.ndarray:
