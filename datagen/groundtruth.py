@@ -32,6 +32,22 @@ class Hits:
     shape: np.ndarray      # (N,) int index into scene.shapes(), -1 = none
 
 
+JIT_ALIGNMENT = 64      # bytes: Dr.Jit emits aligned loads only from buffers aligned like its own
+
+
+def _jit_floats(values: np.ndarray):
+    """A JIT Float over float32 values in a 64-byte aligned buffer. Dr.Jit reads numpy memory in place and
+    compiles its loads by the buffer's alignment, so numpy's arbitrary addresses would make each ray cast's
+    kernel one of several, each compiled anew."""
+    import mitsuba as mi
+
+    buffer = np.empty(len(values) + JIT_ALIGNMENT // 4, dtype=np.float32)
+    start = (-buffer.ctypes.data % JIT_ALIGNMENT) // 4
+    aligned = buffer[start:start + len(values)]
+    aligned[:] = values
+    return mi.Float(aligned)
+
+
 def intersect(scene, origin: np.ndarray, directions: np.ndarray) -> Hits:
     """First hits of rays from one origin (3,) or one origin per ray (N, 3); vectorised on JIT variants, a loop
     on scalar ones."""
@@ -42,8 +58,8 @@ def intersect(scene, origin: np.ndarray, directions: np.ndarray) -> Hits:
     unit = directions / np.linalg.norm(directions, axis=1, keepdims=True)
     if not mi.variant().startswith("scalar"):
         o = np.broadcast_to(origin, (n, 3))
-        ray = mi.Ray3f(mi.Point3f(*(mi.Float(np.ascontiguousarray(o[:, k], dtype=np.float32)) for k in range(3))),
-                       mi.Vector3f(*(mi.Float(np.ascontiguousarray(unit[:, k], dtype=np.float32)) for k in range(3))))
+        ray = mi.Ray3f(mi.Point3f(*(_jit_floats(o[:, k]) for k in range(3))),
+                       mi.Vector3f(*(_jit_floats(unit[:, k]) for k in range(3))))
         si = scene.ray_intersect(ray)
         valid = np.array(si.is_valid(), dtype=bool)
         points = np.stack([np.array(si.p[k], dtype=np.float64) for k in range(3)], -1)
