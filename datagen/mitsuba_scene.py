@@ -9,7 +9,7 @@ from .barriers import barrier_part
 from .cameras import mitsuba_to_world
 from .geometry import object_geometry
 from .emitters import emission_dict, environment_dict, film_dict, panel_dict
-from .materials import part_class, to_mitsuba
+from .materials import part_class, to_mitsuba as material_dict
 from .spec import CameraSpec, RenderSpec, SceneSpec
 from .textures import srgb_to_linear
 from .transforms import apply
@@ -83,9 +83,16 @@ def batch_sensor_dict(spec: SceneSpec) -> dict:
     return batch
 
 
-def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str, Label]]:
-    """The Mitsuba dict of a scene (one sensor per camera, in order) and the label of every shape key."""
+def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = None) -> tuple[dict, dict[str, Label]]:
+    """The Mitsuba dict of a scene (one sensor per camera, in order) and the label of every shape key; `bsdfs`,
+    when given, collects the BSDF dict of every shape (kernel_palette checks them)."""
     import mitsuba as mi
+
+    def to_mitsuba(material, part=None, texture=None) -> dict:
+        bsdf = material_dict(material, part, texture)
+        if bsdfs is not None:
+            bsdfs.append(bsdf)
+        return bsdf
 
     scene: dict = {"type": "scene"}
     labels: dict[str, Label] = {}
@@ -138,7 +145,7 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog) -> tuple[dict, dict[str,
     return scene, labels
 
 
-THIN_BSDFS = ("thindielectric",)    # straight-through (null) transmission: shadow rays may cross them
+THIN_BSDFS = ("thindielectric", "datagen_thindielectric")    # straight-through (null) transmission: shadow rays may cross them
 
 
 def _has_thin_sheet(node) -> bool:

@@ -8,6 +8,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import kernel_palette
 from .assets import Catalog
 from .groundtruth import cast
 from .physics import settle
@@ -121,6 +122,8 @@ def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out:
                 spec = sample_scene(recipe, catalog, seed, index, attempt, recipe_hash)
             with timer.stage("physics"):
                 spec = settle(spec, recipe.physics, catalog)
+            with timer.stage("scene_build"):   # once per worker: every scene of the recipe then shares a kernel
+                kernel_palette.hold(recipe, catalog)
             sample = render_spec(spec, catalog, timer)
             with timer.stage("write"):
                 written = write_scene(out, sample)
