@@ -36,7 +36,7 @@ from datagen import backend
 from datagen.assets import load_catalog
 from datagen.recipe import load_recipe
 backend.activate(None)
-print(json.dumps(jit_figures(load_recipe(RECIPE), load_catalog(), 3)))
+print(json.dumps(jit_figures(load_recipe(RECIPE), load_catalog(), 4)))
 """
 RSS_SCRIPT = """
 import resource, sys
@@ -89,11 +89,16 @@ def one_process_overhead(recipe, catalog, scenes: int) -> dict:
 
 def jit_figures(recipe, catalog, scenes: int) -> dict:
     """Kernel compile share of each scene rendered in one process, from Dr.Jit's kernel history: code
-    generation plus LLVM compilation of every kernel the render launched, over the render's wall time. Scene 0
-    is the first, the others are 'later'. Dr.Jit also keeps compiled kernels on disk (~/.drjit), so a fresh
-    worker's first scene compiles little once any process on the machine has rendered the recipe."""
+    generation plus LLVM compilation of every kernel the scene launched, over the render's wall time. Scene 0
+    is the first, the others are 'later'. The process holds the recipe's kernel palette first, as a worker
+    does (kernel_palette.py), so later scenes reuse scene 0's kernels. Dr.Jit also keeps compiled kernels on
+    disk (~/.drjit), so a fresh worker's first scene compiles little once any process on the machine has
+    rendered the recipe."""
     import drjit as dr
 
+    from datagen import kernel_palette
+
+    kernel_palette.hold(recipe, catalog)
     shares = []
     for index in range(scenes):
         spec = None
@@ -119,13 +124,19 @@ def jit_figures(recipe, catalog, scenes: int) -> dict:
 
 
 def cold_jit_figures() -> dict:
-    """jit_figures in a fresh process with an empty kernel cache directory: the first scene compiles everything."""
+    """jit_figures in a fresh process with an empty kernel cache directory (the first scene compiles everything),
+    then in a second fresh process on that cache: the first scene of every later worker on the machine."""
     import os
 
-    with tempfile.TemporaryDirectory() as cache:
+    def run(cache: str) -> dict:
         done = subprocess.run([sys.executable, "-c", JIT_SCRIPT, str(Path(__file__).parent)], capture_output=True,
                               text=True, check=True, env={**os.environ, "DRJIT_CACHE_DIR": cache})
-    return json.loads(done.stdout.strip().splitlines()[-1])
+        return json.loads(done.stdout.strip().splitlines()[-1])
+
+    with tempfile.TemporaryDirectory() as cache:
+        cold = run(cache)
+        warm = run(cache)
+    return {**cold, "jit_fraction_first_scene_warm_cache": warm["jit_fraction_first_scene"]}
 
 
 def worker_runs(recipe, catalog, scenes: int, variant: str, rounds: int) -> dict:
