@@ -2,6 +2,8 @@
 of the wrapped item's mesh and pose)."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 import trimesh
@@ -9,7 +11,9 @@ import trimesh
 from .assets import Part
 from .packaging import as_part, package_mesh
 from .spec import BarrierSpec, SceneSpec
+from .transforms import apply
 
+PACKAGING_KINDS = ("soft_wrap", "hard_shell", "card")   # shapes made around an item (physics collides them)
 BAND_SEGMENTS = 64          # quads along a band: smooth sag and twist at 2448 px across a bay
 
 
@@ -50,10 +54,18 @@ def packaging_local(barrier: BarrierSpec, spec: SceneSpec, catalog) -> trimesh.T
 
 
 def barrier_part(barrier: BarrierSpec, spec: SceneSpec, catalog) -> Part:
-    """A barrier's surface in world coordinates: a band from its anchors, packaging where its item lies."""
+    """A barrier's surface in world coordinates: a band from its anchors, packaging or the item's own part where
+    its item lies."""
     if barrier.kind == "elastic_band":
         return band_part(barrier.params)
     item = next(o for o in spec.objects if o.instance_id == barrier.item_id)
+    if barrier.kind == "asset_part":
+        from .geometry import object_geometry
+
+        part = object_geometry(item, catalog).parts[barrier.params["part"]]
+        pose = np.asarray(item.pose, dtype=np.float64)
+        return dataclasses.replace(part, vertices=apply(pose, part.vertices),
+                                   normals=np.asarray(part.normals, dtype=np.float64) @ pose[:3, :3].T)
     mesh = packaging_local(barrier, spec, catalog)
     mesh.apply_transform(np.asarray(item.pose))
     return as_part(mesh, barrier.kind, smooth=barrier.kind != "card")

@@ -146,6 +146,12 @@ def label_table(loaded: LoadedScene, scene) -> np.ndarray:
 PACKAGING_TYPES = {"soft_wrap": 1, "hard_shell": 2, "card": 2}   # packaging.png: 0 none, 1 soft film, 2 hard plastic
 
 
+def _packaging_type(barrier) -> int:
+    if barrier.kind == "asset_part":      # an item's own plastic part (a blister's bubble), by its class
+        return {4: 1, 5: 2}.get(barrier.material_class, 0)
+    return PACKAGING_TYPES.get(barrier.kind, 0)
+
+
 def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.ndarray):
     """(depth_first, barrier_mask, packaging) flat: the first surface of any kind, where it was an ignored barrier,
     and which packaging type it was (scenes with packaging; else None). Where no ignored barrier is hit first,
@@ -162,7 +168,7 @@ def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.nd
     mask = nearest & np.isin(instance, ignored)
     packaging = None
     if loaded.spec.render.packaging_mask or any(b.kind in PACKAGING_TYPES for b in barriers):
-        kind_of = {b.instance_id: PACKAGING_TYPES.get(b.kind, 0) for b in barriers}
+        kind_of = {b.instance_id: _packaging_type(b) for b in barriers}
         lut = np.zeros(int(instance.max(initial=0)) + 1, dtype=np.uint8)
         for iid, t in kind_of.items():
             if iid < len(lut):

@@ -7,7 +7,8 @@ from .assets import Catalog
 from .material_families import sample_family
 from .materials import asset_material
 from .recipe import Recipe
-from .spec import MaterialSpec, Primitive
+from .materials import CLASS_PRESETS
+from .spec import BarrierSpec, MaterialSpec, ObjectSpec, Primitive
 
 
 def item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng: np.random.Generator):
@@ -95,3 +96,38 @@ def spawn_points(radii: np.ndarray, footprint, z0: float, gap: float, rng: np.ra
         points.append((spot, r, layer_z))
     # every sphere of a layer sits on the layer's floor
     return np.array([[*xy, z + r] for xy, r, z in points])
+
+
+PART_SEMANTICS = {4: "soft_packaging", 5: "hard_packaging"}   # a fixed-class part's semantic class; others: the item's
+
+
+def fixed_class_parts(objects: tuple[ObjectSpec, ...], barriers: tuple[BarrierSpec, ...], catalog: Catalog
+                      ) -> tuple[tuple[ObjectSpec, ...], tuple[BarrierSpec, ...]]:
+    """Items' parts whose material class is fixed and differs from the item's (a blister card's clear bubble)
+    become instances of their own: a barrier that draws the part where the item lies (ignored like film when
+    it is soft plastic, else solid) and, when solid, an object of role packaging, as tabletop packaging is.
+    Every instance then has the one material class scene.json lists for it."""
+    next_id = max([o.instance_id for o in objects] + [b.instance_id for b in barriers], default=0) + 1
+    new_objects, new_barriers = [], []
+    for item in objects:
+        if item.role != "item" or item.primitive is not None:
+            continue
+        for k, record in enumerate(catalog.stored(item.asset_id).entry.parts):
+            if record.material_class is None or record.material_class == item.material_class:
+                continue
+            cls = record.material_class
+            material = MaterialSpec(family="asset", material_class=cls, bsdf=dict(CLASS_PRESETS[cls]))
+            semantic = catalog.semantic_id(PART_SEMANTICS[cls]) if cls in PART_SEMANTICS else item.semantic_id
+            barrier = BarrierSpec(instance_id=next_id, kind="asset_part", ignored=cls == 4, semantic_id=semantic,
+                                  material_class=cls, material=material, params={"part": k},
+                                  container_id=item.container_id, item_id=item.instance_id)
+            new_barriers.append(barrier)
+            if not barrier.ignored:
+                new_objects.append(ObjectSpec(instance_id=next_id, asset_id=item.asset_id,
+                                              category=PART_SEMANTICS.get(cls, item.category),
+                                              role="packaging", semantic_id=semantic, material_class=cls,
+                                              scale=item.scale, asset_key=item.asset_key, pose=item.pose,
+                                              material=material, container_id=item.container_id,
+                                              item_id=item.instance_id))
+            next_id += 1
+    return objects + tuple(new_objects), barriers + tuple(new_barriers)

@@ -122,7 +122,10 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
                           "bsdf": to_mitsuba(obj.material)}
             labels[key] = Label(obj.instance_id, obj.semantic_id, obj.material_class)
             continue
+        apart = {b.params["part"] for b in spec.barriers if b.kind == "asset_part" and b.item_id == obj.instance_id}
         for k, (part, texture) in enumerate(zip(geo.parts, geo.texture_files)):
+            if k in apart:   # drawn as its own instance, from its barrier below
+                continue
             part_key = key if len(geo.parts) == 1 else f"{key}_p{k}"
             scene[part_key] = _mesh(part_key, part, pose, to_mitsuba(obj.material, part, texture))
             labels[part_key] = Label(obj.instance_id, obj.semantic_id, part_class(obj.material, part))

@@ -52,9 +52,10 @@ def collider(geo: ObjectGeometry) -> Collider:
 def packaged(c: Collider, obj, spec: SceneSpec, catalog: Catalog) -> Collider:
     """A wrapped item collides as its packaging (film or shell and card, the outermost surface), with the item's
     own mass: the package lies on the table and the item rests inside it."""
-    from .barriers import packaging_local
+    from .barriers import PACKAGING_KINDS, packaging_local
 
-    wraps = [packaging_local(b, spec, catalog) for b in spec.barriers if b.item_id == obj.instance_id]
+    wraps = [packaging_local(b, spec, catalog) for b in spec.barriers
+             if b.item_id == obj.instance_id and b.kind in PACKAGING_KINDS]
     if not wraps:
         return c
     hulls = tuple(reduced_hull(trimesh.convex.convex_hull(w.vertices).vertices) for w in wraps)
@@ -198,11 +199,11 @@ LIFT_CLEARANCE = 1e-4      # m a lifted package keeps above the surface it rests
 def lift_packages(spec: SceneSpec, catalog: Catalog) -> tuple:
     """Objects with each packaged item (and its packaging objects) raised out of the static surface beneath it:
     Bullet lets resting contacts sink a fraction of a millimetre, but a film or shell must not enter the table."""
-    from .barriers import barrier_part
+    from .barriers import PACKAGING_KINDS, barrier_part
 
     lifts = {}
     for item in spec.items():
-        wraps = [b for b in spec.barriers if b.item_id == item.instance_id]
+        wraps = [b for b in spec.barriers if b.item_id == item.instance_id and b.kind in PACKAGING_KINDS]
         if not wraps:
             continue
         points = np.vstack([barrier_part(b, spec, catalog).vertices for b in wraps])

@@ -75,7 +75,7 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         if loaded.nobarrier is not None:
             paired = render_views(loaded, loaded.nobarrier)
         else:
-            paired = [rgb.copy() if spec.render.paired else None for rgb in images]
+            paired = [rgb.copy() if spec.render.paired or spec.barriers else None for rgb in images]
         if loaded.bare is not None:
             bare = render_views(loaded, loaded.bare)
         else:

@@ -19,7 +19,8 @@ class LoadedScene:
     nobarrier: object | None = None   # the scene less its ignored barriers (rgb_nobarrier; what `depth` sees);
                                       # None when it has none
     bare: object | None = None        # the scene less every barrier, hard plastic too (rgb_nopackaging); None
-                                      # when that is `nobarrier` or the scene itself
+                                      # when that is `nobarrier` or the scene itself, or the spec wants no
+                                      # packaging outputs
 
     @property
     def truth_scene(self):
@@ -34,7 +35,7 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
     loaded = LoadedScene(mi.load_dict(scene_dict, optimize=False), labels, spec)
     if any(b.ignored for b in spec.barriers):
         loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False)
-    if any(not b.ignored for b in spec.barriers):
+    if spec.render.packaging_mask and any(not b.ignored for b in spec.barriers):
         loaded.bare = mi.load_dict(without_barriers(scene_dict, spec), optimize=False)
     return loaded
 

@@ -9,7 +9,7 @@ from . import __version__
 from .assets import Catalog
 from .camera_poses import single_or_stereo
 from .cameras import intrinsics, look_at
-from .item_sampling import item_material, item_shape, spawn_points
+from .item_sampling import fixed_class_parts, item_material, item_shape, spawn_points
 from .lighting import sample_lights
 from .materials import diffuse
 from .recipe import CameraCfg, Recipe
@@ -126,6 +126,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     else:
         objects, cameras = _tote_layout(recipe, catalog, layout, mats, cams)
         containers, barriers, crops = (), (), ()
+    objects, barriers = fixed_class_parts(tuple(objects), tuple(barriers), catalog)
     floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
                       material=diffuse(recipe.floor.color.sample(mats)))
     return SceneSpec(

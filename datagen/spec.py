@@ -113,13 +113,14 @@ class BarrierSpec(Spec):
     Its geometry is a pure function of `kind` and `params` (datagen/barriers.py)."""
 
     instance_id: int
-    kind: Literal["elastic_band", "soft_wrap", "hard_shell", "card"]
+    kind: Literal["elastic_band", "soft_wrap", "hard_shell", "card", "asset_part"]
     ignored: bool
     semantic_id: int
     material_class: int
     material: MaterialSpec
     params: dict[str, Any]                  # elastic_band: start, end, width, thickness, sag, bow, twist_deg;
-                                            # packaging: its shape parameters (datagen/packaging.py)
+                                            # packaging: its shape parameters (datagen/packaging.py);
+                                            # asset_part: {"part": index of the item's part it draws}
     container_id: int | None = None
     item_id: int | None = None              # packaging: the item it wraps; its geometry follows the item's pose
 
