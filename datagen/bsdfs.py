@@ -28,132 +28,97 @@ def _texture(props, name: str):
 def _make_classes():
     both_sides = mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
 
-    class Dielectric(mi.BSDF):
-        """Smooth dielectric interface: Fresnel-weighted choice of the mirror and the refracted direction."""
+    class SmoothInterface(mi.BSDF):
+        """What both share: a mirror lobe and one transmission lobe chosen by Fresnel reflectance, optional
+        reflectance and transmittance textures, and no glossy part (eval and pdf are 0)."""
 
-        def __init__(self, props):
+        def __init__(self, props, transmission, extra_flags=mi.BSDFFlags.Empty):
             mi.BSDF.__init__(self, props)
             self.eta = _eta(props)
             self.reflectance = _texture(props, "specular_reflectance")
             self.transmittance = _texture(props, "specular_transmittance")
-            reflection = mi.BSDFFlags.DeltaReflection | both_sides | mi.BSDFFlags.NonSymmetric
-            transmission = mi.BSDFFlags.DeltaTransmission | both_sides | mi.BSDFFlags.NonSymmetric
-            self.m_components = [reflection, transmission]
-            self.m_flags = reflection | transmission
+            self.transmission = transmission
+            reflection = mi.BSDFFlags.DeltaReflection | both_sides | extra_flags
+            self.m_components = [reflection, transmission | both_sides | extra_flags]
+            self.m_flags = self.m_components[0] | self.m_components[1]
 
-        def sample(self, ctx, si, sample1, sample2, active=True):
+        def choose(self, ctx, si, sample1, active, r, wo_transmitted, eta_transmitted):
+            """(sample, weight, mirror chosen): the mirror with probability r, else the transmitted direction."""
             has_r = ctx.is_enabled(mi.BSDFFlags.DeltaReflection, 0)
-            has_t = ctx.is_enabled(mi.BSDFFlags.DeltaTransmission, 1)
-            r_i, cos_theta_t, eta_it, eta_ti = mi.fresnel(mi.Frame3f.cos_theta(si.wi), self.eta)
-            t_i = 1.0 - r_i
-            if has_r and has_t:
-                selected_r = (sample1 <= r_i) & active
-                weight = mi.Spectrum(1.0)
-                pdf = dr.detach(dr.select(selected_r, r_i, t_i))
-            else:
-                if not (has_r or has_t):
-                    return dr.zeros(mi.BSDFSample3f), mi.Spectrum(0.0)
-                selected_r = mi.Bool(has_r) & active
-                weight = mi.Spectrum(r_i if has_r else t_i)
-                pdf = mi.Float(1.0)
+            has_t = ctx.is_enabled(self.transmission, 1)
             bs = dr.zeros(mi.BSDFSample3f)
-            bs.pdf = pdf
+            if not (has_r or has_t):
+                return bs, mi.Spectrum(0.0), mi.Bool(False)
+            if has_r and has_t:
+                selected_r = (sample1 <= r) & active
+                weight = mi.Spectrum(1.0)
+                bs.pdf = dr.detach(dr.select(selected_r, r, 1.0 - r))
+            else:
+                selected_r = mi.Bool(has_r) & active
+                weight = mi.Spectrum(r if has_r else 1.0 - r)
+                bs.pdf = mi.Float(1.0)
             bs.sampled_component = dr.select(selected_r, mi.UInt32(0), mi.UInt32(1))
             bs.sampled_type = dr.select(selected_r, mi.UInt32(mi.BSDFFlags.DeltaReflection),
-                                        mi.UInt32(mi.BSDFFlags.DeltaTransmission))
-            bs.wo = dr.select(selected_r, mi.reflect(si.wi), mi.refract(si.wi, cos_theta_t, eta_ti))
-            bs.eta = dr.select(selected_r, 1.0, eta_it)
+                                        mi.UInt32(self.transmission))
+            bs.wo = dr.select(selected_r, mi.reflect(si.wi), wo_transmitted)
+            bs.eta = dr.select(selected_r, 1.0, eta_transmitted)
             if self.reflectance is not None:
                 weight[selected_r] *= self.reflectance.eval(si, selected_r & active)
             if self.transmittance is not None:
                 weight[~selected_r] *= self.transmittance.eval(si, ~selected_r & active)
+            return bs, weight, selected_r
+
+        def eval(self, ctx, si, wo, active=True):
+            return mi.Spectrum(0.0)
+
+        def pdf(self, ctx, si, wo, active=True):
+            return mi.Float(0.0)
+
+        def eval_pdf(self, ctx, si, wo, active=True):
+            return mi.Spectrum(0.0), mi.Float(0.0)
+
+        def traverse(self, callback):
+            callback.put("eta", self.eta, mi.ParamFlags.NonDifferentiable)
+
+        def to_string(self):
+            return f"{type(self).__name__}[eta={self.eta}]"
+
+    class Dielectric(SmoothInterface):
+        """Smooth dielectric interface: the mirror or the refracted direction."""
+
+        def __init__(self, props):
+            super().__init__(props, mi.BSDFFlags.DeltaTransmission, mi.BSDFFlags.NonSymmetric)
+
+        def sample(self, ctx, si, sample1, sample2, active=True):
+            r_i, cos_theta_t, eta_it, eta_ti = mi.fresnel(mi.Frame3f.cos_theta(si.wi), self.eta)
+            bs, weight, selected_r = self.choose(ctx, si, sample1, active, r_i,
+                                                 mi.refract(si.wi, cos_theta_t, eta_ti), eta_it)
             if ctx.mode == mi.TransportMode.Radiance:
                 # radiance is compressed into a smaller solid angle on the way in
                 factor = dr.select(selected_r, 1.0, eta_ti)
                 weight *= factor * factor
             return bs, dr.select(active, weight, 0.0)
 
-        def eval(self, ctx, si, wo, active=True):
-            return mi.Spectrum(0.0)
-
-        def pdf(self, ctx, si, wo, active=True):
-            return mi.Float(0.0)
-
-        def eval_pdf(self, ctx, si, wo, active=True):
-            return mi.Spectrum(0.0), mi.Float(0.0)
-
-        def traverse(self, callback):
-            callback.put("eta", self.eta, mi.ParamFlags.NonDifferentiable)
-
-        def to_string(self):
-            return f"DatagenDielectric[eta={self.eta}]"
-
-    class ThinDielectric(mi.BSDF):
-        """A thin slab: mirror reflection or straight-through (null) transmission, with every internal bounce
-        summed into the Fresnel term."""
+    class ThinDielectric(SmoothInterface):
+        """A thin slab: the mirror or straight-through (null) transmission, with every internal bounce summed
+        into the Fresnel term."""
 
         def __init__(self, props):
-            mi.BSDF.__init__(self, props)
-            self.eta = _eta(props)
-            self.reflectance = _texture(props, "specular_reflectance")
-            self.transmittance = _texture(props, "specular_transmittance")
-            reflection = mi.BSDFFlags.DeltaReflection | both_sides
-            transmission = mi.BSDFFlags.Null | both_sides
-            self.m_components = [reflection, transmission]
-            self.m_flags = reflection | transmission
+            super().__init__(props, mi.BSDFFlags.Null)
 
         def _reflected(self, si):
             r = mi.fresnel(dr.abs(mi.Frame3f.cos_theta(si.wi)), self.eta)[0]
             return r * 2.0 / (1.0 + r)      # r + t r t + t r^3 t + ...
 
         def sample(self, ctx, si, sample1, sample2, active=True):
-            has_r = ctx.is_enabled(mi.BSDFFlags.DeltaReflection, 0)
-            has_t = ctx.is_enabled(mi.BSDFFlags.Null, 1)
-            r = self._reflected(si)
-            t = 1.0 - r
-            if has_r and has_t:
-                selected_r = (sample1 <= r) & active
-                weight = mi.Spectrum(1.0)
-                pdf = dr.select(selected_r, r, t)
-            else:
-                if not (has_r or has_t):
-                    return dr.zeros(mi.BSDFSample3f), mi.Spectrum(0.0)
-                selected_r = mi.Bool(has_r) & active
-                weight = mi.Spectrum(r if has_r else t)
-                pdf = mi.Float(1.0)
-            bs = dr.zeros(mi.BSDFSample3f)
-            bs.pdf = pdf
-            bs.sampled_component = dr.select(selected_r, mi.UInt32(0), mi.UInt32(1))
-            bs.sampled_type = dr.select(selected_r, mi.UInt32(mi.BSDFFlags.DeltaReflection),
-                                        mi.UInt32(mi.BSDFFlags.Null))
-            bs.wo = dr.select(selected_r, mi.reflect(si.wi), -si.wi)
-            bs.eta = mi.Float(1.0)
-            if self.reflectance is not None:
-                weight[selected_r] *= self.reflectance.eval(si, selected_r & active)
-            if self.transmittance is not None:
-                weight[~selected_r] *= self.transmittance.eval(si, ~selected_r & active)
+            bs, weight, _ = self.choose(ctx, si, sample1, active, self._reflected(si), -si.wi, mi.Float(1.0))
             return bs, dr.select(active, weight, 0.0)
-
-        def eval(self, ctx, si, wo, active=True):
-            return mi.Spectrum(0.0)
-
-        def pdf(self, ctx, si, wo, active=True):
-            return mi.Float(0.0)
-
-        def eval_pdf(self, ctx, si, wo, active=True):
-            return mi.Spectrum(0.0), mi.Float(0.0)
 
         def eval_null_transmission(self, si, active=True):
             t = mi.Spectrum(1.0 - self._reflected(si))
             if self.transmittance is not None:
                 t *= self.transmittance.eval(si, active)
             return t
-
-        def traverse(self, callback):
-            callback.put("eta", self.eta, mi.ParamFlags.NonDifferentiable)
-
-        def to_string(self):
-            return f"DatagenThinDielectric[eta={self.eta}]"
 
     return {"dielectric": Dielectric, "thindielectric": ThinDielectric}
 

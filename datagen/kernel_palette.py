@@ -1,7 +1,7 @@
 """One render kernel per recipe, compiled once instead of once per scene.
 
-Dr.Jit compiles a scene's path tracer into a single kernel that holds, as functions, the code of every BSDF and
-shape object alive in the process, one function per distinct code. A BSDF's code depends on its type tree
+Dr.Jit compiles a scene's path tracer into a single kernel that holds, as functions, the code of every BSDF,
+shape, emitter and sensor object alive in the process, one function per distinct code. A BSDF's code depends on its type tree
 (twosided > normalmap > diffuse > bitmap), its bitmaps' sizes and the few parameters Mitsuba keeps as plain
 numbers. datagen keeps those numbers out of the code (textures.py draws uv scales into the pixels, emitters.py
 draws an environment's radiance into its pixels, materials.py puts every measured metal on one wavelength grid),
@@ -157,20 +157,22 @@ def _shapes(bsdf: dict):
     like a BSDF's."""
     import mitsuba as mi
 
-    from .mitsuba_scene import _mesh
+    from .mitsuba_scene import mesh_object
 
     scene = {"type": "scene", "sphere": {"type": "sphere", "bsdf": bsdf}, "rectangle": {"type": "rectangle", "bsdf": bsdf}}
     triangle = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     for k, (uv, colours) in enumerate(itertools.product((False, True), repeat=2)):
         part = Part("palette", triangle, np.array([[0, 1, 2]]), normals=np.tile([0.0, 0.0, 1.0], (3, 1)),
                     uv=triangle[:, :2] if uv else None, colors=np.full((3, 3), 0.5) if colours else None)
-        scene[f"mesh_{k}"] = _mesh(f"palette_{k}", part, np.eye(4), bsdf)
+        scene[f"mesh_{k}"] = mesh_object(f"palette_{k}", part, np.eye(4), bsdf)
     return mi.load_dict(scene)
 
 
-# for the life of the process: (variant, the palette's signatures) -> its objects (recipes that differ only in
-# size or spp share one), (variant, "id ceiling") -> the objects that pin the id tables, recipe digest -> signatures
-_HELD: dict = {}
+# built on first use, kept for the life of the process
+_SIGNATURES: dict[str, tuple[str, ...]] = {}      # recipe digest -> its palette's signatures
+_PALETTES: dict[tuple, tuple] = {}                # (variant, signatures) -> the palette's objects: recipes that
+                                                  # differ only in size or spp share one
+_ID_CEILINGS: dict[str, tuple] = {}               # variant -> the objects that pin the id tables
 
 
 def hold(recipe: Recipe, catalog: Catalog) -> tuple:
@@ -183,16 +185,16 @@ def hold(recipe: Recipe, catalog: Catalog) -> tuple:
         return ()
     digest = recipe.digest()
     bsdfs = None
-    if digest not in _HELD:
+    if digest not in _SIGNATURES:
         bsdfs = forms(recipe, catalog)
-        _HELD[digest] = tuple(signature(b) for b in bsdfs)
-    key = (variant, _HELD[digest])
-    if key not in _HELD:
+        _SIGNATURES[digest] = tuple(signature(b) for b in bsdfs)
+    key = (variant, _SIGNATURES[digest])
+    if key not in _PALETTES:
         bsdfs = bsdfs or forms(recipe, catalog)
-        _HELD[key] = tuple(_loaded(bsdfs)) + (_shapes(bsdfs[0]),)
-        if (variant, "id ceiling") not in _HELD:    # after the first palette: the ids below it are reused
-            _HELD[(variant, "id ceiling")] = _id_ceiling()
-    return _HELD[key]
+        _PALETTES[key] = tuple(_loaded(bsdfs)) + (_shapes(bsdfs[0]),)
+        if variant not in _ID_CEILINGS:    # after the first palette: the ids below it are what later objects get
+            _ID_CEILINGS[variant] = _id_ceiling()
+    return _PALETTES[key]
 
 
 def _loaded(bsdfs: list[dict]) -> Iterator:

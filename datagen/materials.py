@@ -106,7 +106,7 @@ def _measured_ior(metal: str, component: str) -> tuple[float, ...]:
 def _conductor(bsdf: dict) -> dict:
     """A measured metal as eta and k on spectra.WAVELENGTHS, which every metal shares: Mitsuba's own `material`
     spectra have each metal's wavelength count, a constant of the render kernel (kernel_palette.py). RGB
-    variants keep the name (Mitsuba turns it into RGB)."""
+    variants keep the name (Mitsuba turns it into RGB). Only conductors take a `material`."""
     from .emitters import is_spectral
 
     if "material" not in bsdf or not is_spectral():
@@ -135,7 +135,7 @@ def _with_plugins(node):
 def _bsdf_dict(material: MaterialSpec, part: Part | None, texture: Path | None) -> dict:
     if part is not None and part.material_class is not None and part.material_class != material.material_class:
         return dict(CLASS_PRESETS.get(part.material_class, material.bsdf))
-    bsdf = _conductor(dict(material.bsdf)) if material.bsdf["type"] in ("conductor", "roughconductor") else dict(material.bsdf)
+    bsdf = _conductor(dict(material.bsdf))
     for key in COLOUR_KEYS:
         if bsdf.get(key) == ASSET:
             bsdf[key] = _appearance(part, texture)

@@ -9,7 +9,7 @@ from .barriers import barrier_part
 from .cameras import mitsuba_to_world
 from .geometry import object_geometry
 from .emitters import emission_dict, environment_dict, film_dict, panel_dict
-from .materials import part_class, to_mitsuba as material_dict
+from .materials import part_class, to_mitsuba
 from .spec import CameraSpec, RenderSpec, SceneSpec
 from .textures import srgb_to_linear
 from .transforms import apply
@@ -32,7 +32,8 @@ def barrier_key(instance_id: int) -> str:
     return f"barrier_{instance_id:05d}"
 
 
-def _mesh(name: str, part: Part, pose: np.ndarray, bsdf: dict):
+def mesh_object(name: str, part: Part, pose: np.ndarray, bsdf: dict):
+    """A Mitsuba mesh of a part placed by a rigid pose, with the BSDF of `bsdf`."""
     import mitsuba as mi
 
     props = mi.Properties()
@@ -88,8 +89,8 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
     when given, collects the BSDF dict of every shape (kernel_palette checks them)."""
     import mitsuba as mi
 
-    def to_mitsuba(material, part=None, texture=None) -> dict:
-        bsdf = material_dict(material, part, texture)
+    def shape_bsdf(material, part=None, texture=None) -> dict:
+        bsdf = to_mitsuba(material, part, texture)
         if bsdfs is not None:
             bsdfs.append(bsdf)
         return bsdf
@@ -106,7 +107,7 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
 
     floor = spec.floor
     scene["floor"] = {
-        "type": "rectangle", "bsdf": to_mitsuba(floor.material),
+        "type": "rectangle", "bsdf": shape_bsdf(floor.material),
         "to_world": mi.ScalarTransform4f().translate([0, 0, floor.height]).scale([floor.half_extent] * 2 + [1]),
     }
     labels["floor"] = Label(floor.instance_id, floor.semantic_id, floor.material_class)
@@ -119,7 +120,7 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
         pose = np.asarray(obj.pose, dtype=np.float64)
         if geo.sphere_radius is not None:
             scene[key] = {"type": "sphere", "center": pose[:3, 3].tolist(), "radius": geo.sphere_radius,
-                          "bsdf": to_mitsuba(obj.material)}
+                          "bsdf": shape_bsdf(obj.material)}
             labels[key] = Label(obj.instance_id, obj.semantic_id, obj.material_class)
             continue
         apart = {b.params["part"] for b in spec.barriers if b.kind == "asset_part" and b.item_id == obj.instance_id}
@@ -127,13 +128,13 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
             if k in apart:   # drawn as its own instance, from its barrier below
                 continue
             part_key = key if len(geo.parts) == 1 else f"{key}_p{k}"
-            scene[part_key] = _mesh(part_key, part, pose, to_mitsuba(obj.material, part, texture))
+            scene[part_key] = mesh_object(part_key, part, pose, shape_bsdf(obj.material, part, texture))
             labels[part_key] = Label(obj.instance_id, obj.semantic_id, part_class(obj.material, part))
 
     for barrier in spec.barriers:
         key = barrier_key(barrier.instance_id)
         part = barrier_part(barrier, spec, catalog)
-        scene[key] = _mesh(key, part, np.eye(4), to_mitsuba(barrier.material, part))
+        scene[key] = mesh_object(key, part, np.eye(4), shape_bsdf(barrier.material, part))
         labels[key] = Label(barrier.instance_id, barrier.semantic_id, barrier.material_class)
 
     light = spec.lights.sphere

@@ -31,12 +31,15 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
     import mitsuba as mi
 
     scene_dict, labels = build_scene_dict(spec, catalog)
-    # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md)
-    loaded = LoadedScene(mi.load_dict(scene_dict, optimize=False), labels, spec)
+    # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md). parallel=False: objects are
+    # made in a fixed order, so they get the same Dr.Jit ids scene after scene, and the render kernel holds some
+    # (the environment's, kernel_palette.py); loading in threads made 1 scene in 6 recompile
+    loaded = LoadedScene(mi.load_dict(scene_dict, optimize=False, parallel=False), labels, spec)
     if any(b.ignored for b in spec.barriers):
-        loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False)
+        loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False,
+                                        parallel=False)
     if spec.render.packaging_mask and any(not b.ignored for b in spec.barriers):
-        loaded.bare = mi.load_dict(without_barriers(scene_dict, spec), optimize=False)
+        loaded.bare = mi.load_dict(without_barriers(scene_dict, spec), optimize=False, parallel=False)
     return loaded
 
 
