@@ -5,9 +5,8 @@ import numpy as np
 
 from .assets import Catalog
 from .material_families import sample_family
-from .materials import asset_material
+from .materials import CLASS_PRESETS, asset_material
 from .recipe import Recipe
-from .materials import CLASS_PRESETS
 from .spec import BarrierSpec, MaterialSpec, ObjectSpec, Primitive
 
 

@@ -34,12 +34,14 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
     # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md). parallel=False: objects are
     # made in a fixed order, so they get the same Dr.Jit ids scene after scene, and the render kernel holds some
     # (the environment's, kernel_palette.py); loading in threads made 1 scene in 6 recompile
-    loaded = LoadedScene(mi.load_dict(scene_dict, optimize=False, parallel=False), labels, spec)
+    def scene(d: dict):
+        return mi.load_dict(d, optimize=False, parallel=False)
+
+    loaded = LoadedScene(scene(scene_dict), labels, spec)
     if any(b.ignored for b in spec.barriers):
-        loaded.nobarrier = mi.load_dict(without_barriers(scene_dict, spec, only_ignored=True), optimize=False,
-                                        parallel=False)
+        loaded.nobarrier = scene(without_barriers(scene_dict, spec, only_ignored=True))
     if spec.render.packaging_mask and any(not b.ignored for b in spec.barriers):
-        loaded.bare = mi.load_dict(without_barriers(scene_dict, spec), optimize=False, parallel=False)
+        loaded.bare = scene(without_barriers(scene_dict, spec))
     return loaded
 
 
