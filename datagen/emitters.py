@@ -7,11 +7,10 @@ camera response falls back to CIE (backend.activate says so once per process).
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from . import spectra
+from .resources import resolve
 from .spec import EmissionSpec, EnvironmentSpec, PanelLightSpec, RenderSpec
 from .textures import environment_image
 
@@ -41,7 +40,7 @@ def environment_dict(env: EnvironmentSpec) -> dict | None:
     # Mitsuba's envmap has +y up; our world is z up
     to_world = mi.ScalarTransform4f().rotate([0, 0, 1], env.rotation_deg).rotate([1, 0, 0], 90)
     if env.type == "hdri":
-        return {"type": "envmap", "filename": str(Path(env.path).resolve()), "scale": env.radiance, "to_world": to_world}
+        return {"type": "envmap", "filename": str(resolve(env.path).resolve()), "scale": env.radiance, "to_world": to_world}
     if env.type in ("sky", "studio"):
         # the radiance goes into the pixels: Mitsuba compiles `scale` into the render kernel as a constant
         pixels = environment_image(env.type, env.params, env.seed) * np.float32(env.radiance)

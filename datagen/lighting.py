@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .recipe import EmitterCfg, LightingCfg, hdri_files
+from .recipe import EmitterCfg, LightingCfg
+from .resources import ResourceError, describe, hdri_files
 from .spec import EmissionSpec, EnvironmentSpec, LightsSpec, PanelLightSpec, SphereLightSpec
 
 
@@ -45,6 +46,8 @@ def sample_environment(cfg, rng: np.random.Generator) -> EnvironmentSpec:
     rotation = float(cfg.rotation_deg.sample(rng))
     if cfg.type == "hdri":
         files = hdri_files(cfg.path)
+        if not files:   # load_recipe checks this too; a folder emptied since, or a recipe built in code, ends here
+            raise ResourceError(f"lighting.environment.path: no HDRI at {describe(cfg.path)}")
         return EnvironmentSpec(type="hdri", radiance=radiance, rotation_deg=rotation,
                                path=files[int(rng.integers(len(files)))])
     if cfg.type in ("sky", "studio"):

@@ -13,6 +13,7 @@ from .assets import Catalog
 from .groundtruth import cast
 from .physics import settle
 from .recipe import Recipe
+from .resources import ResourceError
 from .render import load, render_views
 from .sample import Sample, ViewSample
 from .sampling import sample_scene
@@ -128,6 +129,9 @@ def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out:
             with timer.stage("write"):
                 written = write_scene(out, sample)
             return Outcome(index, True, attempt + 1, timer.seconds, skipped=written is None)
+        except ResourceError as e:   # a missing file stays missing: another draw cannot help
+            errors.append(f"attempt {attempt}: {type(e).__name__}: {e}")
+            return Outcome(index, False, attempt + 1, timer.seconds, error="; ".join(errors))
         except Exception as e:  # noqa: BLE001 - a failing scene never stops the run; the log keeps why
             errors.append(f"attempt {attempt}: {type(e).__name__}: {e}")
             log.debug("scene %d attempt %d failed:\n%s", index, attempt, traceback.format_exc())

@@ -14,9 +14,9 @@ from pydantic import AfterValidator, BeforeValidator, Field, ValidationError, fi
 from . import spectra
 from .distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
 from .material_families import FamilyCfg, load_family
+from .resources import HDRI_SUFFIXES, describe, hdri_files, resolve
 from .validation import format_errors
 
-HDRI_SUFFIXES = (".hdr", ".exr")
 
 
 class RecipeError(ValueError):
@@ -145,7 +145,8 @@ Spectrum = Annotated[Any, BeforeValidator(_spectrum)]
 class EnvironmentCfg(Frozen):
     type: Literal["constant", "hdri", "sky", "studio"] = "constant"
     radiance: D(lo=0) = Constant(value=0.8)
-    path: str | None = Field(None, description="hdri: an .hdr/.exr file, or a folder of them (one drawn per scene)")
+    path: str | None = Field(None, description="hdri: an .hdr/.exr file, a folder of them (one drawn per scene), "
+                                               "library:GLOB (your HDRI library, else the bundled set) or bundled:GLOB")
     rotation_deg: D() = Constant(value=0.0)
 
     @model_validator(mode="after")
@@ -298,7 +299,8 @@ class CropsCfg(Frozen):
 
 class ShelfCfg(Frozen):
     model: str = Field("procedural", description="procedural (bins), or the path of a static SDF shelf model "
-                                                  "(e.g. the Kiva pod): its compartments come from its boxes")
+                                                  "(e.g. pybullet_data:kiva_shelf/model.sdf, the Kiva pod): its "
+                                                  "compartments come from its boxes")
     bins: BinsCfg = BinsCfg()
     fill: D(lo=0, hi=3) = Uniform(uniform=(0.2, 1.2))     # items' summed footprints / compartment floor (> 1 stacks)
     empty_probability: float = Field(0.1, ge=0, le=1, description="share of compartments left empty")
@@ -467,18 +469,10 @@ def parse_recipe(data: Any, source: str = "<recipe>") -> Recipe:
     return _with_families(recipe, source)
 
 
-def hdri_files(path: str) -> list[str]:
-    """The HDRIs an environment path names: the file itself, or a folder's .hdr/.exr files in name order (each
-    as the path written in the recipe joined with the file name)."""
-    folder = Path(path)
-    if not folder.resolve().is_dir():
-        return [path] if folder.resolve().is_file() else []
-    return [str(folder / p.name) for p in sorted(folder.resolve().iterdir()) if p.suffix.lower() in HDRI_SUFFIXES]
-
-
 def load_recipe(path: str | Path) -> Recipe:
-    """Read and validate a recipe file. An HDRI path is kept as written (so scene.json and the recipe hash do not
-    depend on where the checkout lives); relative paths are resolved against the working directory."""
+    """Read and validate a recipe file. Resource paths (HDRIs, a shelf model) are kept as written, so scene.json and
+    the recipe hash do not depend on where the checkout lives; plain relative paths are resolved against the
+    working directory, path forms (`library:*`, `pybullet_data:...`) as datagen.resources says."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -489,9 +483,9 @@ def load_recipe(path: str | Path) -> Recipe:
     recipe = parse_recipe(data, str(path))
     model = recipe.shelf.model
     if recipe.layout == "shelf" and model != "procedural":
-        if not Path(model).is_file():
-            raise RecipeError(f"{path}: shelf.model: no SDF file at {model!r} ({Path(model).resolve()}); expected "
-                              "'procedural' or the path of a static SDF shelf model")
+        if not resolve(model).is_file():
+            raise RecipeError(f"{path}: shelf.model: no SDF file at {describe(model)}; expected 'procedural', the "
+                              "path of a static SDF shelf model, or pybullet_data:REL (a file of pybullet's own data)")
         from .sdf_model import read_sdf
 
         try:
@@ -500,6 +494,7 @@ def load_recipe(path: str | Path) -> Recipe:
             raise RecipeError(f"{path}: shelf.model: {e}") from None
     env = recipe.lighting.environment
     if env.type == "hdri" and not hdri_files(env.path):
-        raise RecipeError(f"{path}: lighting.environment.path: no HDRI at {env.path!r} (looked for a file, or a folder "
-                          f"of {'/'.join(HDRI_SUFFIXES)} files, at {Path(env.path).resolve()})")
+        raise RecipeError(f"{path}: lighting.environment.path: no HDRI at {describe(env.path)}: expected an "
+                          f"{'/'.join(HDRI_SUFFIXES)} file, a folder of them, or library:GLOB / bundled:GLOB "
+                          "matching at least one")
     return recipe

@@ -19,6 +19,7 @@ import trimesh
 from .assets import Part
 from .assets.primitives import CREASE_DEG, box_uv
 from .geometry import Box
+from .resources import resolve
 
 DEFAULT_COLOR = (0.7, 0.7, 0.7)
 SNAP_TOL = 2e-3   # rad; files write 1.5707 for pi/2, which would tilt a 2 m box by 0.2 mm and break axis alignment
@@ -41,8 +42,9 @@ class Cell:
 
 
 def read_sdf(path: str | Path) -> SdfModel:
-    """The model in `path`; parsed once per file version (resolved path + mtime), so callers may ask freely."""
-    path = Path(path).resolve()
+    """The model in `path` (a path or a path form such as pybullet_data:kiva_shelf/model.sdf); parsed once per file
+    version (resolved path + mtime), so callers may ask freely."""
+    path = resolve(str(path)).resolve()
     try:
         mtime = path.stat().st_mtime_ns
     except OSError as e:

@@ -1,4 +1,4 @@
-# The shelf recipe on the real Amazon Kiva pod (pybullet_data's kiva_shelf, in ../shared/assets-real): its boards
+# The shelf recipe on the real Amazon Kiva pod (kiva_shelf from the pybullet wheel's own data): its boards
 # and dividers collide as the SDF's 21 boxes, its mesh renders, and its 14 front compartments (found from the
 # boards, datagen/sdf_model.py) are filled and banded like the procedural bins.
 name: shelf_kiva
@@ -11,7 +11,7 @@ camera:
   fov_deg: 50
   stereo: {baseline: {uniform: [0.06, 0.1]}}
 shelf:
-  model: ../shared/assets-real/containers/pybullet_kiva_shelf/model.sdf
+  model: pybullet_data:kiva_shelf/model.sdf
   fill: {uniform: [0.2, 1.0]}
   view:
     distance: {uniform: [0.8, 1.1]}

@@ -1,6 +1,6 @@
 # A tote lit by a real HDRI, one drawn per scene from a folder and randomly rotated and scaled, plus a
-# black-body sphere light. The folder here is the shared test set (../shared/assets-real/hdri); point `path`
-# at your own folder of .hdr/.exr files.
+# black-body sphere light. `library:*` draws from your HDRI library (--hdri-library DIR or $DATAGEN_HDRI_LIBRARY),
+# else from the three bundled with datagen (assets/hdri); `path` may also be any .hdr/.exr file or folder.
 name: tote_hdri
 render:
   spp: 64
@@ -26,7 +26,7 @@ objects:
 lighting:
   environment:
     type: hdri
-    path: ../shared/assets-real/hdri
+    path: library:*
     radiance: {uniform: [0.5, 1.5]}
     rotation_deg: {uniform: [0, 360]}
   sphere:

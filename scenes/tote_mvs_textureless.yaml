@@ -1,9 +1,10 @@
 # Textureless ToteMVS: as tote_mvs.yaml, but diffuse and specular items have no texture and no colour.
 # ToteMVS (thesis "Making It Clear"): 8 items dropped from a fixed height onto a plane, into a randomly
 # rotated tote in half of the scenes; six cameras on a ring look into it. Plane colour uniform in [0, 0.5]
-# per channel; an HDRI (one per scene from the folder, random rotation and intensity) plus a black-body
-# sphere light of random position, intensity, colour temperature and radius; each item's material class
-# uniform over diffuse / specular / transparent with random texture, bump and roughness (materials/*.yaml).
+# per channel; an HDRI (library:*, one per scene from your HDRI library or else the three bundled ones; random
+# rotation and intensity) plus a black-body sphere light of random position, intensity, colour temperature and
+# radius; each item's material class uniform over diffuse / specular / transparent with random texture, bump
+# and roughness (materials/*.yaml).
 # Export for MVSFormer / IterMVS: datagen export mvsnet OUT/ MVS/ (see README).
 name: tote_mvs_textureless
 render:
@@ -38,7 +39,7 @@ objects:
 lighting:
   environment:
     type: hdri
-    path: ../shared/assets-real/hdri
+    path: library:*
     radiance: {uniform: [0.5, 1.5]}
     rotation_deg: {uniform: [0, 360]}
   sphere:

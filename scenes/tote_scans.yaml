@@ -1,5 +1,5 @@
 # Real scanned objects from your asset library in a tote: import them first, e.g.
-#   datagen assets import --manifest ../shared/assets-real/MANIFEST.tsv
+#   datagen assets import --manifest my_scans.tsv    (or: datagen assets import scan.obj --category mug)
 # Each object keeps its own texture and its default material class ("asset" family).
 name: tote_scans
 render:

@@ -14,6 +14,7 @@ from .catalog import PRIMITIVES, CatalogItem
 from .entry import ImportOptions
 from .errors import AssetError
 from .importer import import_file, import_source
+from ..resources import resolve
 from .storage import cache_dir
 
 PYBULLET_LICENSE = "zlib (pybullet_data, Bullet Physics)"
@@ -21,9 +22,7 @@ GENERATED_LICENSE = "CC0-1.0 (procedural, datagen)"
 
 
 def _pybullet_file(rel: str) -> Path:
-    import pybullet_data
-
-    return Path(pybullet_data.getDataPath()) / rel
+    return resolve(f"pybullet_data:{rel}")
 
 
 def _options(asset_id: str, e: dict, where: str, **defaults) -> ImportOptions:
