@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import logging
+import os
 import sys
 import time
 from pathlib import Path
@@ -10,6 +11,7 @@ import click
 
 from . import __version__
 from .cli_assets import LIBRARY_OPTION, assets
+from .resources import DEFAULT_RECIPE, HDRI_LIBRARY_ENV, ROOT, describe, resolve
 from .cli_check import stats, verify
 from .cli_export import export
 from .cli_materials import materials
@@ -38,6 +40,28 @@ def _out_path_or_url(ctx, param, value):
     return path
 
 
+def _hdri_library(ctx, param, value):
+    """--hdri-library DIR: recipes' `library:` HDRIs come from DIR. Set as the environment variable, so that worker
+    processes and Ray tasks (which inherit DATAGEN_* variables) resolve the same files."""
+    if value is not None:
+        os.environ[HDRI_LIBRARY_ENV] = str(Path(value).expanduser().resolve())
+    return value
+
+
+HDRI_LIBRARY_OPTION = click.option(
+    "--hdri-library", type=click.Path(exists=True, file_okay=False, path_type=Path), callback=_hdri_library,
+    expose_value=False, help=f"folder of .hdr/.exr files that recipes' library:* HDRIs draw from "
+                             f"(default: ${HDRI_LIBRARY_ENV}, else the HDRIs bundled with datagen)")
+
+
+def _shown(path: Path) -> str:
+    """A path relative to the working directory when it lies below it (shorter in messages)."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def _setup_backend(variant: str | None):
     from . import backend
 
@@ -56,10 +80,12 @@ def main(verbose: bool) -> None:
 
 
 @main.command()
-@click.option("--recipe", "recipe_path", required=True, type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--recipe", "recipe_path", default=None, type=click.Path(dir_okay=False, path_type=Path),
+              help=f"recipe YAML (default: {DEFAULT_RECIPE.relative_to(ROOT)} of the datagen checkout)")
 @click.option("--scenes", type=click.IntRange(min=1), required=True, help="number of scenes (indices 0..N-1)")
-@click.option("--out", callback=_out_path_or_url, required=True,
-              help="output folder, or a URL fsspec opens (s3://..., gs://..., file://...)")
+@click.option("--out", callback=_out_path_or_url, default=None,
+              help="output folder, or a URL fsspec opens (s3://..., gs://..., file://...) "
+                   "(default: out/<recipe name> in the working directory)")
 @click.option("--spp", type=click.IntRange(min=1), default=None, help="samples per pixel (overrides the recipe)")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="dataset seed")
 @click.option("--resolution", callback=_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
@@ -80,6 +106,7 @@ def main(verbose: bool) -> None:
               help="ray: re-runs of a scene task whose worker process or node died")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @LIBRARY_OPTION
+@HDRI_LIBRARY_OPTION
 def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, scenes_per_worker, shard_text,
            executor, ray_address, cpus_per_task, max_retries, no_progress, library):
     """Generate scenes 0..SCENES-1 of RECIPE (or one shard of them) into OUT/scenes/; complete scenes are skipped
@@ -101,8 +128,13 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
         shard = parse_shard(shard_text) if shard_text is not None else None
     except ValueError as e:
         raise click.BadParameter(str(e), param_hint="--shard") from None
+    chosen = recipe_path is None or out is None
+    recipe_path = DEFAULT_RECIPE if recipe_path is None else recipe_path
     try:
         recipe = load_recipe(recipe_path).with_overrides(spp=spp, resolution=resolution)
+        out = Path("out") / recipe.name if out is None else out
+        if chosen:
+            click.echo(f"rendering {scenes} scene(s) of {_shown(recipe_path)} into {out}/")
         catalog = load_catalog(library)
         # build bundled assets and read every stored one now: a bad asset fails before any rendering
         catalog.prepare(catalog.resolve_pool(recipe.objects.pool, where=f"{recipe_path}: objects.pool"))
@@ -135,6 +167,7 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
 @click.option("--variant", default=None, help="Mitsuba variant")
 @LIBRARY_OPTION
+@HDRI_LIBRARY_OPTION
 def rerender(scene_json, out, variant, library):
     """Re-render one scene exactly from its scene.json into OUT/scenes/."""
     from pydantic import ValidationError
@@ -149,6 +182,9 @@ def rerender(scene_json, out, variant, library):
         spec = SceneSpec.from_json(scene_json.read_text())
     except ValidationError as e:
         raise click.ClickException(format_errors(scene_json, e, SceneSpec)) from None
+    env = spec.lights.environment
+    if env.type == "hdri" and not resolve(env.path).is_file():
+        raise click.ClickException(f"{scene_json}: lights.environment.path: no HDRI at {describe(env.path)}")
     try:
         catalog = load_catalog(library)
         for k, obj in enumerate(spec.objects):
