@@ -26,7 +26,7 @@ def _fractions(ctx, param, value):
 
 @click.group()
 def export() -> None:
-    """Export a dataset for other people's training code (../shared/FORMATS.md)."""
+    """Export a dataset for other people's training code (docs/formats.md)."""
 
 
 @export.command("mvsnet")

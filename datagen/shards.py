@@ -1,4 +1,4 @@
-"""Scene directories -> WebDataset tar shards (../shared/FORMATS.md section 4), deterministic and resumable.
+"""Scene directories -> WebDataset tar shards (docs/formats.md, WebDataset), deterministic and resumable.
 
 A sample is one unit (a scene, a view, a stereo pair or a container crop) with every file that belongs to it;
 its key has no dots, its members are adjacent and sorted (webdataset's TarWriter), float EXRs also go in as

@@ -1,1 +1,1 @@
-"""Exporters: scene directories -> the layouts other people's training code reads (see ../shared/FORMATS.md)."""
+"""Exporters: scene directories -> the layouts other people's training code reads (see docs/formats.md)."""

@@ -1,4 +1,4 @@
-"""`datagen export crestereo`: stereo scenes -> the flat CREStereo layout (../shared/FORMATS.md section 3).
+"""`datagen export crestereo`: stereo scenes -> the flat CREStereo layout (docs/formats.md, CREStereo).
 
 OUT/{split}/{scene:06d}[_c{id:03d}]_left.jpg, _right.jpg, _left.disp.png, _right.disp.png
 The loader globs `**/*_left.jpg` and finds the rest by the name before the last '_'. Every sample needs the

@@ -1,5 +1,5 @@
 """`datagen export mvsnet`: multi-view scenes -> the BlendedMVS / MVSNet layout MVSFormer and IterMVS read
-(../shared/FORMATS.md section 1).
+(docs/formats.md, MVSNet).
 
 layout "blendedmvs" (training):  OUT/{scan}/blended_images/{v:08d}.jpg, cams/{v:08d}_cam.txt, cams/pair.txt,
                                  rendered_depth_maps/{v:08d}.pfm; OUT/{scan}/{scan} -> . for MVSFormer's

@@ -30,7 +30,7 @@ log = logging.getLogger("datagen.export")
 # what reading a damaged or incomplete scene directory can raise (OpenEXR raises RuntimeError)
 READ_ERRORS = (OSError, ValueError, KeyError, IndexError, RuntimeError)
 
-CONVENTIONS = """Conventions (datagen, ../shared/DESIGN.md): metres unless a file says otherwise, float32 arrays;
+CONVENTIONS = """Conventions (datagen, docs/scene-format.md): metres unless a file says otherwise, float32 arrays;
 camera frame OpenCV (x right, y down, z forward); K in pixels with pixel (0,0)'s centre at (0,0);
 world_to_camera is a rigid 4x4. Depth is planar z (not ray length), 0 = no hit / invalid. Ground truth
 ignores soft barriers (elastic bands, soft plastic film: `depth` is the surface behind them) and keeps hard

@@ -1,5 +1,5 @@
 """`datagen export sceneflow`: stereo scenes -> the FlyingThings3D part of SceneFlow, as RAFT-Stereo and
-IGEV-Stereo read it (../shared/FORMATS.md section 2).
+IGEV-Stereo read it (docs/formats.md, Scene Flow).
 
 OUT/FlyingThings3D/frames_finalpass/{TRAIN,TEST}/A/{seq:04d}/{left,right}/0000.png   rgb.png (with barriers)
 OUT/FlyingThings3D/frames_cleanpass/...                                              rgb_nobarrier.png (--cleanpass)
