@@ -28,6 +28,8 @@ llvm:
 test: setup
 	$(BIN)/python -m pytest -q
 
+# Every recipe in scenes/ rendered small and checked by datagen's own verify; the independent checker of the
+# optional test material (shared/ beside the checkout, or $$DATAGEN_TEST_MATERIAL) checks them too when present.
 smoke: setup
 	$(BIN)/python -m pytest -q -m smoke
 

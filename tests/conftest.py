@@ -6,7 +6,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-SHARED = ROOT.parent / "shared"
+# optional test material (an independent checker, real scans): absent on a user's clone, where its tests skip
+SHARED = Path(os.environ.get("DATAGEN_TEST_MATERIAL", ROOT.parent / "shared"))
 ASSETS_REAL = SHARED / "assets-real"
 GTCHECK = SHARED / "tools" / "gtcheck.py"
 

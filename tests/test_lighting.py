@@ -6,11 +6,12 @@ import pytest
 
 from datagen import spectra
 from datagen.recipe import load_recipe
+from datagen.resources import BUNDLED_HDRI_DIR, HDRI_LIBRARY_ENV
 from datagen.render import load, render_rgb
 from datagen.sampling import sample_scene
 from datagen.spec import EmissionSpec, EnvironmentSpec, PanelLightSpec, SphereLightSpec
 
-from conftest import ASSETS_REAL, ROOT
+from conftest import ROOT
 from scenes_for_tests import analytic_spec, camera
 
 DOWN = camera(eye=(0.0, 0.0, 0.6), target=(0.0, 0.0, 0.0), width=24, height=24, fov=40.0)
@@ -107,13 +108,12 @@ def test_camera_response_is_applied_and_normalised(backend, catalog):
     assert not np.allclose(warm / warm.sum(), cie / cie.sum(), atol=0.02), "the sensor sees colour differently"
 
 
-@pytest.mark.skipif(not (ASSETS_REAL / "hdri").is_dir(), reason="../shared/assets-real/hdri is absent")
 def test_an_hdri_folder_gives_each_scene_one_of_its_files(catalog, monkeypatch):
-    monkeypatch.chdir(ROOT)
+    monkeypatch.delenv(HDRI_LIBRARY_ENV, raising=False)   # library:* is then the bundled set
     recipe = load_recipe(ROOT / "scenes" / "tote_hdri.yaml")
     files = {sample_scene(recipe, catalog, 0, i).lights.environment.path for i in range(20)}
-    assert len(files) >= 3
-    assert all(p.startswith("../shared/assets-real/hdri/") and p.endswith(".hdr") for p in files)
+    bundled = {f"bundled:{p.name}" for p in BUNDLED_HDRI_DIR.glob("*.hdr")}
+    assert len(bundled) == 3 and files == bundled, files    # 20 scenes draw every one of the three
 
 
 def test_sky_and_studio_environments_render(backend, catalog):

@@ -148,14 +148,11 @@ def test_dataset_readme_states_the_conventions(batch):
 
 
 def test_hdri_environment_renders(backend, catalog, tmp_path):
-    from conftest import ASSETS_REAL
     from datagen.recipe import parse_recipe
 
-    hdri = ASSETS_REAL / "hdri" / "studio_small_03_1k.hdr"
-    if not hdri.is_file():
-        pytest.skip(f"HDRI not found at {hdri} (../shared/assets-real is absent)")
     data = tiny_recipe().model_dump(mode="json")
-    data["lighting"] = {"environment": {"type": "hdri", "path": str(hdri), "radiance": 1.0}, "sphere": None}
+    hdri = "bundled:studio_small_03_1k.hdr"    # shipped with datagen
+    data["lighting"] = {"environment": {"type": "hdri", "path": hdri, "radiance": 1.0}, "sphere": None}
     recipe = parse_recipe(data)
     outcome = run_local(recipe, catalog, 0, [0], tmp_path, {}, progress=False)[0]
     assert outcome.ok, outcome.error

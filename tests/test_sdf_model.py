@@ -4,13 +4,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from datagen.resources import resolve
 from datagen.sdf_model import Cell, read_sdf, shelf_cells
 
-ASSETS_REAL = Path(__file__).resolve().parents[2] / "shared" / "assets-real"
-KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"
-
-needs_kiva = pytest.mark.skipif(not KIVA.is_file(), reason=f"real assets not found at {ASSETS_REAL} "
-                                                           "(../shared/assets-real is absent)")
+KIVA = resolve("pybullet_data:kiva_shelf/model.sdf")    # the pybullet wheel's own copy of the Kiva pod
 
 
 def _bounds(boxes):
@@ -23,7 +20,6 @@ def _overlap(alo, ahi, blo, bhi) -> bool:
     return bool((np.minimum(ahi, bhi) - np.maximum(alo, blo) > 0).all())
 
 
-@needs_kiva
 def test_kiva_boxes_axis_aligned():
     model = read_sdf(KIVA)
     assert len(model.boxes) == 21
@@ -34,7 +30,6 @@ def test_kiva_boxes_axis_aligned():
     assert halves >= {(0.4375, 0.015, 0.877), (0.015, 0.4375, 0.877)}
 
 
-@needs_kiva
 def test_kiva_mesh_matches_boxes():
     """The visual STL is Y-up and turned by its <pose>; after that it must fill the same space as the boxes."""
     model = read_sdf(KIVA)
@@ -47,7 +42,6 @@ def test_kiva_mesh_matches_boxes():
     assert part.faces.max() < len(part.vertices)
 
 
-@needs_kiva
 @pytest.mark.parametrize("face", ["-y", "+y"])
 def test_kiva_cells_empty_and_disjoint(face):
     model = read_sdf(KIVA)

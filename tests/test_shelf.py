@@ -14,14 +14,15 @@ from datagen.imageio import read_exr, read_png
 from datagen.physics import items_outside, settle
 from datagen.pipeline import render_spec
 from datagen.recipe import RecipeError, load_recipe, parse_recipe
+from datagen.resources import resolve
 from datagen.sampling import sample_scene
 from datagen.spec import CameraSpec, matrix
 from datagen.writers.scene_dir import scene_dir
 
-from conftest import ASSETS_REAL, GTCHECK, ROOT
+from conftest import GTCHECK, ROOT
 from scenes_for_tests import analytic_spec, box
 
-KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"
+KIVA = resolve("pybullet_data:kiva_shelf/model.sdf")    # the pybullet wheel's own copy of the Kiva pod
 
 
 def shelf_recipe(**shelf):
@@ -200,7 +201,6 @@ def test_bad_shelf_keys_name_the_key():
         load_recipe(path)
 
 
-@pytest.mark.skipif(not KIVA.is_file(), reason=f"the Kiva pod model is not at {KIVA} (../shared/assets-real absent)")
 def test_kiva_pod_compartments_are_filled_and_items_stay_inside(catalog):
     recipe = load_recipe(ROOT / "scenes" / "shelf_kiva.yaml")
     spec = sample_scene(recipe, catalog, 0, 0)
