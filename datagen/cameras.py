@@ -25,7 +25,7 @@ def look_at(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
 
 def stereo_right(world_to_camera_left: np.ndarray, baseline: float) -> np.ndarray:
     """The right camera of a rectified pair: `baseline` along the left camera's +x, same orientation
-    (world_to_camera_right = [I | (-b, 0, 0)] . world_to_camera_left, DESIGN.md)."""
+    (world_to_camera_right = [I | (-b, 0, 0)] . world_to_camera_left, docs/scene-format.md)."""
     shift = np.eye(4)
     shift[0, 3] = -baseline
     return shift @ np.asarray(world_to_camera_left, dtype=np.float64)

@@ -179,7 +179,7 @@ def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.nd
 
 
 def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> GroundTruth:
-    """Ground truth of one view: `depth` and the labels from the scene less its ignored barriers (DESIGN.md's
+    """Ground truth of one view: `depth` and the labels from the scene less its ignored barriers (docs/scene-format.md's
     policy), depth_first and barrier_mask from the full scene, disparity for stereo views."""
     H, W = camera.height, camera.width
     K = np.asarray(camera.K)

@@ -31,9 +31,9 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
     import mitsuba as mi
 
     scene_dict, labels = build_scene_dict(spec, catalog)
-    # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md). parallel=False: objects are
-    # made in a fixed order, so they get the same Dr.Jit ids scene after scene, and the render kernel holds some
-    # (the environment's, kernel_palette.py); loading in threads made 1 scene in 6 recompile
+    # optimize=False: merging shapes would lose the shape -> instance map (docs/rendering.md). parallel=False:
+    # objects are made in a fixed order, so they get the same Dr.Jit ids scene after scene, and the render kernel
+    # holds some (the environment's, kernel_palette.py); loading in threads made 1 scene in 6 recompile
     def scene(d: dict):
         return mi.load_dict(d, optimize=False, parallel=False)
 

@@ -1,7 +1,7 @@
 """Per-scene random streams: scene i gets SeedSequence(dataset_seed, spawn_key=(i,)) and fixed named children.
 
 Retries use a derived sub-seed: attempt a > 0 appends a to every stream's spawn key, so attempt 0 is exactly
-the DESIGN.md stream and every attempt is reproducible on its own.
+the docs/scene-format.md stream and every attempt is reproducible on its own.
 """
 from __future__ import annotations
 

@@ -38,7 +38,7 @@ def test_look_at_is_opencv_and_matches_mitsuba_frame():
     assert np.allclose(w2c[:3, :3] @ [0, 0, -1], [0, 0, 1])         # looking down: world -z is camera forward
     assert np.isclose(np.linalg.det(w2c[:3, :3]), 1.0)
     to_world = mitsuba_to_world(w2c)
-    assert np.allclose(np.diag([-1, -1, 1, 1]) @ invert_rigid(to_world), w2c)   # DESIGN.md relation
+    assert np.allclose(np.diag([-1, -1, 1, 1]) @ invert_rigid(to_world), w2c)   # docs/scene-format.md relation
     K = intrinsics(640, 480, 90.0)
     assert np.isclose(K[0, 0], 320.0) and K[0, 2] == 319.5 and K[1, 2] == 239.5
 

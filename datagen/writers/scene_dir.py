@@ -1,4 +1,5 @@
-"""The scene directory (DESIGN.md layout), written into a temp dir and renamed: it appears complete or not at all."""
+"""The scene directory (layout: docs/scene-format.md), written into a temp dir and renamed: it appears complete or
+not at all."""
 from __future__ import annotations
 
 import json
@@ -74,7 +75,7 @@ def write_classes(out, classes: dict) -> None:
 
 
 def camera_json(camera) -> dict:
-    """camera.json: K, world_to_camera, size; baseline and stereo_pair for stereo views (DESIGN.md)."""
+    """camera.json: K, world_to_camera, size; baseline and stereo_pair for stereo views (docs/scene-format.md)."""
     out = {"K": [list(r) for r in camera.K], "world_to_camera": [list(r) for r in camera.world_to_camera],
            "width": camera.width, "height": camera.height, "fov_x_deg": camera.fov_x_deg}
     if camera.stereo_pair is not None:
