@@ -121,3 +121,11 @@ def test_no_product_file_names_the_test_material():
     offenders = [f for f in tracked if not f.startswith("tests/") and (ROOT / f).is_file()
                  and (ROOT / f).suffix not in (".hdr", ".png", ".exr") and "../shared" in (ROOT / f).read_text()]
     assert offenders == [], offenders
+
+
+def test_a_recipe_of_library_scans_says_to_import_them_first(tmp_path):
+    from datagen.assets import AssetError, load_catalog
+
+    with pytest.raises(AssetError, match=r"objects\.pool\[0\]: no asset matches 'origin:library': the asset library "
+                                         r".* holds no asset yet; import scans into it first"):
+        load_catalog(tmp_path).resolve_pool(("origin:library",))

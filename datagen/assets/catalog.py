@@ -50,6 +50,10 @@ class Catalog:
                 found = [a for a, e in self.entries.items() if e.origin == name.split(":", 1)[1]]
             else:
                 found = [name] if name in self.entries else []
+            if not found and name == "origin:library":
+                raise AssetError(f"{where}[{k}]: no asset matches {name!r}: the asset library {self.library} holds "
+                                 "no asset yet; import scans into it first (`datagen assets import FILES` or "
+                                 "`--manifest TABLE.tsv`; docs/assets.md)")
             if not found:
                 raise AssetError(f"{where}[{k}]: no asset matches {name!r}; categories: {', '.join(self.categories())}; "
                                  f"{len(self.entries)} ids (see `datagen assets list`)")
