@@ -1,0 +1,24 @@
+"""Outputs for a fixed seed are byte-identical to the stored digests (tests/golden/outputs.json): every file of
+scenes 0 and 1 of the tote and shelf recipes, rendered in a fresh process with one renderer thread."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
+
+
+@pytest.mark.slow
+def test_fixed_seed_outputs_are_byte_identical(tmp_path):
+    stored = json.loads((GOLDEN / "outputs.json").read_text())
+    run = subprocess.run([sys.executable, str(GOLDEN / "render_golden.py"), str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr[-3000:]
+    now = json.loads(run.stdout)
+    if now["variant"] != stored["variant"]:
+        pytest.skip(f"golden digests were made with {stored['variant']}, this machine renders with {now['variant']}")
+    changed = sorted(k for k in stored["files"].keys() | now["files"].keys()
+                     if stored["files"].get(k) != now["files"].get(k))
+    assert not changed, f"{len(changed)} file(s) differ from the golden set: {changed[:20]}"
