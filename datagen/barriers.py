@@ -8,10 +8,10 @@ import numpy as np
 
 import trimesh
 
-from .assets import Part
-from .packaging import as_part, package_mesh
-from .spec import BarrierSpec, SceneSpec
-from .transforms import apply
+from datagen.assets import Part
+from datagen.packaging import as_part, package_mesh
+from datagen.spec import BarrierSpec, SceneSpec
+from datagen.transforms import apply
 
 PACKAGING_KINDS = ("soft_wrap", "hard_shell", "card")   # shapes made around an item (physics collides them)
 BAND_SEGMENTS = 64          # quads along a band: smooth sag and twist at 2448 px across a bay
@@ -47,7 +47,7 @@ def band_part(params: dict) -> Part:
 
 def packaging_local(barrier: BarrierSpec, spec: SceneSpec, catalog) -> trimesh.Trimesh:
     """A packaging barrier's surface in its item's object coordinates."""
-    from .geometry import object_geometry
+    from datagen.geometry import object_geometry
 
     item = next(o for o in spec.objects if o.instance_id == barrier.item_id)
     return package_mesh(barrier.kind, object_geometry(item, catalog).vertices, barrier.params)
@@ -60,7 +60,7 @@ def barrier_part(barrier: BarrierSpec, spec: SceneSpec, catalog) -> Part:
         return band_part(barrier.params)
     item = next(o for o in spec.objects if o.instance_id == barrier.item_id)
     if barrier.kind == "asset_part":
-        from .geometry import object_geometry
+        from datagen.geometry import object_geometry
 
         part = object_geometry(item, catalog).parts[barrier.params["part"]]
         pose = np.asarray(item.pose, dtype=np.float64)

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import click
 
-from . import __version__
-from .cli_assets import LIBRARY_OPTION, assets
-from .cli_check import stats, verify
-from .cli_export import export
-from .cli_materials import materials
-from .cli_report import report
+from datagen import __version__
+from datagen.cli_assets import LIBRARY_OPTION, assets
+from datagen.cli_check import stats, verify
+from datagen.cli_export import export
+from datagen.cli_materials import materials
+from datagen.cli_report import report
 
 
 def _resolution(ctx, param, value):
@@ -39,7 +39,7 @@ def _out_path_or_url(ctx, param, value):
 
 
 def _setup_backend(variant: str | None):
-    from . import backend
+    from datagen import backend
 
     try:
         return backend.activate(variant)
@@ -84,10 +84,10 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
            executor, ray_address, cpus_per_task, max_retries, no_progress, library):
     """Generate scenes 0..SCENES-1 of RECIPE (or one shard of them) into OUT/scenes/; complete scenes are skipped
     (resume). OUT/runs/*.jsonl logs every scene; `datagen report OUT` sums them up."""
-    from .assets import AssetError, load_catalog
-    from .executor_ray import RayOptions, ray_available
-    from .executors import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
-    from .recipe import RecipeError, load_recipe
+    from datagen.assets import AssetError, load_catalog
+    from datagen.executor_ray import RayOptions, ray_available
+    from datagen.executors import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
+    from datagen.recipe import RecipeError, load_recipe
 
     if executor == "ray" and not ray_available():
         raise click.UsageError("--executor ray needs Ray: pip install 'datagen[ray]'")
@@ -139,11 +139,11 @@ def rerender(scene_json, out, variant, library):
     """Re-render one scene exactly from its scene.json into OUT/scenes/."""
     from pydantic import ValidationError
 
-    from .assets import AssetError, load_catalog
-    from .pipeline import render_spec
-    from .validation import format_errors
-    from .spec import SceneSpec
-    from .writers.scene_dir import write_scene
+    from datagen.assets import AssetError, load_catalog
+    from datagen.pipeline import render_spec
+    from datagen.validation import format_errors
+    from datagen.spec import SceneSpec
+    from datagen.writers.scene_dir import write_scene
 
     try:
         spec = SceneSpec.from_json(scene_json.read_text())
@@ -169,7 +169,7 @@ def rerender(scene_json, out, variant, library):
 @click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
 def preview(directory):
     """Write a contact sheet per scene to DIR/previews/{index}.png (RGB, depth, instance, material)."""
-    from .preview import write_previews
+    from datagen.preview import write_previews
 
     paths = write_previews(directory)
     click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")
@@ -204,8 +204,8 @@ def shard(directories, out, samples_per_shard, max_shard_size, unit, split, spli
     start with each dataset's folder name), plus OUT/index.json."""
     from tqdm import tqdm
 
-    from .cli_export import _fractions
-    from .shards import ShardError, shard_dataset
+    from datagen.cli_export import _fractions
+    from datagen.shards import ShardError, shard_dataset
 
     fractions = _fractions(None, None, split)
     if samples_per_shard is None and max_shard_size is None:

@@ -15,7 +15,7 @@ LIBRARY_OPTION = click.option("--library", type=click.Path(file_okay=False, path
 
 def _mesh_files(paths: tuple[Path, ...]) -> list[Path]:
     """Files as given; folders searched for mesh files, leaving out existing collision meshes."""
-    from .assets.meshread import MESH_SUFFIXES
+    from datagen.assets.meshread import MESH_SUFFIXES
 
     files = []
     for p in paths:
@@ -61,10 +61,10 @@ def import_(paths, manifest, asset_id, category, units, up, license_, material_c
     """Import mesh files (OBJ, PLY, STL, GLB/glTF, OFF) or folders of them into the asset library."""
     from pydantic import ValidationError
 
-    from .assets import AssetError, library_dir
-    from .assets.entry import ImportOptions
-    from .assets.importer import import_file, material_hint
-    from .assets.manifest import read_manifest
+    from datagen.assets import AssetError, library_dir
+    from datagen.assets.entry import ImportOptions
+    from datagen.assets.importer import import_file, material_hint
+    from datagen.assets.manifest import read_manifest
 
     base = dict(category=category, units=units, up=up, license=license_, material_class=material_class,
                 tags=tuple(tags), triangle_budget=triangle_budget, texture_cap=texture_cap, collision=collision,
@@ -105,8 +105,8 @@ def import_(paths, manifest, asset_id, category, units, up, license_, material_c
 @LIBRARY_OPTION
 def list_(library):
     """Every asset recipes can draw from: bundled defaults, primitives and the library."""
-    from .assets import AssetError, load_catalog
-    from .assets.storage import read_entry
+    from datagen.assets import AssetError, load_catalog
+    from datagen.assets.storage import read_entry
 
     try:
         catalog = load_catalog(library)
@@ -132,8 +132,8 @@ def list_(library):
 @click.option("--bundled/--no-bundled", default=False, help="also build and check the bundled defaults")
 def check(library, bundled):
     """Re-validate every library entry; exit status 1 if any has a problem."""
-    from .assets import AssetError, library_dir, load_catalog
-    from .assets.check import check_entry, check_library
+    from datagen.assets import AssetError, library_dir, load_catalog
+    from datagen.assets.check import check_entry, check_library
 
     lib = library_dir(library)
     results = check_library(lib)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from .cli_assets import LIBRARY_OPTION
+from datagen.cli_assets import LIBRARY_OPTION
 
 
 @click.command()
@@ -15,8 +15,8 @@ from .cli_assets import LIBRARY_OPTION
 @LIBRARY_OPTION
 def verify(directory, no_physics, library):
     """Check every scene of DIRECTORY; print each failure; exit 1 if any scene fails."""
-    from .assets import load_catalog
-    from .verify import scene_dirs, verify_scene
+    from datagen.assets import load_catalog
+    from datagen.verify import scene_dirs, verify_scene
 
     scenes = scene_dirs(directory)
     if not scenes:
@@ -40,7 +40,7 @@ def verify(directory, no_physics, library):
               help="where stats.json and stats.png go (default: DIRECTORY)")
 def stats(directory, out):
     """Counts per class, material and barrier type, depth range, pixel shares, histograms (stats.png)."""
-    from .stats import write_stats
+    from datagen.stats import write_stats
 
     result, json_path, png_path = write_stats(directory, out)
     click.echo(f"{result['scenes']} scene(s), {result['views']} view(s); depth {result['depth_range_m'][0]:.3f}-"

@@ -7,7 +7,7 @@ import click
 
 
 def _size(ctx, param, value):
-    from .cli import _resolution
+    from datagen.cli import _resolution
 
     return _resolution(ctx, param, value)
 
@@ -43,7 +43,7 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
     """Multi-view scenes of DIRECTORY -> MVSNet / BlendedMVS layout in OUT (MVSFormer, IterMVS)."""
     from tqdm import tqdm
 
-    from .exporters.mvsnet import ExportError, export_mvsnet
+    from datagen.exporters.mvsnet import ExportError, export_mvsnet
 
     try:
         summary = export_mvsnet(directory, out, size=size, layout=layout, split=split, split_seed=split_seed,
@@ -63,7 +63,7 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
 @click.option("--stride", type=click.IntRange(min=1), default=1, show_default=True, help="keep every N-th pixel")
 def pointcloud(directory, out, stride):
     """One labelled PLY per scene: visible points (depth) and object back surfaces (depth_back) in world frame."""
-    from .exporters.pointcloud import export_pointclouds
+    from datagen.exporters.pointcloud import export_pointclouds
 
     paths = export_pointclouds(directory, out, stride)
     if not paths:
@@ -74,7 +74,7 @@ def pointcloud(directory, out, stride):
 def _report(run, fmt: str, out: Path) -> None:
     """Run an exporter, turn its ExportError into a clean message and print a one-line summary (the exporter
     logs one warning line per skipped scene)."""
-    from .exporters.mvsnet import ExportError
+    from datagen.exporters.mvsnet import ExportError
 
     try:
         summary = run()
@@ -110,7 +110,7 @@ def _split(default: str, what: str = "train,val,test fractions of scenes"):
 @SPLIT_SEED
 def sceneflow(directory, out, crops, cleanpass, split, split_seed):
     """Stereo scenes -> SceneFlow FlyingThings3D layout (RAFT-Stereo root OUT, IGEV root OUT/FlyingThings3D)."""
-    from .exporters.sceneflow import export_sceneflow
+    from datagen.exporters.sceneflow import export_sceneflow
 
     _report(lambda: export_sceneflow(directory, out, crops=crops, cleanpass=cleanpass, split=split,
                                      split_seed=split_seed, progress=_progress("sceneflow")), "sceneflow", out)
@@ -125,7 +125,7 @@ def sceneflow(directory, out, crops, cleanpass, split, split_seed):
 @SPLIT_SEED
 def crestereo(directory, out, crops, nobarrier, split, split_seed):
     """Stereo scenes -> CREStereo's flat layout: *_left.jpg, *_right.jpg, *_left.disp.png, *_right.disp.png."""
-    from .exporters.crestereo import export_crestereo
+    from datagen.exporters.crestereo import export_crestereo
 
     _report(lambda: export_crestereo(directory, out, crops=crops, nobarrier=nobarrier, split=split,
                                      split_seed=split_seed, progress=_progress("crestereo")), "crestereo", out)
@@ -140,7 +140,7 @@ def crestereo(directory, out, crops, nobarrier, split, split_seed):
 @SPLIT_SEED
 def bop(directory, out, obj_ids, split, split_seed):
     """Scenes -> BOP 6D-pose format (items only, mm; depth_scale 0.1), models from the asset catalog."""
-    from .exporters.bop import export_bop
+    from datagen.exporters.bop import export_bop
 
     _report(lambda: export_bop(directory, out, obj_ids=obj_ids, split=split, split_seed=split_seed,
                                progress=_progress("bop")), "bop", out)
@@ -154,7 +154,7 @@ def bop(directory, out, obj_ids, split, split_seed):
 @SPLIT_SEED
 def mono(directory, out, nobarrier, split, split_seed):
     """Every view -> rgb.png, depth.npy (m), valid.png for monocular depth."""
-    from .exporters.mono import export_mono
+    from datagen.exporters.mono import export_mono
 
     _report(lambda: export_mono(directory, out, nobarrier=nobarrier, split=split, split_seed=split_seed,
                                 progress=_progress("mono")), "mono", out)
@@ -174,7 +174,7 @@ def mono(directory, out, nobarrier, split, split_seed):
 @SPLIT_SEED
 def completion(directory, out, density, pattern, line_step, seed, split, split_seed):
     """Every view -> rgb.png, depth_gt.npy and sparse depth seeds (seeds.npy, sparse_depth.npy/.png)."""
-    from .exporters.completion import export_completion
+    from datagen.exporters.completion import export_completion
 
     _report(lambda: export_completion(directory, out, density=density, pattern=pattern, line_step=line_step,
                                       seed=seed, split=split, split_seed=split_seed,

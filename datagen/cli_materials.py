@@ -14,7 +14,7 @@ def materials() -> None:
 @materials.command("list")
 def list_families():
     """Every family with its class and variants."""
-    from .material_families import family_names, load_family
+    from datagen.material_families import family_names, load_family
 
     for name in family_names():
         try:
@@ -37,9 +37,9 @@ def list_families():
 @click.option("--variant-backend", "backend_variant", default=None, help="Mitsuba variant (default: best available)")
 def sample(name, variant, count, out, seed, size, spp, textureless, backend_variant):
     """Render COUNT materials of a family on spheres into OUT/<family>.png, with their parameters in .json."""
-    from .cli import _setup_backend
-    from .material_families import load_family
-    from .swatches import write_sheet
+    from datagen.cli import _setup_backend
+    from datagen.material_families import load_family
+    from datagen.swatches import write_sheet
 
     try:
         family = load_family(name)

@@ -6,8 +6,8 @@ from dataclasses import fields, replace
 
 import numpy as np
 
-from .sample import ViewSample
-from .spec import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, ObjectSpec
+from datagen.sample import ViewSample
+from datagen.spec import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, ObjectSpec
 
 
 def opening_corners(container: ContainerSpec) -> np.ndarray:

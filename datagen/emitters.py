@@ -11,9 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import spectra
-from .spec import EmissionSpec, EnvironmentSpec, PanelLightSpec, RenderSpec
-from .textures import environment_image
+from datagen import spectra
+from datagen.spec import EmissionSpec, EnvironmentSpec, PanelLightSpec, RenderSpec
+from datagen.textures import environment_image
 
 
 def is_spectral() -> bool:

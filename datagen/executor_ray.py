@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
 
-from .assets import Catalog
-from .pipeline import Outcome
-from .recipe import Recipe
+from datagen.assets import Catalog
+from datagen.pipeline import Outcome
+from datagen.recipe import Recipe
 
 log = logging.getLogger("datagen.executors")
 
@@ -43,7 +43,7 @@ def _prepare_worker(variant: str) -> None:
     """Once per Ray worker process: the Mitsuba variant (a fresh worker starts bare, as a spawned one does), and
     out of the terminal's process group. Mitsuba ends a render early on SIGINT and returns the partial image, so
     a Ctrl-C meant for the driver must not reach a worker of a Ray this machine started."""
-    from . import backend
+    from datagen import backend
 
     try:
         os.setpgrp()
@@ -57,7 +57,7 @@ def _ray_scene(recipe: Recipe, seed: int, out: str, recipe_hash: str, library: P
     """One Ray task, run in a Ray worker process: the backend once per process, then the scene as a pool task."""
     import drjit
 
-    from .executors import _worker_scene
+    from datagen.executors import _worker_scene
 
     _prepare_worker(variant)
     drjit.set_thread_count(threads)

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from .assets import Catalog, Part, primitive_part
-from .assets.collision import reduced_hull
-from .assets.primitives import box_uv
-from .assets.inertia import MassProperties, mass_properties
-from .spec import ObjectSpec, Primitive
+from datagen.assets import Catalog, Part, primitive_part
+from datagen.assets.collision import reduced_hull
+from datagen.assets.primitives import box_uv
+from datagen.assets.inertia import MassProperties, mass_properties
+from datagen.spec import ObjectSpec, Primitive
 
 PRIMITIVE_DENSITY = 400.0   # kg/m^3 for analytic primitives (no category table entry needed)
 
@@ -87,7 +87,7 @@ def _primitive_geometry(p: Primitive) -> ObjectGeometry:
         boxes = tuple(Box(tuple(c), tuple(h)) for c, h in p.boxes)
         return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)
     if p.type == "sdf":
-        from .sdf_model import read_sdf
+        from datagen.sdf_model import read_sdf
 
         model = read_sdf(p.path)
         return ObjectGeometry(model.parts, (None,) * len(model.parts), boxes=model.boxes)
@@ -111,7 +111,7 @@ def object_geometry(obj: ObjectSpec, catalog: Catalog) -> ObjectGeometry:
         return primitive_geometry(obj.primitive)
     stored = catalog.stored(obj.asset_id)
     if obj.asset_key is not None and stored.entry.import_key != obj.asset_key:
-        from .assets import AssetError
+        from datagen.assets import AssetError
 
         raise AssetError(f"scene object {obj.instance_id}: asset {obj.asset_id!r} in {stored.folder} was re-imported "
                          f"since this scene was made (import key {stored.entry.import_key} != {obj.asset_key})")

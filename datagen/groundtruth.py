@@ -5,9 +5,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cameras import pixel_rays
-from .render import LoadedScene
-from .spec import CameraSpec
+from datagen.cameras import pixel_rays
+from datagen.render import LoadedScene
+from datagen.spec import CameraSpec
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from typing import Iterable, Iterator
 import numpy as np
 from PIL import Image
 
-from .shards import iter_samples
+from datagen.shards import iter_samples
 
 
 def decode(field: str, data: bytes):
@@ -35,7 +35,7 @@ def exr_array(data: bytes) -> np.ndarray:
     """An EXR file's pixels: H x W for one channel, else H x W x C in X Y Z / R G B order."""
     import tempfile
 
-    from .imageio import read_exr
+    from datagen.imageio import read_exr
 
     with tempfile.NamedTemporaryFile(suffix=".exr") as f:   # OpenEXR reads files, not buffers
         f.write(data)

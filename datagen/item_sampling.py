@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .assets import Catalog
-from .material_families import sample_family
-from .materials import CLASS_PRESETS, asset_material
-from .recipe import Recipe
-from .spec import BarrierSpec, MaterialSpec, ObjectSpec, Primitive
+from datagen.assets import Catalog
+from datagen.material_families import sample_family
+from datagen.materials import CLASS_PRESETS, asset_material
+from datagen.recipe import Recipe
+from datagen.spec import BarrierSpec, MaterialSpec, ObjectSpec, Primitive
 
 
 def item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng: np.random.Generator):

@@ -23,12 +23,12 @@ from typing import Iterator
 
 import numpy as np
 
-from .assets import Catalog, Part
-from .assets.storage import read_entry
-from .material_families import DIELECTRICS, COLOUR_KEY, EXT_IOR, FamilyCfg, VariantCfg, values_of
-from .materials import ASSET, CLASS_PRESETS, TEXTURE, diffuse, to_mitsuba
-from .recipe import Recipe
-from .spec import BumpSpec, MaterialSpec, TextureSpec
+from datagen.assets import Catalog, Part
+from datagen.assets.storage import read_entry
+from datagen.material_families import DIELECTRICS, COLOUR_KEY, EXT_IOR, FamilyCfg, VariantCfg, values_of
+from datagen.materials import ASSET, CLASS_PRESETS, TEXTURE, diffuse, to_mitsuba
+from datagen.recipe import Recipe
+from datagen.spec import BumpSpec, MaterialSpec, TextureSpec
 
 log = logging.getLogger(__name__)
 GREY = [0.5, 0.5, 0.5]
@@ -157,7 +157,7 @@ def _shapes(bsdf: dict):
     like a BSDF's."""
     import mitsuba as mi
 
-    from .mitsuba_scene import mesh_object
+    from datagen.mitsuba_scene import mesh_object
 
     scene = {"type": "scene", "sphere": {"type": "sphere", "bsdf": bsdf}, "rectangle": {"type": "rectangle", "bsdf": bsdf}}
     triangle = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .recipe import EmitterCfg, LightingCfg, hdri_files
-from .spec import EmissionSpec, EnvironmentSpec, LightsSpec, PanelLightSpec, SphereLightSpec
+from datagen.recipe import EmitterCfg, LightingCfg, hdri_files
+from datagen.spec import EmissionSpec, EnvironmentSpec, LightsSpec, PanelLightSpec, SphereLightSpec
 
 
 def _pick(value, rng: np.random.Generator):

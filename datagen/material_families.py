@@ -14,11 +14,11 @@ import numpy as np
 import yaml
 from pydantic import BeforeValidator, Field, ValidationError, field_validator, model_validator
 
-from .distributions import Choice, Constant, Dist, Frozen, check_dist, parse_dist
-from .resources import MATERIALS_DIR
-from .spec import BumpSpec, MaterialSpec, TextureSpec
-from .textures import TEXTURE_KINDS
-from .validation import format_errors
+from datagen.distributions import Choice, Constant, Dist, Frozen, check_dist, parse_dist
+from datagen.resources import MATERIALS_DIR
+from datagen.spec import BumpSpec, MaterialSpec, TextureSpec
+from datagen.textures import TEXTURE_KINDS
+from datagen.validation import format_errors
 
 CLASS_IDS = {"diffuse": 1, "specular": 2, "transparent": 3, "soft_plastic": 4, "hard_plastic": 5}
 # Mitsuba's measured spectral IOR presets offered to families (Ni_palik stands in for steel: Mitsuba has no Fe)

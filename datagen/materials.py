@@ -12,11 +12,11 @@ from typing import Any
 
 import numpy as np
 
-from .assets import Part
-from .material_families import EXT_IOR, TEXTURELESS_ALBEDO
-from . import spectra
-from .spec import BumpSpec, MaterialSpec, TextureSpec
-from .textures import height_map, normal_map, srgb_to_linear, texture_image
+from datagen.assets import Part
+from datagen.material_families import EXT_IOR, TEXTURELESS_ALBEDO
+from datagen import spectra
+from datagen.spec import BumpSpec, MaterialSpec, TextureSpec
+from datagen.textures import height_map, normal_map, srgb_to_linear, texture_image
 
 ASSET = "asset"
 TEXTURE = "texture"
@@ -107,7 +107,7 @@ def _conductor(bsdf: dict) -> dict:
     """A measured metal as eta and k on spectra.WAVELENGTHS, which every metal shares: Mitsuba's own `material`
     spectra have each metal's wavelength count, a constant of the render kernel (kernel_palette.py). RGB
     variants keep the name (Mitsuba turns it into RGB). Only conductors take a `material`."""
-    from .emitters import is_spectral
+    from datagen.emitters import is_spectral
 
     if "material" not in bsdf or not is_spectral():
         return bsdf
@@ -127,7 +127,7 @@ def to_mitsuba(material: MaterialSpec, part: Part | None = None, texture: Path |
 def _with_plugins(node):
     if not isinstance(node, dict):
         return node
-    from .bsdfs import plugin_name
+    from datagen.bsdfs import plugin_name
 
     return {k: plugin_name(v) if k == "type" else _with_plugins(v) for k, v in node.items()}
 

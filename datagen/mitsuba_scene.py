@@ -4,15 +4,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 import numpy as np
 
-from .assets import Catalog, Part
-from .barriers import barrier_part
-from .cameras import mitsuba_to_world
-from .geometry import object_geometry
-from .emitters import emission_dict, environment_dict, film_dict, panel_dict
-from .materials import part_class, to_mitsuba
-from .spec import CameraSpec, RenderSpec, SceneSpec
-from .textures import srgb_to_linear
-from .transforms import apply
+from datagen.assets import Catalog, Part
+from datagen.barriers import barrier_part
+from datagen.cameras import mitsuba_to_world
+from datagen.geometry import object_geometry
+from datagen.emitters import emission_dict, environment_dict, film_dict, panel_dict
+from datagen.materials import part_class, to_mitsuba
+from datagen.spec import CameraSpec, RenderSpec, SceneSpec
+from datagen.textures import srgb_to_linear
+from datagen.transforms import apply
 
 
 @dataclass(frozen=True)
@@ -177,7 +177,7 @@ def integrator_dict(spec: SceneSpec, scene: dict) -> dict:
     if name == "auto":
         name = "datagen_path" if has_thin_sheets(scene) else "path"
     if name == "datagen_path":
-        from .integrator import register
+        from datagen.integrator import register
 
         register()
     return {"type": name, "max_depth": spec.render.max_depth, "rr_depth": 8}

@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 import trimesh
 
-from .assets import Part
+from datagen.assets import Part
 
 SEAL_THICKNESS = 0.0015     # m: a sealed bag end is this thin
 SHELL_SUBDIVISIONS = 4      # icosphere levels of the rounded box (2562 vertices per surface)
@@ -118,7 +118,7 @@ def as_part(mesh: trimesh.Trimesh, name: str, smooth: bool = True) -> Part:
     normals = np.array(mesh.vertex_normals, dtype=np.float64)
     normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
-    from .assets.primitives import box_uv
+    from datagen.assets.primitives import box_uv
 
     return Part(name=name, vertices=vertices, faces=np.asarray(mesh.faces, dtype=np.int64),
                 normals=normals.astype(np.float32), uv=box_uv(vertices, normals))

@@ -9,13 +9,13 @@ import numpy as np
 import pybullet as p
 import trimesh
 
-from .assets import Catalog, cache_dir
-from .assets.collision import reduced_hull
-from .geometry import ObjectGeometry, object_geometry, primitive_geometry
-from .recipe import PhysicsCfg
-from .spec import PhysicsRecord, SceneSpec, matrix
-from .transforms import apply, matrix_to_quat, quat_to_matrix, rigid
-from .writers.atomic import atomic_write_text
+from datagen.assets import Catalog, cache_dir
+from datagen.assets.collision import reduced_hull
+from datagen.geometry import ObjectGeometry, object_geometry, primitive_geometry
+from datagen.recipe import PhysicsCfg
+from datagen.spec import PhysicsRecord, SceneSpec, matrix
+from datagen.transforms import apply, matrix_to_quat, quat_to_matrix, rigid
+from datagen.writers.atomic import atomic_write_text
 
 
 class SceneRejected(RuntimeError):
@@ -52,7 +52,7 @@ def collider(geo: ObjectGeometry) -> Collider:
 def packaged(c: Collider, obj, spec: SceneSpec, catalog: Catalog) -> Collider:
     """A wrapped item collides as its packaging (film or shell and card, the outermost surface), with the item's
     own mass: the package lies on the table and the item rests inside it."""
-    from .barriers import PACKAGING_KINDS, packaging_local
+    from datagen.barriers import PACKAGING_KINDS, packaging_local
 
     wraps = [packaging_local(b, spec, catalog) for b in spec.barriers
              if b.item_id == obj.instance_id and b.kind in PACKAGING_KINDS]
@@ -199,7 +199,7 @@ LIFT_CLEARANCE = 1e-4      # m a lifted package keeps above the surface it rests
 def lift_packages(spec: SceneSpec, catalog: Catalog) -> tuple:
     """Objects with each packaged item (and its packaging objects) raised out of the static surface beneath it:
     Bullet lets resting contacts sink a fraction of a millimetre, but a film or shell must not enter the table."""
-    from .barriers import PACKAGING_KINDS, barrier_part
+    from datagen.barriers import PACKAGING_KINDS, barrier_part
 
     lifts = {}
     for item in spec.items():

@@ -8,17 +8,17 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import kernel_palette
-from .assets import Catalog
-from .groundtruth import cast
-from .physics import settle
-from .recipe import Recipe
-from .render import load, render_views
-from .sample import Sample, ViewSample
-from .sampling import sample_scene
-from .sensor_depth import sensor_depth
-from .spec import SceneSpec
-from .writers.scene_dir import write_scene
+from datagen import kernel_palette
+from datagen.assets import Catalog
+from datagen.groundtruth import cast
+from datagen.physics import settle
+from datagen.recipe import Recipe
+from datagen.render import load, render_views
+from datagen.sample import Sample, ViewSample
+from datagen.sampling import sample_scene
+from datagen.sensor_depth import sensor_depth
+from datagen.spec import SceneSpec
+from datagen.writers.scene_dir import write_scene
 
 log = logging.getLogger("datagen.pipeline")
 

@@ -11,10 +11,10 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import AfterValidator, BeforeValidator, Field, ValidationError, field_validator, model_validator
 
-from . import spectra
-from .distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
-from .material_families import FamilyCfg, load_family
-from .validation import format_errors
+from datagen import spectra
+from datagen.distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
+from datagen.material_families import FamilyCfg, load_family
+from datagen.validation import format_errors
 
 HDRI_SUFFIXES = (".hdr", ".exr")
 
@@ -492,7 +492,7 @@ def load_recipe(path: str | Path) -> Recipe:
         if not Path(model).is_file():
             raise RecipeError(f"{path}: shelf.model: no SDF file at {model!r} ({Path(model).resolve()}); expected "
                               "'procedural' or the path of a static SDF shelf model")
-        from .sdf_model import read_sdf
+        from datagen.sdf_model import read_sdf
 
         try:
             read_sdf(model)

@@ -5,9 +5,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assets import Catalog
-from .mitsuba_scene import Label, build_scene_dict, without_barriers
-from .spec import SceneSpec
+from datagen.assets import Catalog
+from datagen.mitsuba_scene import Label, build_scene_dict, without_barriers
+from datagen.spec import SceneSpec
 
 
 @dataclass

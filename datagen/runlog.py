@@ -15,8 +15,8 @@ import uuid
 from dataclasses import asdict
 from pathlib import Path
 
-from .destination import SyncedFile, is_url
-from .pipeline import Outcome
+from datagen.destination import SyncedFile, is_url
+from datagen.pipeline import Outcome
 
 
 class RunLog:

@@ -5,9 +5,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .groundtruth import GroundTruth
-from .sensor_depth import SensorDepth
-from .spec import CameraSpec, SceneSpec
+from datagen.groundtruth import GroundTruth
+from datagen.sensor_depth import SensorDepth
+from datagen.spec import CameraSpec, SceneSpec
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .imageio import read_exr, read_png
+from datagen.imageio import read_exr, read_png
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,9 @@ import numpy as np
 import trimesh
 
 
-from .assets import Part
-from .assets.primitives import CREASE_DEG, box_uv
-from .geometry import Box
+from datagen.assets import Part
+from datagen.assets.primitives import CREASE_DEG, box_uv
+from datagen.geometry import Box
 
 DEFAULT_COLOR = (0.7, 0.7, 0.7)
 SNAP_TOL = 2e-3   # rad; files write 1.5707 for pi/2, which would tilt a 2 m box by 0.2 mm and break axis alignment

@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assets import Catalog
-from .cameras import mitsuba_to_world
-from .mitsuba_scene import build_scene_dict, sensor_dict
-from .spectra import SRGB_LUMINANCE
-from .spec import ActiveStereoSpec, CameraSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec
+from datagen.assets import Catalog
+from datagen.cameras import mitsuba_to_world
+from datagen.mitsuba_scene import build_scene_dict, sensor_dict
+from datagen.spectra import SRGB_LUMINANCE
+from datagen.spec import ActiveStereoSpec, CameraSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec
 
 EMITTER_KEYS = ("environment", "light")
 

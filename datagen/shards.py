@@ -20,10 +20,10 @@ from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
-from .exporters.mvsnet import split_scans
-from .imageio import read_exr
-from .scene_reader import complete_scenes
-from .writers.atomic import atomic_write_text
+from datagen.exporters.mvsnet import split_scans
+from datagen.imageio import read_exr
+from datagen.scene_reader import complete_scenes
+from datagen.writers.atomic import atomic_write_text
 
 log = logging.getLogger("datagen.shards")
 

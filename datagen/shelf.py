@@ -10,15 +10,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assets import Catalog
-from .camera_poses import single_or_stereo
-from .cameras import look_at, roll
-from .crops import shelf_crops
-from .item_sampling import half_extents, item_material, item_shape, item_volume, pick
-from .materials import diffuse
-from .recipe import BinsCfg, Recipe
-from .spec import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, MaterialSpec, ObjectSpec, Primitive, matrix
-from .transforms import quat_to_matrix, random_quaternion, rigid, rot_z
+from datagen.assets import Catalog
+from datagen.camera_poses import single_or_stereo
+from datagen.cameras import look_at, roll
+from datagen.crops import shelf_crops
+from datagen.item_sampling import half_extents, item_material, item_shape, item_volume, pick
+from datagen.materials import diffuse
+from datagen.recipe import BinsCfg, Recipe
+from datagen.spec import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, MaterialSpec, ObjectSpec, Primitive, matrix
+from datagen.transforms import quat_to_matrix, random_quaternion, rigid, rot_z
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
 REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint
@@ -113,7 +113,7 @@ def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generat
 
 def model_shelf(recipe: Recipe, catalog: Catalog, mats: np.random.Generator, first_id: int):
     """A static shelf model (SDF): its boxes collide, its mesh renders, its compartments come from its boards."""
-    from .sdf_model import read_sdf, shelf_cells
+    from datagen.sdf_model import read_sdf, shelf_cells
 
     model = read_sdf(recipe.shelf.model)
     lo = np.min([np.asarray(b.centre) - b.half for b in model.boxes], axis=0)

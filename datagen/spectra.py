@@ -11,7 +11,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .resources import MATERIALS_DIR, read_yaml
+from datagen.resources import MATERIALS_DIR, read_yaml
 
 WAVELENGTHS = np.arange(360.0, 831.0, 5.0)      # nm, Mitsuba's MI_CIE_MIN .. MI_CIE_MAX
 STEP = 5.0

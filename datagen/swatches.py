@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from .emitters import emission_dict, environment_dict
-from .material_families import FamilyCfg, sample_family
-from .materials import to_mitsuba
-from .render import to_srgb8
-from .spec import EmissionSpec, EnvironmentSpec, MaterialSpec, TextureSpec
-from .writers.atomic import atomic_write_bytes
+from datagen.emitters import emission_dict, environment_dict
+from datagen.material_families import FamilyCfg, sample_family
+from datagen.materials import to_mitsuba
+from datagen.render import to_srgb8
+from datagen.spec import EmissionSpec, EnvironmentSpec, MaterialSpec, TextureSpec
+from datagen.writers.atomic import atomic_write_bytes
 
 SPHERE_RADIUS = 0.1
 # a fixed, neutral stage: a studio environment, a 5000 K bulb, a grey-and-white checkered floor

@@ -8,16 +8,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assets import Catalog
-from .camera_poses import single_or_stereo
-from .cameras import look_at
-from .geometry import primitive_geometry
-from .item_sampling import item_material, item_shape, pick, spawn_points
-from .materials import diffuse
-from .packaging import package_mesh
-from .recipe import HardShellCfg, Recipe, SoftWrapCfg
-from .spec import BarrierSpec, CameraSpec, MaterialSpec, ObjectSpec, Primitive, matrix
-from .transforms import quat_to_matrix, random_quaternion, rigid
+from datagen.assets import Catalog
+from datagen.camera_poses import single_or_stereo
+from datagen.cameras import look_at
+from datagen.geometry import primitive_geometry
+from datagen.item_sampling import item_material, item_shape, pick, spawn_points
+from datagen.materials import diffuse
+from datagen.packaging import package_mesh
+from datagen.recipe import HardShellCfg, Recipe, SoftWrapCfg
+from datagen.spec import BarrierSpec, CameraSpec, MaterialSpec, ObjectSpec, Primitive, matrix
+from datagen.transforms import quat_to_matrix, random_quaternion, rigid
 
 TOP_THICKNESS = 0.03        # m, table top slab
 LEG = 0.045                 # m, square legs and conveyor rails

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from .distributions import Frozen
+from datagen.distributions import Frozen
 
 
 def _allowed_keys(model: type[Frozen], loc: tuple) -> list[str] | None:

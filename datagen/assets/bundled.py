@@ -10,11 +10,11 @@ import hashlib
 import json
 from pathlib import Path
 
-from .catalog import PRIMITIVES, CatalogItem
-from .entry import ImportOptions
-from .errors import AssetError
-from .importer import import_file, import_source
-from .storage import cache_dir
+from datagen.assets.catalog import PRIMITIVES, CatalogItem
+from datagen.assets.entry import ImportOptions
+from datagen.assets.errors import AssetError
+from datagen.assets.importer import import_file, import_source
+from datagen.assets.storage import cache_dir
 
 PYBULLET_LICENSE = "zlib (pybullet_data, Bullet Physics)"
 GENERATED_LICENSE = "CC0-1.0 (procedural, datagen)"
@@ -46,7 +46,7 @@ def _build_pybullet(asset_id: str, rel: str, options: ImportOptions) -> None:
 
 
 def _build_generated(asset_id: str, kind: str, params: dict, options: ImportOptions) -> None:
-    from . import generators
+    from datagen.assets import generators
 
     seed = int(hashlib.sha256(asset_id.encode()).hexdigest()[:8], 16)   # stable per id, independent of order
     description = json.dumps([kind, params, seed, getattr(generators, "VERSION", "1")], sort_keys=True)
@@ -84,7 +84,7 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
             items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
                                           materialise=build)
         elif source == "generated":
-            from .generators import DEFAULT_ITEMS, GENERATORS
+            from datagen.assets.generators import DEFAULT_ITEMS, GENERATORS
 
             if "item" in e:
                 if e["item"] not in DEFAULT_ITEMS:

@@ -9,8 +9,8 @@ from typing import Callable
 
 import yaml
 
-from .errors import AssetError
-from .storage import ENTRY_FILE, StoredAsset, library_dir, load_stored, read_entry
+from datagen.assets.errors import AssetError
+from datagen.assets.storage import ENTRY_FILE, StoredAsset, library_dir, load_stored, read_entry
 
 log = logging.getLogger("datagen.assets")
 
@@ -88,7 +88,7 @@ class Catalog:
 
 
 def _bundled_items(path: Path) -> dict[str, CatalogItem]:
-    from .bundled import bundled_items
+    from datagen.assets.bundled import bundled_items
 
     try:
         data = yaml.safe_load(path.read_text()) or {}

@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from .errors import AssetError
-from .storage import ENTRY_FILE, _load, read_entry
+from datagen.assets.errors import AssetError
+from datagen.assets.storage import ENTRY_FILE, _load, read_entry
 
 
 def check_entry(folder: Path) -> list[str]:

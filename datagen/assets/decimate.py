@@ -5,8 +5,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .parts import Part
-from .repair import WELD_DECIMALS, position_index
+from datagen.assets.parts import Part
+from datagen.assets.repair import WELD_DECIMALS, position_index
 
 
 def decimate_part(part: Part, target_faces: int) -> Part:

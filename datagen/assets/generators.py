@@ -13,7 +13,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .parts import Part
+from datagen.assets.parts import Part
 
 VERSION = "1"          # bump when any generator's output changes, so cached imports are rebuilt
 TEXTURE_SIZE = 512

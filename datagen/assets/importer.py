@@ -12,17 +12,17 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from .collision import convex_hulls
-from .decimate import decimate_part
-from .entry import MATERIAL_CLASS_NAMES, AssetEntry, ImportOptions, MassRecord, PartRecord
-from .errors import AssetError
-from .inertia import density_for, mass_properties
-from .meshread import read_parts
-from .mtl import referenced_files, safe_name
-from .parts import Part
-from .repair import fix_normals, position_index, repair_part, topology_report
-from .storage import ENTRY_FILE, cache_dir, read_entry, write_entry
-from .units import UNIT_SCALE, detect_units, up_rotation
+from datagen.assets.collision import convex_hulls
+from datagen.assets.decimate import decimate_part
+from datagen.assets.entry import MATERIAL_CLASS_NAMES, AssetEntry, ImportOptions, MassRecord, PartRecord
+from datagen.assets.errors import AssetError
+from datagen.assets.inertia import density_for, mass_properties
+from datagen.assets.meshread import read_parts
+from datagen.assets.mtl import referenced_files, safe_name
+from datagen.assets.parts import Part
+from datagen.assets.repair import fix_normals, position_index, repair_part, topology_report
+from datagen.assets.storage import ENTRY_FILE, cache_dir, read_entry, write_entry
+from datagen.assets.units import UNIT_SCALE, detect_units, up_rotation
 
 log = logging.getLogger("datagen.assets")
 

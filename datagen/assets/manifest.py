@@ -13,9 +13,9 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import AssetError
-from .meshread import MESH_SUFFIXES
-from .mtl import safe_name
+from datagen.assets.errors import AssetError
+from datagen.assets.meshread import MESH_SUFFIXES
+from datagen.assets.mtl import safe_name
 
 log = logging.getLogger("datagen.assets")
 

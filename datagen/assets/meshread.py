@@ -8,9 +8,9 @@ import numpy as np
 import trimesh
 from PIL import Image
 
-from .errors import AssetError
-from .mtl import MtlMaterial, read_materials
-from .parts import Part
+from datagen.assets.errors import AssetError
+from datagen.assets.mtl import MtlMaterial, read_materials
+from datagen.assets.parts import Part
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".glb", ".gltf", ".off")
 

@@ -6,8 +6,8 @@ import functools
 import numpy as np
 import trimesh
 
-from .errors import AssetError
-from .parts import Part
+from datagen.assets.errors import AssetError
+from datagen.assets.parts import Part
 
 CREASE_DEG = 30.0   # edges sharper than this get split normals (box edges, cylinder rims)
 

@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import trimesh
 
-from .parts import Part
+from datagen.assets.parts import Part
 
 WELD_DECIMALS = 7          # vertices this close (0.1 um in metres, or file units) are one position
 

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .entry import AssetEntry
-from .errors import AssetError
-from .parts import Part
+from datagen.assets.entry import AssetEntry
+from datagen.assets.errors import AssetError
+from datagen.assets.parts import Part
 
 LIBRARY_ENV = "DATAGEN_ASSET_LIBRARY"
 CACHE_ENV = "DATAGEN_CACHE"
@@ -53,7 +53,7 @@ class StoredAsset:
     def physics_hulls(self) -> tuple[np.ndarray, ...]:
         """The hulls PyBullet collides: each cut to PHYSICS_HULL_VERTICES, once per process (stored assets are
         cached). Uniform scaling commutes with the cut, so scaled items need no new one."""
-        from .collision import reduced_hull
+        from datagen.assets.collision import reduced_hull
 
         return tuple(reduced_hull(h) for h in self.hulls)
 

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..imageio import write_png
-from .mvsnet import ExportError
-from .scene_export import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
+from datagen.imageio import write_png
+from datagen.exporters.mvsnet import ExportError
+from datagen.exporters.scene_export import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
 
 PATTERNS = ("uniform", "lines")
 SPLITS = {"train": "train", "val": "val", "test": "test"}

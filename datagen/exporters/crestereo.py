@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from ..imageio import write_png
-from .scene_export import ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb, run_export, stereo_plan
+from datagen.imageio import write_png
+from datagen.exporters.scene_export import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
+    run_export, stereo_plan)
 
 DISP_SCALE = 32            # CREStereo reads cv2.imread(IMREAD_UNCHANGED) / 32
 JPEG_QUALITY = 95

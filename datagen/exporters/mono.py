@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..imageio import write_png
-from .scene_export import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
+from datagen.imageio import write_png
+from datagen.exporters.scene_export import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
 
 SPLITS = {"train": "train", "val": "val", "test": "test"}
 

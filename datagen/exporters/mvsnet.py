@@ -21,11 +21,11 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from ..scene_reader import View, complete_scenes, load_view, scene_json
-from ..writers.atomic import TMP_PREFIX, atomic_write_text
-from .pfm import pfm_bytes
-from .resize import fit
-from .view_selection import pair_scores, pair_txt
+from datagen.scene_reader import View, complete_scenes, load_view, scene_json
+from datagen.writers.atomic import TMP_PREFIX, atomic_write_text
+from datagen.exporters.pfm import pfm_bytes
+from datagen.exporters.resize import fit
+from datagen.exporters.view_selection import pair_scores, pair_txt
 
 NDEPTHS = 192
 DEPTH_MARGIN = 0.01       # depth_min / depth_max sit 1 % outside the view's nearest / farthest valid depth

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..cameras import backproject
-from ..imageio import read_exr, read_png
-from ..scene_reader import complete_scenes, load_view, scene_json
-from ..writers.atomic import atomic_write_bytes
+from datagen.cameras import backproject
+from datagen.imageio import read_exr, read_png
+from datagen.scene_reader import complete_scenes, load_view, scene_json
+from datagen.writers.atomic import atomic_write_bytes
 
 FIELDS = [("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("instance", "<u2"), ("semantic", "<u2"), ("material", "u1"),
           ("view", "u1"), ("visible", "u1")]

@@ -20,10 +20,10 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from ..imageio import read_exr, read_png
-from ..scene_reader import complete_scenes, scene_json
-from ..writers.atomic import TMP_PREFIX
-from .mvsnet import ExportError, split_scans
+from datagen.imageio import read_exr, read_png
+from datagen.scene_reader import complete_scenes, scene_json
+from datagen.writers.atomic import TMP_PREFIX
+from datagen.exporters.mvsnet import ExportError, split_scans
 
 log = logging.getLogger("datagen.export")
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .atomic import atomic_write_text
+from datagen.writers.atomic import atomic_write_text
 
 TEXT = """# datagen dataset
 

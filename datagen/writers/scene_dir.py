@@ -7,11 +7,11 @@ import shutil
 import uuid
 from pathlib import Path
 
-from ..imageio import write_depth, write_disparity, write_normals, write_png, write_rgb_exr
-from ..render import to_srgb8
-from ..sample import Sample, ViewSample
-from .atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
-from .dataset_readme import write_dataset_readme
+from datagen.imageio import write_depth, write_disparity, write_normals, write_png, write_rgb_exr
+from datagen.render import to_srgb8
+from datagen.sample import Sample, ViewSample
+from datagen.writers.atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
+from datagen.writers.dataset_readme import write_dataset_readme
 
 def scene_dir(out: Path, index: int) -> Path:
     return Path(out) / "scenes" / f"{index:06d}"
@@ -54,7 +54,7 @@ def remove_stale_temps(out: Path) -> int:
 
 def write_classes(out, classes: dict) -> None:
     """OUT/classes.json (OUT a path or a URL); a directory must not mix datasets with different class tables."""
-    from .. import destination
+    from datagen import destination
 
     text = json.dumps(classes, indent=1) + "\n"
     if destination.is_url(out):
@@ -117,7 +117,7 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
 def _write_crops(root: Path, sample: Sample) -> None:
     """crops/c{id:03d}/{view}/...: every view of the crop's stereo pair (or its single view) cut to its window,
     plus crop.json (container, window, bands, items, occupancy)."""
-    from ..crops import crop_view
+    from datagen.crops import crop_view
 
     root.mkdir()
     views = {v.camera.name: v for v in sample.views}
