@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from datagen.cameras import intrinsics, stereo_right
-from datagen.recipe import CameraCfg
-from datagen.spec import CameraSpec, matrix
+from datagen.geometry.cameras import intrinsics, stereo_right
+from datagen.recipe.models import CameraCfg
+from datagen.spec.models import CameraSpec, matrix
 
 
 def single_or_stereo(cfg: CameraCfg, rng: np.random.Generator, world_to_camera: np.ndarray) -> tuple[CameraSpec, ...]:

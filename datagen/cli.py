@@ -39,7 +39,7 @@ def _out_path_or_url(ctx, param, value):
 
 
 def _setup_backend(variant: str | None):
-    from datagen import backend
+    from datagen.render import backend
 
     try:
         return backend.activate(variant)
@@ -86,8 +86,14 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
     (resume). OUT/runs/*.jsonl logs every scene; `datagen report OUT` sums them up."""
     from datagen.assets import AssetError, load_catalog
     from datagen.executor_ray import RayOptions, ray_available
-    from datagen.executors import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
-    from datagen.recipe import RecipeError, load_recipe
+    from datagen.executors import (
+        DatasetMismatch,
+        default_workers,
+        parse_shard,
+        run_local,
+        shard_indices,
+    )
+    from datagen.recipe.models import RecipeError, load_recipe
 
     if executor == "ray" and not ray_available():
         raise click.UsageError("--executor ray needs Ray: pip install 'datagen[ray]'")
@@ -141,9 +147,9 @@ def rerender(scene_json, out, variant, library):
 
     from datagen.assets import AssetError, load_catalog
     from datagen.pipeline import render_spec
-    from datagen.validation import format_errors
-    from datagen.spec import SceneSpec
-    from datagen.writers.scene_dir import write_scene
+    from datagen.recipe.validation import format_errors
+    from datagen.scene_dir.writer import write_scene
+    from datagen.spec.models import SceneSpec
 
     try:
         spec = SceneSpec.from_json(scene_json.read_text())

@@ -14,7 +14,7 @@ def materials() -> None:
 @materials.command("list")
 def list_families():
     """Every family with its class and variants."""
-    from datagen.material_families import family_names, load_family
+    from datagen.recipe.families import family_names, load_family
 
     for name in family_names():
         try:
@@ -38,8 +38,8 @@ def list_families():
 def sample(name, variant, count, out, seed, size, spp, textureless, backend_variant):
     """Render COUNT materials of a family on spheres into OUT/<family>.png, with their parameters in .json."""
     from datagen.cli import _setup_backend
-    from datagen.material_families import load_family
-    from datagen.swatches import write_sheet
+    from datagen.recipe.families import load_family
+    from datagen.render.swatches import write_sheet
 
     try:
         family = load_family(name)

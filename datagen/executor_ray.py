@@ -21,7 +21,8 @@ from typing import Iterator
 
 from datagen.assets import Catalog
 from datagen.pipeline import Outcome
-from datagen.recipe import Recipe
+from datagen.recipe.models import Recipe
+from datagen.render import backend
 
 log = logging.getLogger("datagen.executors")
 
@@ -43,8 +44,6 @@ def _prepare_worker(variant: str) -> None:
     """Once per Ray worker process: the Mitsuba variant (a fresh worker starts bare, as a spawned one does), and
     out of the terminal's process group. Mitsuba ends a render early on SIGINT and returns the partial image, so
     a Ctrl-C meant for the driver must not reach a worker of a Ray this machine started."""
-    from datagen import backend
-
     try:
         os.setpgrp()
     except OSError:   # already a session or group leader: no terminal's Ctrl-C reaches it anyway
@@ -56,6 +55,7 @@ def _ray_scene(recipe: Recipe, seed: int, out: str, recipe_hash: str, library: P
                threads: int, index: int) -> Outcome:
     """One Ray task, run in a Ray worker process: the backend once per process, then the scene as a pool task."""
     import drjit
+
 
     from datagen.executors import _worker_scene
 

@@ -25,15 +25,17 @@ from typing import Iterable, Iterator
 
 from tqdm import tqdm
 
-from datagen import destination
 from datagen.assets import Catalog, load_catalog
-from datagen.destination import is_url
 from datagen.executor_ray import RayOptions, in_ray
 from datagen.pipeline import Outcome, generate_scene
-from datagen.recipe import Recipe
+from datagen.recipe.models import Recipe
+from datagen.render import backend
+from datagen.render.backend import choose
 from datagen.runlog import RunLog
 from datagen.sampling import dataset_classes
-from datagen.writers.scene_dir import is_complete, remove_stale_temps, write_classes
+from datagen.scene_dir import destination
+from datagen.scene_dir.destination import is_url
+from datagen.scene_dir.writer import is_complete, remove_stale_temps, write_classes
 
 log = logging.getLogger("datagen.executors")
 
@@ -153,7 +155,6 @@ def _start_worker(variant: str | None, threads: int, library: Path | None, paren
     this worker's share of the cores for the renderer's threads, and the catalog."""
     import drjit
 
-    from datagen import backend
 
     _leave_terminal_group(parent)
     backend.activate(variant)
@@ -262,8 +263,6 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo), "workers": workers,
                           "executor": "ray" if ray else "local"})
     if ray is not None:
-        from datagen.backend import choose
-
         scenes = in_ray(recipe, catalog, seed, todo, out, recipe_hash, ray, scenes_per_worker,
                         variant or choose().variant)
     elif workers == 1 and in_process:

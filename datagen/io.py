@@ -14,6 +14,7 @@ from typing import Iterable, Iterator
 import numpy as np
 from PIL import Image
 
+from datagen.scene_dir.imageio import read_exr
 from datagen.shards import iter_samples
 
 
@@ -35,7 +36,6 @@ def exr_array(data: bytes) -> np.ndarray:
     """An EXR file's pixels: H x W for one channel, else H x W x C in X Y Z / R G B order."""
     import tempfile
 
-    from datagen.imageio import read_exr
 
     with tempfile.NamedTemporaryFile(suffix=".exr") as f:   # OpenEXR reads files, not buffers
         f.write(data)

@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 
 from datagen.assets import Catalog
-from datagen.material_families import sample_family
-from datagen.materials import CLASS_PRESETS, asset_material
-from datagen.recipe import Recipe
-from datagen.spec import BarrierSpec, MaterialSpec, ObjectSpec, Primitive
+from datagen.materials.families import sample_family
+from datagen.materials.looks import CLASS_PRESETS, asset_material
+from datagen.recipe.models import Recipe
+from datagen.spec.models import BarrierSpec, MaterialSpec, ObjectSpec, Primitive
 
 
 def item_shape(catalog: Catalog, asset_id: str, size: float, scale: float, rng: np.random.Generator):

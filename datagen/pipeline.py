@@ -8,17 +8,17 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from datagen import kernel_palette
 from datagen.assets import Catalog
-from datagen.groundtruth import cast
-from datagen.physics import settle
-from datagen.recipe import Recipe
-from datagen.render import load, render_views
-from datagen.sample import Sample, ViewSample
+from datagen.physics.settle import settle
+from datagen.recipe.models import Recipe
+from datagen.render import kernel_palette
+from datagen.render.groundtruth import cast
+from datagen.render.load import load, render_views
+from datagen.render.sensor_depth import sensor_depth
 from datagen.sampling import sample_scene
-from datagen.sensor_depth import sensor_depth
-from datagen.spec import SceneSpec
-from datagen.writers.scene_dir import write_scene
+from datagen.scene_dir.writer import write_scene
+from datagen.spec.models import SceneSpec
+from datagen.spec.sample import Sample, ViewSample
 
 log = logging.getLogger("datagen.pipeline")
 

@@ -15,8 +15,8 @@ import uuid
 from dataclasses import asdict
 from pathlib import Path
 
-from datagen.destination import SyncedFile, is_url
 from datagen.pipeline import Outcome
+from datagen.scene_dir.destination import SyncedFile, is_url
 
 
 class RunLog:

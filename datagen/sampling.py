@@ -8,17 +8,39 @@ import numpy as np
 from datagen import __version__
 from datagen.assets import Catalog
 from datagen.camera_poses import single_or_stereo
-from datagen.cameras import intrinsics, look_at
-from datagen.item_sampling import fixed_class_parts, item_material, item_shape, spawn_points
+from datagen.geometry.cameras import intrinsics, look_at
+from datagen.geometry.transforms import (
+    apply,
+    quat_to_matrix,
+    random_quaternion,
+    rigid,
+    rot_z,
+)
+from datagen.item_sampling import (
+    fixed_class_parts,
+    item_material,
+    item_shape,
+    spawn_points,
+)
 from datagen.lighting import sample_lights
-from datagen.materials import diffuse
-from datagen.recipe import CameraCfg, Recipe
-from datagen.seeding import render_seed, sensor_seed, stream
+from datagen.materials.looks import diffuse
+from datagen.recipe.models import CameraCfg, Recipe
 from datagen.shelf import sample_shelf
+from datagen.spec.models import (
+    MATERIAL_CLASSES,
+    ActiveStereoSpec,
+    CameraSpec,
+    FloorSpec,
+    NoiseSpec,
+    ObjectSpec,
+    Primitive,
+    RenderSpec,
+    SceneSpec,
+    SensorSpec,
+    matrix,
+)
+from datagen.spec.seeding import render_seed, sensor_seed, stream
 from datagen.tabletop import sample_tabletop
-from datagen.spec import (MATERIAL_CLASSES, ActiveStereoSpec, CameraSpec, FloorSpec, NoiseSpec, ObjectSpec,
-    Primitive, RenderSpec, SceneSpec, SensorSpec, matrix)
-from datagen.transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
 
 
 def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tuple[CameraSpec, ...]:

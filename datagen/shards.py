@@ -21,9 +21,9 @@ from typing import Callable, Iterable, Iterator
 import numpy as np
 
 from datagen.exporters.mvsnet import split_scans
-from datagen.imageio import read_exr
-from datagen.scene_reader import complete_scenes
-from datagen.writers.atomic import atomic_write_text
+from datagen.scene_dir.atomic import atomic_write_text
+from datagen.scene_dir.imageio import read_exr
+from datagen.scene_dir.reader import complete_scenes
 
 log = logging.getLogger("datagen.shards")
 

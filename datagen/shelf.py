@@ -12,13 +12,29 @@ import numpy as np
 
 from datagen.assets import Catalog
 from datagen.camera_poses import single_or_stereo
-from datagen.cameras import look_at, roll
 from datagen.crops import shelf_crops
-from datagen.item_sampling import half_extents, item_material, item_shape, item_volume, pick
-from datagen.materials import diffuse
-from datagen.recipe import BinsCfg, Recipe
-from datagen.spec import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, MaterialSpec, ObjectSpec, Primitive, matrix
-from datagen.transforms import quat_to_matrix, random_quaternion, rigid, rot_z
+from datagen.geometry.cameras import look_at, roll
+from datagen.geometry.sdf import read_sdf, shelf_cells
+from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid, rot_z
+from datagen.item_sampling import (
+    half_extents,
+    item_material,
+    item_shape,
+    item_volume,
+    pick,
+)
+from datagen.materials.looks import diffuse
+from datagen.recipe.models import BinsCfg, Recipe
+from datagen.spec.models import (
+    BarrierSpec,
+    CameraSpec,
+    ContainerSpec,
+    CropSpec,
+    MaterialSpec,
+    ObjectSpec,
+    Primitive,
+    matrix,
+)
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
 REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint
@@ -113,8 +129,6 @@ def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generat
 
 def model_shelf(recipe: Recipe, catalog: Catalog, mats: np.random.Generator, first_id: int):
     """A static shelf model (SDF): its boxes collide, its mesh renders, its compartments come from its boards."""
-    from datagen.sdf_model import read_sdf, shelf_cells
-
     model = read_sdf(recipe.shelf.model)
     lo = np.min([np.asarray(b.centre) - b.half for b in model.boxes], axis=0)
     offset = np.array([0.0, -lo[1], 0.0])          # its face on y = 0, standing where the model stands

@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from datagen.imageio import read_exr, read_png
-from datagen.scene_reader import complete_scenes, scene_json
-from datagen.spec import MATERIAL_CLASSES
-from datagen.spectra import SRGB_LUMINANCE
-from datagen.writers.atomic import atomic_write_bytes, atomic_write_text
+from datagen.materials.spectra import SRGB_LUMINANCE
+from datagen.scene_dir.atomic import atomic_write_bytes, atomic_write_text
+from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.reader import complete_scenes, scene_json
+from datagen.spec.models import MATERIAL_CLASSES
 
 DEPTH_BINS = np.linspace(0.0, 3.0, 31)      # m
 BRIGHTNESS_BINS = np.linspace(0, 256, 33)   # 8-bit luminance

@@ -10,14 +10,21 @@ import numpy as np
 
 from datagen.assets import Catalog
 from datagen.camera_poses import single_or_stereo
-from datagen.cameras import look_at
-from datagen.geometry import primitive_geometry
+from datagen.geometry.cameras import look_at
+from datagen.geometry.objects import primitive_geometry
+from datagen.geometry.packaging import package_mesh
+from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid
 from datagen.item_sampling import item_material, item_shape, pick, spawn_points
-from datagen.materials import diffuse
-from datagen.packaging import package_mesh
-from datagen.recipe import HardShellCfg, Recipe, SoftWrapCfg
-from datagen.spec import BarrierSpec, CameraSpec, MaterialSpec, ObjectSpec, Primitive, matrix
-from datagen.transforms import quat_to_matrix, random_quaternion, rigid
+from datagen.materials.looks import diffuse
+from datagen.recipe.models import HardShellCfg, Recipe, SoftWrapCfg
+from datagen.spec.models import (
+    BarrierSpec,
+    CameraSpec,
+    MaterialSpec,
+    ObjectSpec,
+    Primitive,
+    matrix,
+)
 
 TOP_THICKNESS = 0.03        # m, table top slab
 LEG = 0.045                 # m, square legs and conveyor rails

@@ -15,10 +15,11 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from datagen.cameras import backproject, invert_rigid, sample_depth
-from datagen.imageio import read_exr, read_png
-from datagen.scene_reader import complete_scenes
-from datagen.spec import PhysicsRecord, SceneSpec
+from datagen.geometry.cameras import backproject, invert_rigid, sample_depth
+from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
+from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.reader import complete_scenes
+from datagen.spec.models import PhysicsRecord, SceneSpec
 
 DEPTH_RANGE = (0.01, 50.0)          # m: any valid depth outside this is a bug, not a scene
 LABEL_AGREE = 0.999                 # share of an instance's pixels whose semantic id matches scene.json
@@ -287,7 +288,6 @@ def check_physics(scene: _Scene, catalog) -> None:
     inside their tote when the scene was made requiring it."""
     import pybullet as p
 
-    from datagen.physics import body_pose, build_world, items_outside, set_friction
 
     spec = scene.spec
     if not spec.items():

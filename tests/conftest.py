@@ -20,7 +20,7 @@ def pytest_configure(config):
 @pytest.fixture(scope="session")
 def backend():
     """The automatically chosen Mitsuba variant, activated once (llvm here when libllvm19 is installed)."""
-    from datagen import backend as b
+    from datagen.render import backend as b
 
     logging.getLogger("datagen").setLevel(logging.INFO)
     return b.activate()
@@ -35,7 +35,7 @@ def catalog():
 
 def tiny_recipe(**changes):
     """A fast tote recipe (48x48, 4 spp) with optional top-level overrides, as a validated Recipe."""
-    from datagen.recipe import load_recipe
+    from datagen.recipe.models import load_recipe
 
     recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=4, resolution=(48, 48))
     return recipe.model_copy(update=changes) if changes else recipe

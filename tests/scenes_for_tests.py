@@ -1,14 +1,13 @@
 """Hand-built SceneSpecs with analytically known geometry."""
 import numpy as np
+from conftest import tiny_recipe
 
 from datagen.assets import load_catalog
-from datagen.cameras import intrinsics, look_at
-from datagen.materials import diffuse
+from datagen.geometry.cameras import intrinsics, look_at
+from datagen.geometry.transforms import rigid
+from datagen.materials.looks import diffuse
 from datagen.sampling import sample_scene
-from datagen.spec import CameraSpec, ObjectSpec, Primitive, matrix
-from datagen.transforms import rigid
-
-from conftest import tiny_recipe
+from datagen.spec.models import CameraSpec, ObjectSpec, Primitive, matrix
 
 
 def camera(eye, target, width=40, height=30, fov=50.0, name="cam0", up=(0.0, 1.0, 0.0)):
@@ -32,7 +31,7 @@ def sphere(instance_id, centre, radius, semantic_id=4, material_class=1):
 
 def ray_sphere_z(cam: CameraSpec, centre, radius):
     """Planar z of the first hit of each pixel-centre ray with a sphere (0 = miss), in float64."""
-    from datagen.cameras import pixel_rays
+    from datagen.geometry.cameras import pixel_rays
 
     origin, d = pixel_rays(np.asarray(cam.K), np.asarray(cam.world_to_camera), cam.width, cam.height)
     oc = origin - np.asarray(centre)

@@ -1,14 +1,14 @@
 """Decomposed collision models: concave items hold what falls into them, and nothing sinks into anything."""
 import numpy as np
 import pytest
-
-from datagen.materials import diffuse
-from datagen.physics import SceneRejected, max_penetration, settle
-from datagen.spec import ObjectSpec, Primitive, matrix
-from datagen.transforms import rigid
-
 from conftest import tiny_recipe
 from scenes_for_tests import analytic_spec, camera
+
+from datagen.geometry.transforms import rigid
+from datagen.materials.looks import diffuse
+from datagen.physics.settle import settle
+from datagen.physics.settle import SceneRejected, max_penetration
+from datagen.spec.models import ObjectSpec, Primitive, matrix
 
 
 def _tote(instance_id):
@@ -61,7 +61,7 @@ def test_settled_bundled_items_do_not_sink_into_each_other(catalog, seed):
         pytest.fail(f"no attempt of seed {seed} settled inside the tote")
     assert max_penetration(spec, catalog) < 0.003
     # PyBullet collides reduced hulls (inside the full ones): the full hulls must not sink into the tote floor either
-    from datagen.transforms import apply
+    from datagen.geometry.transforms import apply
 
     tote = next(o for o in spec.objects if o.role == "container")
     floor_z = np.asarray(tote.pose)[2, 3]       # the tote's origin is its inner floor's top face
@@ -71,8 +71,9 @@ def test_settled_bundled_items_do_not_sink_into_each_other(catalog, seed):
 
 
 def test_reduced_hull_keeps_extreme_points_within_a_small_fraction_of_the_size():
-    from datagen.assets.collision import reduced_hull
     import trimesh
+
+    from datagen.assets.collision import reduced_hull
 
     rng = np.random.default_rng(0)
     directions = rng.normal(size=(4000, 3))

@@ -2,6 +2,7 @@
 import json
 import time
 
+import asset_fixtures as fx
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -12,8 +13,6 @@ from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file
 from datagen.assets.storage import load_stored
 from datagen.cli import main
-
-import asset_fixtures as fx
 
 FAST = ImportOptions(collision_quality="fast")
 
@@ -162,12 +161,14 @@ def test_recipes_pick_library_assets_by_id_category_and_tag(tmp_path):
 
 def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
     """Render the two-material plane from above: the left half is red, the right half green."""
-    from datagen.groundtruth import cast
-    from datagen.materials import asset_material
-    from datagen.render import load, render_rgb, to_srgb8
-    from datagen.spec import ObjectSpec, matrix
-    from datagen.transforms import rigid
     from scenes_for_tests import analytic_spec, camera
+
+    from datagen.geometry.transforms import rigid
+    from datagen.materials.looks import asset_material
+    from datagen.render.groundtruth import cast
+    from datagen.render.load import load, render_rgb
+    from datagen.scene_dir.imageio import to_srgb8
+    from datagen.spec.models import ObjectSpec, matrix
 
     lib = tmp_path / "lib"
     e = import_file(fx.two_material_plane(tmp_path), FAST, lib).entry

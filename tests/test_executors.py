@@ -12,15 +12,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import ROOT
 
 from datagen import pipeline
 from datagen.cli import main
 from datagen.executors import parse_shard, run_local, shard_indices
-from datagen.recipe import load_recipe
-from datagen.imageio import read_png
-from datagen.writers.scene_dir import scene_dir
-
-from conftest import ROOT
+from datagen.recipe.models import load_recipe
+from datagen.scene_dir.imageio import read_png
+from datagen.scene_dir.writer import scene_dir
 
 SMOKE = ROOT / "scenes" / "smoke.yaml"
 TINY = ["--recipe", str(SMOKE), "--spp", "2", "--resolution", "32x32", "--no-progress"]
@@ -168,12 +167,12 @@ def test_killed_process_group_resumes_with_each_scene_once(tmp_path):
 def test_a_killed_writers_temp_dir_is_removed_even_while_it_is_a_zombie(tmp_path):
     """A worker killed with its parent lingers as an unreaped zombie (a live pid) until init reaps it; its temp dir
     must still count as stale. A live writer's temp dir must be kept."""
-    from datagen.writers.scene_dir import remove_stale_temps
+    from datagen.scene_dir.writer import remove_stale_temps
 
     scenes = tmp_path / "scenes"
     scenes.mkdir()
     # the temp dir carries its writer's pid, as write_scene names it
-    script = ("import os, sys, time; from pathlib import Path; from datagen.writers.atomic import claimed_dir\n"
+    script = ("import os, sys, time; from pathlib import Path; from datagen.scene_dir.atomic import claimed_dir\n"
               "tmp = Path(sys.argv[1]) / f'.tmp-000007-{os.getpid()}-cafef00d'\n"
               "with claimed_dir(tmp):\n    print('held', flush=True); time.sleep(600)\n")
     proc = subprocess.Popen([sys.executable, "-c", script, str(scenes)], cwd=ROOT, stdout=subprocess.PIPE, text=True)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
+from conftest import ROOT, tiny_recipe
 
 from datagen.cli import main
 from datagen.executors import run_local
@@ -19,10 +20,8 @@ from datagen.exporters.mono import export_mono
 from datagen.exporters.mvsnet import ExportError
 from datagen.exporters.pfm import read_pfm
 from datagen.exporters.sceneflow import export_sceneflow
-from datagen.imageio import read_exr, read_png
-from datagen.recipe import parse_recipe
-
-from conftest import ROOT, tiny_recipe
+from datagen.recipe.models import parse_recipe
+from datagen.scene_dir.imageio import read_exr, read_png
 
 
 def small_recipe(name, resolution, **section):

@@ -8,12 +8,12 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import GTCHECK, tiny_recipe
 from PIL import Image
 
-from conftest import GTCHECK, tiny_recipe
-from datagen.distributions import Constant
 from datagen.executors import run_local
-from datagen.writers.scene_dir import scene_dir
+from datagen.recipe.distributions import Constant
+from datagen.scene_dir.writer import scene_dir
 
 
 def test_blister_bubble_is_its_own_hard_plastic_instance(backend, catalog, tmp_path):

@@ -3,13 +3,12 @@ import subprocess
 import sys
 
 import numpy as np
-
-from datagen.cameras import pixel_rays
-from datagen.groundtruth import cast
-from datagen.render import load
-
 from conftest import ROOT
 from scenes_for_tests import analytic_spec, box, camera, ray_sphere_z, sphere
+
+from datagen.geometry.cameras import pixel_rays
+from datagen.render.groundtruth import cast
+from datagen.render.load import load
 
 
 def test_floor_depth_equals_camera_height(backend, catalog):
@@ -77,9 +76,9 @@ def test_scalar_variant_gives_the_same_ground_truth(backend, catalog, tmp_path):
     (tmp_path / "scene.json").write_text(spec.to_json())
     script = (
         "import sys, numpy as np\n"
-        "from datagen import backend; backend.activate('scalar_spectral')\n"
-        "from datagen.assets import load_catalog; from datagen.spec import SceneSpec\n"
-        "from datagen.render import load; from datagen.groundtruth import cast\n"
+        "from datagen.render import backend; backend.activate('scalar_spectral')\n"
+        "from datagen.assets import load_catalog; from datagen.spec.models import SceneSpec\n"
+        "from datagen.render.load import load; from datagen.render.groundtruth import cast\n"
         f"spec = SceneSpec.from_json(open({str(tmp_path / 'scene.json')!r}).read())\n"
         "gt = cast(load(spec, load_catalog()), spec.cameras[0])\n"
         f"np.savez({str(tmp_path / 'gt.npz')!r}, depth=gt.depth, instance=gt.instance)\n")

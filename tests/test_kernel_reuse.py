@@ -7,8 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from conftest import ROOT, tiny_recipe
+from conftest import ROOT
 
 RECIPES = sorted(p for p in (ROOT / "scenes").glob("*.yaml") if p.stem != "tote_scans")   # tote_scans needs a library
 
@@ -48,8 +47,8 @@ def _sphere_scene(bsdf: dict, integrator: str = "path"):
 def test_datagen_dielectrics_render_what_mitsubas_render(jit, integrator):
     import mitsuba as mi
 
-    from datagen.bsdfs import register
-    from datagen.integrator import register as register_integrator
+    from datagen.render.bsdfs import register
+    from datagen.render.integrator import register as register_integrator
 
     register()
     register_integrator()
@@ -64,7 +63,7 @@ def test_datagen_dielectrics_render_what_mitsubas_render(jit, integrator):
 def test_metals_on_the_shared_grid_match_mitsubas_measured_spectra(jit):
     import mitsuba as mi
 
-    from datagen.materials import _conductor
+    from datagen.render.materials import _conductor
 
     for metal in ("Au", "Cu", "Cr"):
         theirs = np.array(mi.render(_sphere_scene({"type": "roughconductor", "alpha": 0.2, "material": metal}), spp=32, seed=1))
@@ -75,7 +74,7 @@ def test_metals_on_the_shared_grid_match_mitsubas_measured_spectra(jit):
 
 
 def test_tiling_is_drawn_into_the_pixels():
-    from datagen.textures import _retiled, height_map, texture_image
+    from datagen.materials.textures import _retiled, height_map, texture_image
 
     params = {"colours": [[0.1, 0.2, 0.3], [0.8, 0.7, 0.1]], "frequency": 4.0}
     assert np.array_equal(texture_image("checks", params, 3, 64, tiles=2.0),
@@ -88,9 +87,9 @@ def test_tiling_is_drawn_into_the_pixels():
 
 @pytest.mark.parametrize("recipe_path", RECIPES, ids=[p.stem for p in RECIPES])
 def test_the_palette_holds_every_bsdf_a_recipe_draws(jit, catalog, recipe_path: Path):
-    from datagen.kernel_palette import missing
-    from datagen.mitsuba_scene import build_scene_dict
-    from datagen.recipe import load_recipe
+    from datagen.recipe.models import load_recipe
+    from datagen.render.kernel_palette import missing
+    from datagen.render.scene_dict import build_scene_dict
     from datagen.sampling import sample_scene
 
     recipe = load_recipe(recipe_path).with_overrides(spp=1, resolution=(16, 16))
@@ -106,9 +105,9 @@ import json, sys
 import drjit as dr
 sys.path.insert(0, sys.argv[1])
 from conftest import tiny_recipe
-from datagen import backend, kernel_palette
+from datagen.render import backend, kernel_palette
 from datagen.assets import load_catalog
-from datagen.physics import SceneRejected, settle
+from datagen.physics.settle import SceneRejected, settle
 from datagen.pipeline import render_spec
 from datagen.sampling import sample_scene
 

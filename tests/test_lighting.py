@@ -3,15 +3,21 @@ illuminant SPDs have plausible colour temperatures; panels light the scene; the 
 an HDRI folder gives a different HDRI per scene."""
 import numpy as np
 import pytest
-
-from datagen import spectra
-from datagen.recipe import load_recipe
-from datagen.render import load, render_rgb
-from datagen.sampling import sample_scene
-from datagen.spec import EmissionSpec, EnvironmentSpec, PanelLightSpec, SphereLightSpec
-
 from conftest import ASSETS_REAL, ROOT
 from scenes_for_tests import analytic_spec, camera
+
+from datagen.materials import spectra
+from datagen.recipe.models import load_recipe
+from datagen.recipe.resources import illuminants
+from datagen.render.cie import cie_xyz
+from datagen.render.load import load, render_rgb
+from datagen.sampling import sample_scene
+from datagen.spec.models import (
+    EmissionSpec,
+    EnvironmentSpec,
+    PanelLightSpec,
+    SphereLightSpec,
+)
 
 DOWN = camera(eye=(0.0, 0.0, 0.6), target=(0.0, 0.0, 0.0), width=24, height=24, fov=40.0)
 LUMA = np.array([0.2126, 0.7152, 0.0722])     # linear sRGB -> Y
@@ -19,7 +25,7 @@ LUMA = np.array([0.2126, 0.7152, 0.0722])     # linear sRGB -> Y
 
 def floor_lit_by(emission: EmissionSpec, catalog, *, response: str = "cie", panel: bool = False):
     """A white floor under one light (no environment), seen from above; returns mean linear RGB."""
-    from datagen.materials import diffuse
+    from datagen.materials.looks import diffuse
 
     spec = analytic_spec([DOWN], spp=16, light=True)
     lights = spec.lights.model_copy(update={
@@ -72,13 +78,13 @@ def test_rgb_variants_fall_back_to_the_spectrums_rgb(backend, catalog):
 def test_illuminant_models_have_their_stated_colour_temperatures(backend):
     expected = {"led_cool_white": 5550, "led_neutral_white": 4260, "led_warm_white": 3000,
                 "fluorescent_triband": 4090, "fluorescent_cool_white": 4070}
-    assert set(expected) == set(spectra.illuminants())
+    assert set(expected) == set(illuminants())
     for name, cct in expected.items():
-        assert spectra.cct(spectra.spd(name)) == pytest.approx(cct, abs=60), name
+        assert spectra.cct(spectra.spd(name), cie_xyz()) == pytest.approx(cct, abs=60), name
     for t in (2700, 5000, 6500):
-        assert spectra.cct(spectra.planck(t)) == pytest.approx(t, abs=10)
+        assert spectra.cct(spectra.planck(t), cie_xyz()) == pytest.approx(t, abs=10)
     # a normalised spectrum has exactly the luminance asked for
-    assert spectra.xyz(spectra.normalised(spectra.spd("led_warm_white"), 7.0))[1] == pytest.approx(7.0)
+    assert spectra.xyz(spectra.normalised(spectra.spd("led_warm_white"), 7.0, cie_xyz()), cie_xyz())[1] == pytest.approx(7.0)
 
 
 def test_ceiling_panels_light_the_floor(backend, catalog):
@@ -91,8 +97,8 @@ def test_ceiling_panels_light_the_floor(backend, catalog):
 def test_camera_response_is_applied_and_normalised(backend, catalog):
     import mitsuba as mi
 
-    from datagen.emitters import film_dict
-    from datagen.spec import RenderSpec
+    from datagen.render.emitters import film_dict
+    from datagen.spec.models import RenderSpec
 
     if "spectral" not in backend.variant:
         pytest.skip("a spectral film needs a spectral variant")

@@ -7,14 +7,27 @@ import sys
 import numpy as np
 import pytest
 import yaml
-
-from datagen.material_families import (CLASS_IDS, COLOUR_KEY, NEUTRAL_METALS, TEXTURELESS_ALBEDO, family_names,
-                                       load_family, sample_family, values_of)
-from datagen.sampling import sample_scene
-from datagen.textures import (TEXTURE_KINDS, environment_image, fractal_noise, height_map, normal_map,
-                              texture_image)
-
 from conftest import ROOT, tiny_recipe
+
+from datagen.materials.families import sample_family
+from datagen.materials.textures import (
+    environment_image,
+    fractal_noise,
+    height_map,
+    normal_map,
+    texture_image,
+)
+from datagen.recipe.families import (
+    CLASS_IDS,
+    COLOUR_KEY,
+    NEUTRAL_METALS,
+    TEXTURE_KINDS,
+    TEXTURELESS_ALBEDO,
+    family_names,
+    load_family,
+    values_of,
+)
+from datagen.sampling import sample_scene
 
 FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")
 
@@ -111,9 +124,9 @@ def test_textureless_removes_texture_and_colour_from_non_transparent_items(catal
 
 def test_textureless_render_has_no_texture_left(backend):
     """A checkered sphere made textureless renders like a plain grey sphere (same seed), unlike the original."""
-    from datagen.material_families import without_texture
-    from datagen.spec import MaterialSpec
-    from datagen.swatches import render_swatch
+    from datagen.materials.families import without_texture
+    from datagen.render.swatches import render_swatch
+    from datagen.spec.models import MaterialSpec
 
     textured = MaterialSpec(family="diffuse", variant="matte", material_class=1,
                             bsdf={"type": "diffuse", "reflectance": "texture"}, texture=_checks())
@@ -124,7 +137,7 @@ def test_textureless_render_has_no_texture_left(backend):
 
 
 def _checks():
-    from datagen.spec import TextureSpec
+    from datagen.spec.models import TextureSpec
 
     return TextureSpec(kind="checks", seed=0, resolution=64, uv_scale=1.0,
                        params={"colours": [[0.05, 0.05, 0.05], [0.95, 0.95, 0.95]], "frequency": 8})
@@ -190,8 +203,8 @@ def test_procedural_environments_have_unit_mean_and_are_seeded(kind):
 
 
 def test_materials_sample_cli_writes_a_sheet_and_its_parameters(tmp_path):
-    from datagen.material_families import load_family
-    from datagen.swatches import draw_materials
+    from datagen.recipe.families import load_family
+    from datagen.render.swatches import draw_materials
 
     cli = [sys.executable, "-m", "datagen.cli", "materials", "sample"]
     done = subprocess.run([*cli, "--family", "transparent", "-n", "4", "--size", "32", "--spp", "4", "--out",

@@ -4,17 +4,16 @@ import re
 import numpy as np
 import pytest
 import yaml
+from conftest import ROOT
 from PIL import Image
 
-from datagen.cameras import invert_rigid
 from datagen.executors import run_local
 from datagen.exporters.mvsnet import ExportError, export_mvsnet, split_scans
 from datagen.exporters.pfm import pfm_bytes, read_pfm
-from datagen.recipe import parse_recipe
-from datagen.scene_reader import complete_scenes, load_view, scene_json
+from datagen.geometry.cameras import invert_rigid
+from datagen.recipe.models import parse_recipe
+from datagen.scene_dir.reader import complete_scenes, load_view, scene_json
 from datagen.verify import reprojection_errors
-
-from conftest import ROOT
 
 
 def mvs_recipe(**render):

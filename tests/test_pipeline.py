@@ -8,14 +8,14 @@ import time
 
 import numpy as np
 import pytest
+from conftest import ROOT, tiny_recipe
 
 from datagen.executors import run_local
-from datagen.imageio import read_exr, read_png
-from datagen.physics import SceneRejected, max_penetration, outside_container, settle
+from datagen.physics.settle import settle
+from datagen.physics.settle import SceneRejected, max_penetration, outside_container
 from datagen.sampling import sample_scene
-from datagen.writers.scene_dir import scene_dir
-
-from conftest import ROOT, tiny_recipe
+from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.writer import scene_dir
 
 SEED = 11
 
@@ -149,7 +149,8 @@ def test_dataset_readme_states_the_conventions(batch):
 
 def test_hdri_environment_renders(backend, catalog, tmp_path):
     from conftest import ASSETS_REAL
-    from datagen.recipe import parse_recipe
+
+    from datagen.recipe.models import parse_recipe
 
     hdri = ASSETS_REAL / "hdri" / "studio_small_03_1k.hdr"
     if not hdri.is_file():
@@ -195,7 +196,7 @@ def test_foreign_class_table_is_refused_before_rendering(catalog, tmp_path):
 
 
 def test_environment_radiance_zero_renders_with_the_sphere_light_only(backend, catalog, tmp_path):
-    from datagen.recipe import parse_recipe
+    from datagen.recipe.models import parse_recipe
 
     data = tiny_recipe().model_dump(mode="json")
     data["lighting"]["environment"] = {"type": "constant", "radiance": 0.0}

@@ -6,18 +6,17 @@ import sys
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import ASSETS_REAL, GTCHECK, ROOT
 from PIL import Image
 
 from datagen.assets import load_catalog
 from datagen.cli import main
 from datagen.executors import run_local
-from datagen.imageio import read_png
-from datagen.physics import max_penetration
-from datagen.recipe import load_recipe
-from datagen.spec import SceneSpec
-from datagen.writers.scene_dir import scene_dir
-
-from conftest import ASSETS_REAL, GTCHECK, ROOT
+from datagen.physics.settle import max_penetration
+from datagen.recipe.models import load_recipe
+from datagen.scene_dir.imageio import read_png
+from datagen.scene_dir.writer import scene_dir
+from datagen.spec.models import SceneSpec
 
 # one of each kind of trouble: NaN normal, off-centre origin, concave, 4096 px texture, open multi-material scan
 ROWS = ("ycb_tuna_fish_can", "ycb_sugar_box", "ycb_power_drill", "ycb_mustard_bottle", "ycbv_YcbBanana",

@@ -3,11 +3,10 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import ROOT
 
 from datagen.assets import AssetError, load_catalog
-from datagen.recipe import RecipeError, load_recipe
-
-from conftest import ROOT
+from datagen.recipe.models import RecipeError, load_recipe
 
 GOOD = yaml.safe_load((ROOT / "scenes" / "tote.yaml").read_text())
 
@@ -130,7 +129,7 @@ def test_hdri_path_is_kept_as_written(tmp_path, monkeypatch):
 
 
 def test_validated_recipe_round_trips_through_its_json():
-    from datagen.recipe import parse_recipe
+    from datagen.recipe.models import parse_recipe
 
     recipe = load_recipe(ROOT / "scenes" / "tote.yaml")
     assert parse_recipe(recipe.model_dump(mode="json")) == recipe

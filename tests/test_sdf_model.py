@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from datagen.sdf_model import Cell, read_sdf, shelf_cells
+from datagen.geometry.sdf import Cell, read_sdf, shelf_cells
 
 ASSETS_REAL = Path(__file__).resolve().parents[2] / "shared" / "assets-real"
 KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"

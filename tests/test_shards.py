@@ -9,14 +9,13 @@ import tarfile
 import numpy as np
 import pytest
 import yaml
+from conftest import ROOT
 
 from datagen.executors import run_local
-from datagen.imageio import read_exr, read_png
 from datagen.io import read_scenes, read_shards
-from datagen.recipe import parse_recipe
+from datagen.recipe.models import parse_recipe
+from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.shards import ShardError, shard_dataset
-
-from conftest import ROOT
 
 
 def small(recipe: str, resolution):

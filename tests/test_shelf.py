@@ -6,20 +6,27 @@ import sys
 import numpy as np
 import pytest
 import yaml
-
-from datagen.cameras import backproject, intrinsics, look_at, sample_depth, stereo_right
-from datagen.crops import crop_camera, opening_corners, project
-from datagen.executors import run_local
-from datagen.imageio import read_exr, read_png
-from datagen.physics import items_outside, settle
-from datagen.pipeline import render_spec
-from datagen.recipe import RecipeError, load_recipe, parse_recipe
-from datagen.sampling import sample_scene
-from datagen.spec import CameraSpec, matrix
-from datagen.writers.scene_dir import scene_dir
-
 from conftest import ASSETS_REAL, GTCHECK, ROOT
 from scenes_for_tests import analytic_spec, box
+
+from datagen.crops import opening_corners, project
+from datagen.executors import run_local
+from datagen.geometry.cameras import (
+    backproject,
+    intrinsics,
+    look_at,
+    sample_depth,
+    stereo_right,
+)
+from datagen.physics.settle import settle
+from datagen.physics.settle import items_outside
+from datagen.pipeline import render_spec
+from datagen.recipe.models import RecipeError, load_recipe, parse_recipe
+from datagen.sampling import sample_scene
+from datagen.scene_dir.crops import crop_camera
+from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.writer import scene_dir
+from datagen.spec.models import CameraSpec, matrix
 
 KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"
 
@@ -103,8 +110,9 @@ def test_rendered_stereo_pair_matches_ground_truth_disparity(backend, catalog):
     """SGBM on a rendered textured wall recovers the ground-truth disparity without bias: the right image really
     is the left camera moved by the baseline, with the same K."""
     cv2 = pytest.importorskip("cv2")
-    from datagen.material_families import load_family, sample_family
-    from datagen.render import to_srgb8
+    from datagen.materials.families import sample_family
+    from datagen.recipe.families import load_family
+    from datagen.scene_dir.imageio import to_srgb8
 
     W, H = 200, 150
     K = matrix(intrinsics(W, H, 50))
@@ -133,8 +141,8 @@ def test_items_settle_inside_their_compartments(shelf_sample, catalog):
     assert spec.items() and all(o.container_id is not None for o in spec.items())
     assert items_outside(spec, catalog, 0.002) == []
     # the front plane: no item reaches past its compartment's opening towards the camera
-    from datagen.geometry import object_geometry
-    from datagen.transforms import apply
+    from datagen.geometry.objects import object_geometry
+    from datagen.geometry.transforms import apply
 
     for obj in spec.items():
         c = next(c for c in spec.containers if c.container_id == obj.container_id)

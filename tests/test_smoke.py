@@ -5,13 +5,12 @@ import sys
 
 import pytest
 import yaml
+from conftest import ASSETS_REAL, GTCHECK, ROOT
 
 from datagen.executors import run_local
-from datagen.recipe import load_recipe
+from datagen.recipe.models import load_recipe
+from datagen.scene_dir.writer import scene_dir
 from datagen.verify import verify_scene
-from datagen.writers.scene_dir import scene_dir
-
-from conftest import ASSETS_REAL, GTCHECK, ROOT
 
 RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 

@@ -6,19 +6,18 @@ import sys
 import numpy as np
 import pytest
 import yaml
-
-from datagen.barriers import barrier_part, packaging_local
-from datagen.executors import run_local
-from datagen.geometry import object_geometry
-from datagen.imageio import read_png
-from datagen.packaging import clearance
-from datagen.physics import settle
-from datagen.pipeline import render_spec
-from datagen.recipe import parse_recipe
-from datagen.sampling import sample_scene
-from datagen.writers.scene_dir import scene_dir
-
 from conftest import GTCHECK, ROOT
+
+from datagen.executors import run_local
+from datagen.geometry.barriers import barrier_part, packaging_local
+from datagen.geometry.objects import object_geometry
+from datagen.geometry.packaging import clearance
+from datagen.physics.settle import settle
+from datagen.pipeline import render_spec
+from datagen.recipe.models import parse_recipe
+from datagen.sampling import sample_scene
+from datagen.scene_dir.imageio import read_png
+from datagen.scene_dir.writer import scene_dir
 
 
 def tabletop_recipe(types=None, count=None):

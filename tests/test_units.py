@@ -2,13 +2,21 @@
 import numpy as np
 import pytest
 
-from datagen import backend
-from datagen.cameras import intrinsics, invert_rigid, look_at, mitsuba_to_world
-from datagen.imageio import read_exr, read_png, write_depth, write_png
-from datagen.render import to_srgb8
-from datagen.seeding import STREAMS, stream
-from datagen.transforms import matrix_to_quat, quat_to_matrix, random_quaternion
-
+from datagen.geometry.cameras import intrinsics, invert_rigid, look_at, mitsuba_to_world
+from datagen.geometry.transforms import (
+    matrix_to_quat,
+    quat_to_matrix,
+    random_quaternion,
+)
+from datagen.render import backend
+from datagen.scene_dir.imageio import (
+    read_exr,
+    read_png,
+    to_srgb8,
+    write_depth,
+    write_png,
+)
+from datagen.spec.seeding import STREAMS, stream
 
 
 def test_streams_are_reproducible_and_independent():

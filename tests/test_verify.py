@@ -8,18 +8,17 @@ import sys
 import numpy as np
 import pytest
 import yaml
-
-from datagen.executors import run_local
-from datagen.groundtruth import cast
-from datagen.imageio import read_exr, read_png, write_depth, write_png
-from datagen.pipeline import render_spec
-from datagen.recipe import parse_recipe
-from datagen.render import load
-from datagen.sensor_depth import add_noise
-from datagen.spec import ActiveStereoSpec, NoiseSpec, SensorSpec
-
 from conftest import ROOT
 from scenes_for_tests import analytic_spec, box, camera, sphere
+
+from datagen.executors import run_local
+from datagen.pipeline import render_spec
+from datagen.recipe.models import parse_recipe
+from datagen.render.groundtruth import cast
+from datagen.render.load import load
+from datagen.render.sensor_depth import add_noise
+from datagen.scene_dir.imageio import read_exr, read_png, write_depth, write_png
+from datagen.spec.models import ActiveStereoSpec, NoiseSpec, SensorSpec
 
 TOP = camera(eye=(0.02, 0.01, 0.6), target=(0.0, 0.0, 0.0), width=64, height=48)
 
@@ -56,7 +55,7 @@ def copy(datasets, name, tmp_path):
 
 
 def test_depth_back_is_the_analytic_exit_of_spheres_and_boxes(backend, catalog):
-    from datagen.cameras import pixel_rays
+    from datagen.geometry.cameras import pixel_rays
 
     ball_c, ball_r = np.array([0.05, 0.0, 0.06]), 0.06
     box_c, box_h = np.array([-0.08, 0.02, 0.04]), np.array([0.025, 0.03, 0.04])   # resting on the floor
@@ -98,7 +97,7 @@ def test_written_object_depth_and_point_cloud(datasets, tmp_path):
 
 
 def test_active_stereo_leaves_holes_on_glass_not_on_matte_surfaces(backend, catalog):
-    from datagen.spec import MaterialSpec
+    from datagen.spec.models import MaterialSpec
 
     cam = camera(eye=(0.0, 0.0, 0.7), target=(0.0, 0.0, 0.0), width=160, height=120)
     glass = MaterialSpec(family="transparent", material_class=3, bsdf={"type": "dielectric", "int_ior": 1.5})

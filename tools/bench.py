@@ -12,10 +12,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from datagen import backend
 from datagen.assets import load_catalog
 from datagen.executors import run_local
-from datagen.recipe import load_recipe, parse_recipe
+from datagen.recipe.models import load_recipe, parse_recipe
+from datagen.render import backend
 
 ROOT = Path(__file__).resolve().parent.parent
 FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")

@@ -18,11 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen import backend
 from datagen.assets import load_catalog
-from datagen.mitsuba_scene import build_scene_dict
-from datagen.physics import SceneRejected, settle
-from datagen.recipe import load_recipe, parse_recipe
+from datagen.physics.settle import settle
+from datagen.physics.settle import SceneRejected
+from datagen.recipe.models import load_recipe, parse_recipe
+from datagen.render import backend
+from datagen.render.scene_dict import build_scene_dict
 from datagen.sampling import sample_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -59,7 +60,7 @@ def benchmark_scene(size: int):
 def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
     import mitsuba as mi
 
-    from datagen.integrator import register
+    from datagen.render.integrator import register
 
     register()
     d = dict(scene_dict)

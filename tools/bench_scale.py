@@ -16,12 +16,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from datagen import backend
 from datagen.assets import load_catalog
 from datagen.executors import default_workers, run_local
+from datagen.physics.settle import settle
+from datagen.physics.settle import SceneRejected
 from datagen.pipeline import Timer, render_spec
-from datagen.physics import SceneRejected, settle
-from datagen.recipe import load_recipe
+from datagen.recipe.models import load_recipe
+from datagen.render import backend
 from datagen.sampling import sample_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -96,7 +97,7 @@ def jit_figures(recipe, catalog, scenes: int) -> dict:
     rendered the recipe."""
     import drjit as dr
 
-    from datagen import kernel_palette
+    from datagen.render import kernel_palette
 
     kernel_palette.hold(recipe, catalog)
     shares = []

@@ -8,9 +8,9 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-
 from bench_integrator import benchmark_scene, load_with, rel_mse, render
-from datagen import backend
+
+from datagen.render import backend
 
 
 def load(scene_dict, integrator="datagen_path", max_depth=16, sampler="independent"):

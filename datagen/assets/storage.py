@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen.assets.collision import reduced_hull
 from datagen.assets.entry import AssetEntry
 from datagen.assets.errors import AssetError
 from datagen.assets.parts import Part
@@ -53,8 +54,6 @@ class StoredAsset:
     def physics_hulls(self) -> tuple[np.ndarray, ...]:
         """The hulls PyBullet collides: each cut to PHYSICS_HULL_VERTICES, once per process (stored assets are
         cached). Uniform scaling commutes with the cut, so scaled items need no new one."""
-        from datagen.assets.collision import reduced_hull
-
         return tuple(reduced_hull(h) for h in self.hulls)
 
 

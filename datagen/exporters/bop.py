@@ -13,9 +13,21 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from datagen.imageio import read_png, write_png
-from datagen.exporters.scene_export import (ExportSummary, READ_ERRORS, Skip, Unit, camera, read_channel, read_rgb,
-    require, run_export)
+from datagen.assets import load_catalog
+from datagen.exporters.scene_export import (
+    READ_ERRORS,
+    ExportSummary,
+    Skip,
+    Unit,
+    camera,
+    read_channel,
+    read_rgb,
+    require,
+    run_export,
+)
+from datagen.geometry.objects import object_geometry
+from datagen.scene_dir.imageio import read_png, write_png
+from datagen.spec.models import ObjectSpec
 
 DEPTH_SCALE = 0.1          # mm per depth-PNG unit: 0.1 mm steps, at most 6.5535 m
 SPLITS = {"train": "train_pbr", "val": "val_pbr", "test": "test_pbr"}
@@ -160,8 +172,6 @@ class _Bop:
     def mesh(self, obj: dict) -> tuple:
         key = model_key(obj)
         if key not in self.meshes:
-            from datagen.geometry import object_geometry
-            from datagen.spec import ObjectSpec
 
             try:
                 parts = object_geometry(ObjectSpec.model_validate(obj), self.catalog).parts
@@ -235,8 +245,6 @@ def export_bop(root: Path, out: Path, *, catalog=None, obj_ids: Path | None = No
                progress=None) -> ExportSummary:
     """obj_ids: an obj_ids.json of an earlier export whose ids are to be kept (new shapes get new ids)."""
     if catalog is None:
-        from datagen.assets import load_catalog
-
         catalog = load_catalog()
     previous = json.loads(Path(obj_ids).read_text()) if obj_ids else {}
     bop = _Bop(catalog, {k: int(v) for k, v in previous.items()})

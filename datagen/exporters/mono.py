@@ -10,8 +10,16 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.imageio import write_png
-from datagen.exporters.scene_export import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
+from datagen.exporters.scene_export import (
+    ExportSummary,
+    Skip,
+    Unit,
+    read_channel,
+    read_rgb,
+    run_export,
+    view_units,
+)
+from datagen.scene_dir.imageio import write_png
 
 SPLITS = {"train": "train", "val": "val", "test": "test"}
 

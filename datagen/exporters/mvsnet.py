@@ -21,11 +21,11 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from datagen.scene_reader import View, complete_scenes, load_view, scene_json
-from datagen.writers.atomic import TMP_PREFIX, atomic_write_text
 from datagen.exporters.pfm import pfm_bytes
 from datagen.exporters.resize import fit
 from datagen.exporters.view_selection import pair_scores, pair_txt
+from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text
+from datagen.scene_dir.reader import View, complete_scenes, load_view, scene_json
 
 NDEPTHS = 192
 DEPTH_MARGIN = 0.01       # depth_min / depth_max sit 1 % outside the view's nearest / farthest valid depth

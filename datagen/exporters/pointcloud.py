@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.cameras import backproject
-from datagen.imageio import read_exr, read_png
-from datagen.scene_reader import complete_scenes, load_view, scene_json
-from datagen.writers.atomic import atomic_write_bytes
+from datagen.geometry.cameras import backproject
+from datagen.scene_dir.atomic import atomic_write_bytes
+from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.reader import complete_scenes, load_view, scene_json
 
 FIELDS = [("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("instance", "<u2"), ("semantic", "<u2"), ("material", "u1"),
           ("view", "u1"), ("visible", "u1")]

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from PIL import Image
 
-from datagen.cameras import sample_depth
+from datagen.geometry.cameras import sample_depth
 
 
 def fit(rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, size: tuple[int, int]):

@@ -20,10 +20,10 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from datagen.imageio import read_exr, read_png
-from datagen.scene_reader import complete_scenes, scene_json
-from datagen.writers.atomic import TMP_PREFIX
 from datagen.exporters.mvsnet import ExportError, split_scans
+from datagen.scene_dir.atomic import TMP_PREFIX
+from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.reader import complete_scenes, scene_json
 
 log = logging.getLogger("datagen.export")
 

@@ -15,11 +15,19 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.imageio import write_png
 from datagen.exporters.mvsnet import ExportError
 from datagen.exporters.pfm import pfm_bytes
-from datagen.exporters.scene_export import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
-    run_export, stereo_plan)
+from datagen.exporters.scene_export import (
+    ExportSummary,
+    Skip,
+    Unit,
+    barrier_free_rgb,
+    read_channel,
+    read_rgb,
+    run_export,
+    stereo_plan,
+)
+from datagen.scene_dir.imageio import write_png
 
 FORBIDDEN_IN_OUT = ("left", "frames_finalpass", "frames_cleanpass", "disparity", ".png")
 SPLITS = {"train": "TRAIN", "val": "TEST", "test": "TEST"}   # SceneFlow has no val: it validates on TEST

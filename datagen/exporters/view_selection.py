@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from datagen.cameras import backproject, invert_rigid
-from datagen.scene_reader import View
+from datagen.geometry.cameras import backproject, invert_rigid
+from datagen.scene_dir.reader import View
 
 THETA0, SIGMA1, SIGMA2 = 5.0, 1.0, 10.0
 

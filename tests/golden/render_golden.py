@@ -15,10 +15,10 @@ from pathlib import Path
 
 import drjit
 
-from datagen import backend
 from datagen.assets import load_catalog
 from datagen.executors import run_local
-from datagen.recipe import load_recipe
+from datagen.recipe.models import load_recipe
+from datagen.render import backend
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).resolve().parent / "outputs.json"

@@ -1,0 +1,520 @@
+"""Recipes (scenes/*.yaml) validated into frozen models; every error names the file, the key and what was expected."""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from functools import partial
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import (
+    AfterValidator,
+    BeforeValidator,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from datagen.materials import spectra
+from datagen.recipe.distributions import (
+    Choice,
+    Constant,
+    Dist,
+    Frozen,
+    Uniform,
+    check_dist,
+    parse_dist,
+)
+from datagen.recipe.families import FamilyCfg, load_family
+from datagen.recipe.validation import format_errors
+
+HDRI_SUFFIXES = (".hdr", ".exr")
+
+
+class RecipeError(ValueError):
+    """A recipe that cannot be used; the message names file, key and expectation."""
+
+
+def D(lo: float | None = None, hi: float | None = None, size: int = 1, strict_lo: bool = False):
+    """A distribution-valued recipe field whose samples must lie in [lo, hi] (or (lo, hi] with strict_lo)."""
+    return Annotated[Dist, BeforeValidator(parse_dist),
+                     AfterValidator(partial(check_dist, lo=lo, hi=hi, size=size, strict_lo=strict_lo))]
+
+
+def whole_numbers(dist: Dist, what: str) -> Dist:
+    """A count's distribution must only produce whole numbers."""
+    low, high = dist.bounds()
+    if isinstance(dist, Uniform) or any(x != math.floor(x) for x in (*low, *high)):
+        raise ValueError(f"{what} must be whole numbers: use randint, choice or a constant")
+    return dist
+
+
+class RenderCfg(Frozen):
+    spp: int = Field(64, gt=0)
+    max_depth: int = Field(16, ge=1, description="path length; glass needs 12+")
+    exposure: float = Field(1.0, gt=0)
+    linear_exr: bool = False
+    camera_response: str = Field("cie", description="cie, or a sensor of materials/cameras.yaml")
+    depth_back: bool = Field(False, description="write depth_back.exr / object_depth.exr (object thickness per pixel)")
+    integrator: Literal["auto", "path", "datagen_path"] = Field(
+        "auto", description="auto: datagen_path (light through thin sheets) when the scene has any, else path")
+    sampler: Literal["independent", "stratified", "multijitter", "ldsampler"] = Field(
+        "multijitter", description="measured best at equal time (README, Integrator)")
+
+    @field_validator("camera_response")
+    @classmethod
+    def _known_camera(cls, v):
+        known = ("cie", *sorted(spectra.camera_responses()))
+        if v not in known:
+            raise ValueError(f"unknown camera response {v!r}; expected one of {', '.join(known)}")
+        return v
+
+
+class RigCfg(Frozen):
+    """Several cameras looking at the tote's centre: evenly spaced on a horizontal ring, or at given positions."""
+
+    count: int = Field(6, ge=2, le=64, description="ring views (ignored when `positions` is given)")
+    radius: D(lo=0, strict_lo=True) = Constant(value=0.45)      # m from the vertical through the target
+    height: D(lo=0, strict_lo=True) = Constant(value=0.65)      # m above the floor
+    start_deg: D() = Constant(value=0.0)                        # azimuth of view0; the others follow anticlockwise
+    jitter: D(size=3) = Constant(value=(0.0, 0.0, 0.0))         # per view position offset (m), drawn per view
+    positions: tuple[tuple[float, float, float], ...] | None = Field(None, min_length=2, description=
+                                                                     "explicit camera positions (m), instead of a ring")
+
+
+class StereoCfg(Frozen):
+    """A rectified pair (views left, right): the right camera sits `baseline` along the left camera's +x."""
+
+    baseline: D(lo=0, strict_lo=True) = Constant(value=0.075)     # m
+
+
+class CameraCfg(Frozen):
+    resolution: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (256, 256)
+    fov_deg: float = Field(55.0, gt=0, lt=180, description="horizontal field of view")
+    height: D(lo=0, strict_lo=True) = Constant(value=0.85)
+    xy_jitter: D(size=2) = Constant(value=(0.0, 0.0))
+    target_jitter: D(size=3) = Constant(value=(0.0, 0.0, 0.0))
+    rig: RigCfg | None = Field(None, description="a multi-view rig (views view0..); replaces the single cam0")
+    stereo: StereoCfg | None = Field(None, description="a stereo pair (views left, right) instead of cam0")
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if self.rig is not None and self.stereo is not None:
+            raise ValueError("choose a multi-view rig or a stereo pair, not both")
+        return self
+
+
+class ToteCfg(Frozen):
+    inner_size: D(lo=0, strict_lo=True, size=3) = Constant(value=(0.4, 0.3, 0.15))
+    wall_thickness: D(lo=0, strict_lo=True) = Constant(value=0.01)
+    color: D(lo=0, hi=1, size=3) = Constant(value=(0.2, 0.3, 0.5))
+    yaw_deg: D() = Constant(value=0.0)
+    probability: float = Field(1.0, ge=0, le=1, description="share of scenes that have a tote (else items land on the floor)")
+
+
+class FloorCfg(Frozen):
+    color: D(lo=0, hi=1, size=3) = Constant(value=(0.3, 0.3, 0.3))
+    half_extent: float = Field(5.0, gt=0)
+
+
+class ObjectsCfg(Frozen):
+    count: D(lo=1) = Constant(value=5.0)
+    pool: tuple[str, ...] = Field(min_length=1, description="asset ids, 'category:NAME', 'tag:NAME', 'origin:bundled|library|primitive' or '*'")
+    size: D(lo=0, strict_lo=True) = Constant(value=0.08)     # largest extent of analytic primitives (m)
+    scale: D(lo=0, strict_lo=True) = Constant(value=1.0)     # stored assets: 1 = their true, metric size
+    materials: dict[str, float] = Field(default_factory=lambda: {"diffuse": 1.0}, min_length=1, description=
+                                        "weights of material families (materials/*.yaml), FAMILY/VARIANT or 'asset'")
+    textureless: bool = Field(False, description="no texture or colour on non-transparent items (textureless ToteMVS)")
+    drop_gap: float = Field(0.01, ge=0, description="vertical gap between stacked spawn spheres")
+    drop_height: float | None = Field(None, gt=0, description="m above the floor of the lowest spawn; default: just above the rim")
+
+    @field_validator("materials")
+    @classmethod
+    def _weights(cls, v):
+        if any(w < 0 for w in v.values()) or sum(v.values()) <= 0:
+            raise ValueError("material weights must be >= 0 and not all zero")
+        return v
+
+    @field_validator("count")
+    @classmethod
+    def _integer_count(cls, v):
+        return whole_numbers(v, "object count")
+
+
+def _spectrum(value: Any) -> Any:
+    """A light's spectrum: one name or a choice of names among rgb, blackbody and materials/illuminants.yaml."""
+    names = value["choice"] if isinstance(value, dict) and "choice" in value else [value]
+    known = spectra.spectrum_kinds()
+    for name in names:
+        if name not in known:
+            raise ValueError(f"unknown spectrum {name!r}; expected one of {', '.join(known)}")
+    return Choice.model_validate(value) if isinstance(value, dict) else value
+
+
+Spectrum = Annotated[Any, BeforeValidator(_spectrum)]
+
+
+class EnvironmentCfg(Frozen):
+    type: Literal["constant", "hdri", "sky", "studio"] = "constant"
+    radiance: D(lo=0) = Constant(value=0.8)
+    path: str | None = Field(None, description="hdri: an .hdr/.exr file, or a folder of them (one drawn per scene)")
+    rotation_deg: D() = Constant(value=0.0)
+
+    @model_validator(mode="after")
+    def _path_given(self):
+        if self.type == "hdri" and not self.path:
+            raise ValueError("an hdri environment needs a path (an .hdr/.exr file or a folder of them)")
+        return self
+
+
+class EmitterCfg(Frozen):
+    radiance: D(lo=0, strict_lo=True) = Constant(value=30.0)   # luminance of the emitting surface
+    spectrum: Spectrum = "rgb"           # rgb (radiance x color), blackbody, or an illuminant
+    temperature_k: D(lo=1000, hi=40000) = Constant(value=6500.0)   # blackbody only
+    color: D(lo=0, hi=1, size=3) = Constant(value=(1.0, 1.0, 1.0))  # rgb only
+
+
+class SphereLightCfg(EmitterCfg):
+    radius: D(lo=0, strict_lo=True) = Constant(value=0.05)
+    height: D(lo=0, strict_lo=True) = Constant(value=1.2)
+    offset_xy: D(size=2) = Constant(value=(0.3, 0.2))
+
+
+class PanelsCfg(EmitterCfg):
+    """Ceiling light panels facing down, centres drawn in [-spread, spread] around the scene's origin."""
+
+    count: D(lo=0) = Constant(value=2.0)
+    size: D(lo=0, strict_lo=True, size=2) = Constant(value=(1.2, 0.3))
+    height: D(lo=0, strict_lo=True) = Constant(value=2.5)
+    spread_xy: D(lo=0, size=2) = Constant(value=(1.0, 1.0))
+    yaw_deg: D() = Constant(value=0.0)
+
+    @field_validator("count")
+    @classmethod
+    def _integer_count(cls, v):
+        return whole_numbers(v, "panel count")
+
+
+class LightingCfg(Frozen):
+    environment: EnvironmentCfg = EnvironmentCfg()
+    sphere: SphereLightCfg | None = SphereLightCfg()    # no light wanted: `sphere: null`
+    panels: PanelsCfg | None = None
+
+
+class PhysicsCfg(Frozen):
+    time_step: float = Field(1 / 240, gt=0, le=0.05)
+    max_steps: int = Field(4800, gt=0)
+    check_every: int = Field(24, gt=0)
+    linear_threshold: float = Field(0.005, gt=0, description="m/s below which a body counts as at rest")
+    angular_threshold: float = Field(0.05, gt=0, description="rad/s")
+    friction: float = Field(0.6, ge=0)
+    # 1e-4 let a 6 cm cylinder roll round a tote for the whole step budget (1 scene in 10 rejected after 20 s)
+    rolling_friction: float = Field(1e-3, ge=0, description="rolling and spinning resistance of items (Bullet units: m)")
+    containment_tolerance: float = Field(0.005, ge=0, description="m an object may reach past the tote's inner walls")
+    require_inside: bool = Field(True, description="reject a scene when an item ends outside its tote")
+    scatter_limit: float = Field(0.35, gt=0, description="m from the centre an item's centre may end up when it "
+                                                         "need not be in a tote")
+
+
+class ActiveStereoCfg(Frozen):
+    baseline: float = Field(0.05, gt=0, description="m between the IR cameras")
+    spp: int = Field(16, gt=0)
+    dot_density: float = Field(0.1, gt=0, le=1)
+    dot_resolution: int = Field(640, ge=16, le=8192)
+    projector_power: float = Field(4.0, gt=0)
+    projector_fov_deg: float = Field(70.0, gt=0, lt=180)
+    ambient: float = Field(0.03, ge=0)
+    block_size: int = Field(5, ge=1, le=11)
+    min_depth: float = Field(0.3, gt=0, description="m: nearest depth the matcher searches (sets its disparity range)")
+
+
+class NoiseCfg(Frozen):
+    sigma_per_m2: float = Field(0.0015, ge=0, description="sigma of Gaussian depth noise = this x z^2 (m)")
+    edge_dropout: float = Field(0.5, ge=0, le=1)
+    edge_px: int = Field(1, ge=0, le=16)
+    dropout: float = Field(0.0, ge=0, le=1)
+
+
+class SensorDepthCfg(Frozen):
+    """Sensor-like depth (depth_sensor.exr): active stereo, a noise model on top of it (or on the exact depth)."""
+
+    active_stereo: ActiveStereoCfg | None = None
+    noise: NoiseCfg | None = None
+
+
+def _family_weights(v: dict[str, float]) -> dict[str, float]:
+    if any(w < 0 for w in v.values()) or sum(v.values()) <= 0:
+        raise ValueError("material weights must be >= 0 and not all zero")
+    return v
+
+
+FamilyWeights = Annotated[dict[str, float], Field(min_length=1), AfterValidator(_family_weights)]
+
+
+class BinsCfg(Frozen):
+    """The procedural shelf: a grid of open-front compartments (bays across, rows up), a back panel and a frame."""
+
+    bays: D(lo=1) = Choice(choice=[2, 3])
+    rows: D(lo=1) = Choice(choice=[2, 3])
+    width: D(lo=0.05) = Uniform(uniform=(0.22, 0.38))             # m inside, drawn per bay
+    height: D(lo=0.05) = Uniform(uniform=(0.17, 0.26))            # m inside, drawn per row
+    depth: D(lo=0.05) = Uniform(uniform=(0.28, 0.4))              # m inside, one per shelf
+    base_height: D(lo=0) = Uniform(uniform=(0.1, 0.5))            # m from the floor to the lowest compartment
+    kinds: dict[Literal["fabric", "hard"], float] = Field(default_factory=lambda: {"fabric": 1.0, "hard": 1.0},
+                                                            description="weights of fabric bins and hard shelves")
+    fabric_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.003, 0.006))
+    hard_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.012, 0.02))
+    fabric_materials: FamilyWeights = Field(default_factory=lambda: {"fabric": 1.0})
+    hard_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 2.0, "specular": 1.0},
+                                          description="hard shelves, and a shelf model's surfaces")
+    frame_color: D(lo=0, hi=1, size=3) = Uniform(uniform=((0.05, 0.05, 0.05), (0.5, 0.5, 0.5)))
+
+    @field_validator("bays", "rows")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "bays and rows")
+
+
+class BandsCfg(Frozen):
+    """Translucent elastic bands across each compartment's opening, anchored at its sides."""
+
+    count: D(lo=0) = Choice(choice=[0, 1, 2, 2, 3])
+    width: D(lo=0, strict_lo=True) = Uniform(uniform=(0.01, 0.03))
+    thickness: D(lo=0, strict_lo=True) = Uniform(uniform=(0.0005, 0.002))
+    sag: D(lo=0) = Uniform(uniform=(0.0, 0.012))                 # m the middle hangs down
+    bow: D(lo=0) = Uniform(uniform=(0.0, 0.008))                 # m the middle bulges towards the camera
+    twist_deg: D() = Uniform(uniform=(-25.0, 25.0))              # cross-section turn at the middle
+    front_gap: float = Field(0.006, ge=0, description="m in front of the compartment's opening plane")
+    materials: FamilyWeights = Field(default_factory=lambda: {"soft_plastic/hazy": 3.0, "soft_plastic/clear": 1.0})
+
+    @field_validator("count")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "band count")
+
+
+class ShelfViewCfg(Frozen):
+    """Where the (stereo) camera stands: in front of a random compartment, looking into the shelf (+y)."""
+
+    distance: D(lo=0, strict_lo=True) = Uniform(uniform=(0.75, 1.05))   # m from the shelf face
+    eye_jitter: D(size=3) = Uniform(uniform=((-0.08, -0.05, -0.08), (0.08, 0.05, 0.08)))
+    target_jitter: D(size=3) = Uniform(uniform=((-0.05, 0.0, -0.05), (0.05, 0.0, 0.05)))
+    roll_deg: D() = Uniform(uniform=(-2.0, 2.0))
+
+
+class CropsCfg(Frozen):
+    margin: float = Field(0.1, ge=0, le=1, description="share of the compartment's image size added on each side")
+    min_size: int = Field(32, ge=1, description="pixels: smaller crops are not written")
+    min_visible: float = Field(0.6, gt=0, le=1, description="share of the grown window that must lie in the image")
+
+
+class ShelfCfg(Frozen):
+    model: str = Field("procedural", description="procedural (bins), or the path of a static SDF shelf model "
+                                                  "(e.g. the Kiva pod): its compartments come from its boxes")
+    bins: BinsCfg = BinsCfg()
+    fill: D(lo=0, hi=3) = Uniform(uniform=(0.2, 1.2))     # items' summed footprints / compartment floor (> 1 stacks)
+    empty_probability: float = Field(0.1, ge=0, le=1, description="share of compartments left empty")
+    upright_probability: float = Field(0.4, ge=0, le=1, description="share of items dropped standing (else any way)")
+    max_items: int = Field(8, ge=1, description="items per compartment at most")
+    bands: BandsCfg = BandsCfg()
+    view: ShelfViewCfg = ShelfViewCfg()
+    crops: CropsCfg = CropsCfg()
+
+
+class TableCfg(Frozen):
+    """The surface items lie on: a table (top and legs) or a conveyor (belt between side rails)."""
+
+    kinds: dict[Literal["table", "conveyor"], float] = Field(default_factory=lambda: {"table": 1.0, "conveyor": 1.0})
+    size: D(lo=0.2, size=2) = Uniform(uniform=((0.9, 0.6), (1.4, 0.9)))       # m, table top (x, y)
+    height: D(lo=0.1) = Uniform(uniform=(0.7, 0.85))                          # m, top surface above the floor
+    conveyor_width: D(lo=0.2) = Uniform(uniform=(0.5, 0.75))                 # m, belt across y
+    table_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 2.0, "specular": 1.0})
+    belt_color: D(lo=0, hi=1, size=3) = Uniform(uniform=((0.02, 0.02, 0.02), (0.12, 0.12, 0.12)))
+
+
+class SoftWrapCfg(Frozen):
+    """Film a few mm off the item: tight shrink wrap, or a loose bag with sealed ends and an optional header."""
+
+    bag_probability: float = Field(0.6, ge=0, le=1, description="share of soft wraps that are bags (else shrink wrap)")
+    offset_shrink: D(lo=0.0005) = Uniform(uniform=(0.001, 0.003))           # m off the item's hull
+    offset_bag: D(lo=0.0005) = Uniform(uniform=(0.002, 0.006))    # looser bags float their item off the table
+    wrinkles: D(lo=0) = Choice(choice=[3, 4, 5, 6, 8])                       # |sin| ridge families
+    wrinkle_amplitude_shrink: D(lo=0) = Uniform(uniform=(0.0002, 0.001))     # m per ridge
+    wrinkle_amplitude_bag: D(lo=0) = Uniform(uniform=(0.0005, 0.0025))
+    wrinkle_frequency: D(lo=0, strict_lo=True) = Uniform(uniform=(8.0, 60.0))    # ridges per metre
+    seal_length: D(lo=0) = Uniform(uniform=(0.01, 0.035))                    # m a bag runs past the item's ends
+    header_probability: float = Field(0.3, ge=0, le=1, description="share of bags with a header past one seal")
+    header_length: D(lo=0) = Uniform(uniform=(0.02, 0.05))
+    edge: float = Field(0.006, gt=0.001, description="m, longest triangle edge before displacement")
+    materials: FamilyWeights = Field(default_factory=lambda: {"soft_plastic": 1.0})
+
+    @field_validator("wrinkles")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "wrinkle count")
+
+
+class HardShellCfg(Frozen):
+    """A rigid clear shell (rounded box) around the item: a clamshell, or a blister on a printed card."""
+
+    blister_probability: float = Field(0.5, ge=0, le=1, description="share of hard packs on a card backing")
+    max_item_size: float = Field(0.2, gt=0, description="m: larger items (cereal boxes) get soft film instead; "
+                                                        "clamshells are for small goods")
+    margin: D(lo=0.001) = Uniform(uniform=(0.004, 0.012))                    # m between item box and shell outside
+    wall: D(lo=0.0002) = Uniform(uniform=(0.0004, 0.001))                    # m wall thickness
+    corner_radius: D(lo=0.0005) = Uniform(uniform=(0.004, 0.015))
+    card_margin: D(lo=0) = Uniform(uniform=(0.01, 0.03))                     # m of card around the shell
+    card_thickness: D(lo=0.0002) = Uniform(uniform=(0.0006, 0.0015))
+    materials: FamilyWeights = Field(default_factory=lambda: {"hard_plastic": 1.0})
+    card_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 1.0})
+
+
+class PackagingCfg(Frozen):
+    types: dict[Literal["soft", "hard", "none"], float] = Field(
+        default_factory=lambda: {"soft": 2.0, "hard": 1.0, "none": 0.0},
+        description="weights of soft film, hard plastic and unwrapped items (the paper: 2/3 soft, 1/3 hard)")
+    soft: SoftWrapCfg = SoftWrapCfg()
+    hard: HardShellCfg = HardShellCfg()
+
+    @field_validator("types")
+    @classmethod
+    def _weights(cls, v):
+        return _family_weights(v)
+
+
+class TableViewCfg(Frozen):
+    """The (stereo) camera looking down at the table's centre from a random direction."""
+
+    distance: D(lo=0.1) = Uniform(uniform=(0.45, 0.75))      # m from the target
+    elevation_deg: D(lo=10, hi=90) = Uniform(uniform=(45.0, 85.0))
+    azimuth_deg: D() = Uniform(uniform=(0.0, 360.0))
+    target_jitter: D(size=3) = Uniform(uniform=((-0.04, -0.04, 0.0), (0.04, 0.04, 0.0)))
+
+
+class TabletopCfg(Frozen):
+    table: TableCfg = TableCfg()
+    count: D(lo=1) = Choice(choice=[1, 2, 3])
+    spread: float = Field(0.18, ge=0, description="m: items start within this of the table's centre")
+    packaging: PackagingCfg = PackagingCfg()
+    view: TableViewCfg = TableViewCfg()
+
+    @field_validator("count")
+    @classmethod
+    def _integer(cls, v):
+        return whole_numbers(v, "item count")
+
+
+class Recipe(Frozen):
+    name: str
+    layout: Literal["tote", "shelf", "tabletop"] = Field(
+        "tote", description="tote: items in a tote on the floor; shelf: compartments of a shelf behind elastic "
+                            "bands; tabletop: packaged items on a table or conveyor")
+    shelf: ShelfCfg = ShelfCfg()
+    tabletop: TabletopCfg = TabletopCfg()
+    render: RenderCfg = RenderCfg()
+    camera: CameraCfg = CameraCfg()
+    tote: ToteCfg = ToteCfg()
+    floor: FloorCfg = FloorCfg()
+    objects: ObjectsCfg
+    lighting: LightingCfg = LightingCfg()
+    physics: PhysicsCfg = PhysicsCfg()
+    sensor_depth: SensorDepthCfg | None = Field(None, description="off by default: exact depth only")
+    max_attempts: int = Field(4, ge=1, description="tries per scene, each with a derived sub-seed")
+    material_families: dict[str, FamilyCfg] = Field(default_factory=dict, description=
+                                                    "families defined in the recipe; others come from materials/")
+
+    def with_overrides(self, *, spp: int | None = None, resolution: tuple[int, int] | None = None) -> "Recipe":
+        render = self.render if spp is None else self.render.model_copy(update={"spp": spp})
+        camera = self.camera if resolution is None else self.camera.model_copy(update={"resolution": resolution})
+        return self.model_copy(update={"render": render, "camera": camera})
+
+    def digest(self) -> str:
+        """sha256 of the canonical JSON of the validated recipe (recorded in every scene.json)."""
+        text = json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _material_keys(recipe: Recipe) -> list[tuple[str, str]]:
+    """(recipe key, FAMILY[/VARIANT]) of every material choice the recipe makes."""
+    keys = [(f"objects.materials.{k}", k) for k in recipe.objects.materials]
+    if recipe.layout == "shelf":
+        shelf = recipe.shelf
+        keys += [(f"shelf.bins.fabric_materials.{k}", k) for k in shelf.bins.fabric_materials]
+        keys += [(f"shelf.bins.hard_materials.{k}", k) for k in shelf.bins.hard_materials]
+        keys += [(f"shelf.bands.materials.{k}", k) for k in shelf.bands.materials]
+    if recipe.layout == "tabletop":
+        top = recipe.tabletop
+        keys += [(f"tabletop.table.table_materials.{k}", k) for k in top.table.table_materials]
+        keys += [(f"tabletop.packaging.soft.materials.{k}", k) for k in top.packaging.soft.materials]
+        keys += [(f"tabletop.packaging.hard.materials.{k}", k) for k in top.packaging.hard.materials]
+        keys += [(f"tabletop.packaging.hard.card_materials.{k}", k) for k in top.packaging.hard.card_materials]
+    return keys
+
+
+def _with_families(recipe: Recipe, source: str) -> Recipe:
+    """The recipe with every family it names, so the recipe hash covers their ranges."""
+    families = dict(recipe.material_families)
+    for where, key in _material_keys(recipe):
+        if key == "asset":
+            continue
+        name, _, variant = key.partition("/")
+        if name not in families:
+            try:
+                families[name] = load_family(name)
+            except ValueError as e:
+                raise RecipeError(f"{source}: {where}: {e}") from None
+        if variant and variant not in families[name].variants:
+            raise RecipeError(f"{source}: {where}: family {name!r} has no variant {variant!r}; "
+                              f"variants: {', '.join(sorted(families[name].variants))}")
+    return recipe.model_copy(update={"material_families": dict(sorted(families.items()))})
+
+
+def parse_recipe(data: Any, source: str = "<recipe>") -> Recipe:
+    if not isinstance(data, dict):
+        raise RecipeError(f"{source}: (top level): expected a mapping of recipe keys, got {type(data).__name__}")
+    try:
+        recipe = Recipe.model_validate(data)
+    except ValidationError as e:
+        raise RecipeError(format_errors(source, e, Recipe)) from None
+    return _with_families(recipe, source)
+
+
+def hdri_files(path: str) -> list[str]:
+    """The HDRIs an environment path names: the file itself, or a folder's .hdr/.exr files in name order (each
+    as the path written in the recipe joined with the file name)."""
+    folder = Path(path)
+    if not folder.resolve().is_dir():
+        return [path] if folder.resolve().is_file() else []
+    return [str(folder / p.name) for p in sorted(folder.resolve().iterdir()) if p.suffix.lower() in HDRI_SUFFIXES]
+
+
+def load_recipe(path: str | Path) -> Recipe:
+    """Read and validate a recipe file. An HDRI path is kept as written (so scene.json and the recipe hash do not
+    depend on where the checkout lives); relative paths are resolved against the working directory."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise RecipeError(f"{path}: recipe file not found") from None
+    except yaml.YAMLError as e:
+        raise RecipeError(f"{path}: not valid YAML: {e}") from None
+    recipe = parse_recipe(data, str(path))
+    model = recipe.shelf.model
+    if recipe.layout == "shelf" and model != "procedural":
+        if not Path(model).is_file():
+            raise RecipeError(f"{path}: shelf.model: no SDF file at {model!r} ({Path(model).resolve()}); expected "
+                              "'procedural' or the path of a static SDF shelf model")
+        from datagen.geometry.sdf import read_sdf
+
+        try:
+            read_sdf(model)
+        except (OSError, ValueError) as e:
+            raise RecipeError(f"{path}: shelf.model: {e}") from None
+    env = recipe.lighting.environment
+    if env.type == "hdri" and not hdri_files(env.path):
+        raise RecipeError(f"{path}: lighting.environment.path: no HDRI at {env.path!r} (looked for a file, or a folder "
+                          f"of {'/'.join(HDRI_SUFFIXES)} files, at {Path(env.path).resolve()})")
+    return recipe

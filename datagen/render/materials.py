@@ -1,0 +1,122 @@
+"""Material records -> Mitsuba BSDFs, and the built-in looks that are not sampled from a family.
+
+The families themselves (parameter ranges, sampling) are in material_families.py and materials/*.yaml. A colour
+parameter may be "asset" (the object's own texture, vertex colours or base colour, per part) or "texture" (the
+record's procedural texture); a record may carry a bump map and, for soft films, haze.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from datagen.assets import Part
+from datagen.materials import spectra
+from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE
+from datagen.materials.textures import (
+    height_map,
+    normal_map,
+    srgb_to_linear,
+    texture_image,
+)
+from datagen.render.bsdfs import plugin_name
+from datagen.render.emitters import is_spectral
+from datagen.spec.models import BumpSpec, MaterialSpec, TextureSpec
+
+COLOUR_KEYS = ("reflectance", "diffuse_reflectance", "specular_reflectance", "specular_transmittance")
+def _appearance(part: Part | None, texture: Path | None):
+    """The Mitsuba texture for an "asset" colour on one part (a loaded texture object for an image file)."""
+    if texture is not None:
+        import mitsuba as mi
+
+        return asset_texture(str(texture), mi.variant())
+    if part is not None and part.colors is not None:
+        return {"type": "mesh_attribute", "name": "vertex_color"}
+    base = part.base_color if part is not None else (0.7, 0.7, 0.7)
+    return {"type": "rgb", "value": [float(x) for x in srgb_to_linear(base)]}
+
+
+@lru_cache(maxsize=64)
+def asset_texture(filename: str, variant: str):
+    """An asset's texture image, loaded once per process and shared by every scene that shows it: reading a
+    512x512 PNG and turning it into spectral coefficients takes ~30 ms, a few times per scene."""
+    import mitsuba as mi
+
+    return mi.load_dict({"type": "bitmap", "filename": filename, "filter_type": "bilinear"})
+
+
+def _bitmap(pixels: np.ndarray, raw: bool) -> dict:
+    """A procedural image as a repeating bitmap texture; its uv scale is drawn into the pixels (textures.py)."""
+    import mitsuba as mi
+
+    return {"type": "bitmap", "bitmap": mi.Bitmap(pixels), "raw": raw, "filter_type": "bilinear", "wrap_mode": "repeat"}
+
+
+def texture_dict(texture: TextureSpec) -> dict:
+    # float pixels are linear already; raw=False lets spectral variants upsample them to reflectance spectra
+    return _bitmap(texture_image(texture.kind, texture.params, texture.seed, texture.resolution, texture.uv_scale),
+                   raw=False)
+
+
+def bump_dict(bump: BumpSpec, bsdf: dict) -> dict:
+    """The bump as a tangent-space normal map (its strength is a tilt angle, independent of the uv layout)."""
+    normals = normal_map(height_map(bump.params, bump.seed, bump.resolution, bump.uv_scale), bump.tilt_deg)
+    return {"type": "normalmap", "normalmap": _bitmap(normals, raw=True), "bsdf": bsdf}
+
+
+@lru_cache(maxsize=None)
+def _measured_ior(metal: str, component: str) -> tuple[float, ...]:
+    """Mitsuba's measured eta or k of a metal, resampled onto spectra.WAVELENGTHS."""
+    import mitsuba as mi
+
+    wavelengths, values = mi.spectrum_from_file(mi.file_resolver().resolve(f"data/ior/{metal}.{component}.spd"))
+    return tuple(float(x) for x in np.interp(spectra.WAVELENGTHS, wavelengths, values))
+
+
+def _conductor(bsdf: dict) -> dict:
+    """A measured metal as eta and k on spectra.WAVELENGTHS, which every metal shares: Mitsuba's own `material`
+    spectra have each metal's wavelength count, a constant of the render kernel (kernel_palette.py). RGB
+    variants keep the name (Mitsuba turns it into RGB). Only conductors take a `material`."""
+    if "material" not in bsdf or not is_spectral():
+        return bsdf
+    bsdf = dict(bsdf)
+    metal = bsdf.pop("material")
+    for component in ("eta", "k"):
+        bsdf[component] = spectra.mitsuba_spectrum(np.asarray(_measured_ior(metal, component)))
+    return bsdf
+
+
+def to_mitsuba(material: MaterialSpec, part: Part | None = None, texture: Path | None = None) -> dict:
+    """Mitsuba BSDF dict of a material record on one part (colours become RGB spectra, upsampled when spectral;
+    smooth dielectrics use datagen's plugins on JIT variants, bsdfs.py)."""
+    return _with_plugins(_bsdf_dict(material, part, texture))
+
+
+def _with_plugins(node):
+    if not isinstance(node, dict):
+        return node
+
+    return {k: plugin_name(v) if k == "type" else _with_plugins(v) for k, v in node.items()}
+
+
+def _bsdf_dict(material: MaterialSpec, part: Part | None, texture: Path | None) -> dict:
+    if part is not None and part.material_class is not None and part.material_class != material.material_class:
+        return dict(CLASS_PRESETS.get(part.material_class, material.bsdf))
+    bsdf = _conductor(dict(material.bsdf))
+    for key in COLOUR_KEYS:
+        if bsdf.get(key) == ASSET:
+            bsdf[key] = _appearance(part, texture)
+        elif bsdf.get(key) == TEXTURE:
+            bsdf[key] = texture_dict(material.texture)
+        elif key in bsdf and isinstance(bsdf[key], (list, tuple)):
+            bsdf[key] = {"type": "rgb", "value": list(bsdf[key])}
+    if material.haze:
+        rough = {k: v for k, v in bsdf.items() if k != "type"}
+        rough.update(type="roughdielectric", distribution="ggx", alpha=material.haze_alpha)
+        bsdf = {"type": "blendbsdf", "weight": material.haze, "bsdf_0": bsdf, "bsdf_1": rough}
+    if material.bump is not None:
+        bsdf = bump_dict(material.bump, bsdf)
+    if material.bsdf["type"] in ("dielectric", "roughdielectric", "thindielectric"):
+        return bsdf   # glass and films are two-sided by nature
+    return {"type": "twosided", "bsdf": bsdf}   # open scans and thin walls are seen from both sides

@@ -1,0 +1,177 @@
+"""The scene directory (DESIGN.md layout), written into a temp dir and renamed: it appears complete or not at all."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import uuid
+from pathlib import Path
+
+from datagen.scene_dir import destination
+from datagen.scene_dir.atomic import (
+    TMP_PREFIX,
+    atomic_write_text,
+    claimed_dir,
+    is_claimed,
+)
+from datagen.scene_dir.crops import crop_view
+from datagen.scene_dir.imageio import (
+    to_srgb8,
+    write_depth,
+    write_disparity,
+    write_normals,
+    write_png,
+    write_rgb_exr,
+)
+from datagen.scene_dir.readme import write_dataset_readme
+from datagen.spec.sample import Sample, ViewSample
+
+
+def scene_dir(out: Path, index: int) -> Path:
+    return Path(out) / "scenes" / f"{index:06d}"
+
+
+def is_complete(out: Path, index: int) -> bool:
+    # scene.json is written last inside the temp dir, and the dir is renamed whole: its presence means complete
+    return (scene_dir(out, index) / "scene.json").is_file()
+
+
+def _pid_running(pid: int) -> bool:
+    """A live, not-yet-dead process on this host (a zombie has exited: its pid lingers until it is reaped)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True   # no /proc (not Linux): trust kill(0)
+
+
+def remove_stale_temps(out: Path) -> int:
+    """Delete temp dirs left by killed runs (never complete). A temp dir (.tmp-INDEX-PID-*) is kept while its
+    writer holds its lock, or while its pid still runs here (the lock is taken a moment after the mkdir).
+    Returns how many were removed."""
+    scenes = Path(out) / "scenes"
+    removed = 0
+    for p in scenes.glob(TMP_PREFIX + "*") if scenes.is_dir() else []:
+        parts = p.name[len(TMP_PREFIX):].split("-")
+        pid = int(parts[1]) if len(parts) > 2 and parts[1].isdigit() else None
+        live_pid = pid is not None and pid != os.getpid() and _pid_running(pid)
+        if not is_claimed(p) and not live_pid:
+            shutil.rmtree(p, ignore_errors=True)
+            removed += 1
+    return removed
+
+
+def write_classes(out, classes: dict) -> None:
+    """OUT/classes.json (OUT a path or a URL); a directory must not mix datasets with different class tables."""
+    text = json.dumps(classes, indent=1) + "\n"
+    if destination.is_url(out):
+        where, held = f"{out}/classes.json", destination.read_text(out, "classes.json")
+    else:
+        path = Path(out) / "classes.json"
+        where, held = path, path.read_text() if path.exists() else None
+    if held is not None:
+        if json.loads(held) != classes:
+            raise ValueError(f"{where}: holds a different class table; write this dataset to another --out")
+        return
+    if destination.is_url(out):
+        destination.put_text(out, "classes.json", text)
+    else:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(path, text)
+
+
+def camera_json(camera) -> dict:
+    """camera.json: K, world_to_camera, size; baseline and stereo_pair for stereo views (DESIGN.md)."""
+    out = {"K": [list(r) for r in camera.K], "world_to_camera": [list(r) for r in camera.world_to_camera],
+           "width": camera.width, "height": camera.height, "fov_x_deg": camera.fov_x_deg}
+    if camera.stereo_pair is not None:
+        out.update(baseline=camera.baseline, stereo_pair=list(camera.stereo_pair))
+    return out
+
+
+def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool) -> None:
+    vdir.mkdir()
+    (vdir / "camera.json").write_text(json.dumps(camera_json(view.camera), indent=1) + "\n")
+    write_png(vdir / "rgb.png", to_srgb8(view.rgb, exposure))
+    if view.rgb_nobarrier is not None:
+        write_png(vdir / "rgb_nobarrier.png", to_srgb8(view.rgb_nobarrier, exposure))
+    if view.rgb_nopackaging is not None:
+        write_png(vdir / "rgb_nopackaging.png", to_srgb8(view.rgb_nopackaging, exposure))
+    if linear_exr:
+        write_rgb_exr(vdir / "rgb.exr", view.rgb)
+    write_depth(vdir / "depth.exr", view.gt.depth)
+    if view.gt.depth_first is not None:
+        write_depth(vdir / "depth_first.exr", view.gt.depth_first)
+        write_png(vdir / "barrier_mask.png", view.gt.barrier_mask)
+    if view.gt.packaging is not None:
+        write_png(vdir / "packaging.png", view.gt.packaging)
+    if view.gt.disparity is not None:
+        write_disparity(vdir / "disparity.exr", view.gt.disparity)
+    if view.gt.depth_back is not None:
+        write_depth(vdir / "depth_back.exr", view.gt.depth_back)
+        write_depth(vdir / "object_depth.exr", view.gt.depth_back - view.gt.depth)
+    write_normals(vdir / "normal.exr", view.gt.normal)
+    write_png(vdir / "instance.png", view.gt.instance)
+    write_png(vdir / "semantic.png", view.gt.semantic)
+    write_png(vdir / "material.png", view.gt.material)
+    if view.sensor is not None:
+        write_depth(vdir / "depth_sensor.exr", view.sensor.depth)
+        if view.sensor.ir_left is not None:
+            write_png(vdir / "ir_left.png", view.sensor.ir_left)
+            write_png(vdir / "ir_right.png", view.sensor.ir_right)
+
+
+def _write_crops(root: Path, sample: Sample) -> None:
+    """crops/c{id:03d}/{view}/...: every view of the crop's stereo pair (or its single view) cut to its window,
+    plus crop.json (container, window, bands, items, occupancy)."""
+    root.mkdir()
+    views = {v.camera.name: v for v in sample.views}
+    for crop in sample.spec.crops:
+        cdir = root / f"c{crop.container_id:03d}"
+        cdir.mkdir()
+        pair = views[crop.view].camera.stereo_pair or (crop.view,)
+        for name in pair:
+            _write_view(cdir / name, crop_view(views[name], crop.box), sample.spec.render.exposure, False)
+        (cdir / "crop.json").write_text(json.dumps(crop.model_dump(mode="json"), indent=1) + "\n")
+
+
+def write_scene(out: Path, sample: Sample) -> Path | None:
+    """Write one scene; returns its directory, or None when a complete copy was already there."""
+    spec = sample.spec
+    final = scene_dir(out, spec.scene_index)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    write_classes(out, spec.classes)
+    write_dataset_readme(out, spec.code_version)
+    if is_complete(out, spec.scene_index):
+        return None
+    if final.exists():   # a directory without scene.json was not made by this writer's rename: replace it
+        shutil.rmtree(final)
+    tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+    with claimed_dir(tmp):
+        return _fill_and_rename(tmp, final, sample)
+
+
+def _fill_and_rename(tmp: Path, final: Path, sample: Sample) -> Path | None:
+    spec = sample.spec
+    try:
+        for view in sample.views:
+            _write_view(tmp / view.camera.name, view, spec.render.exposure, spec.render.linear_exr)
+        if spec.crops:
+            _write_crops(tmp / "crops", sample)
+        (tmp / "scene.json").write_text(spec.to_json())
+        try:
+            os.rename(tmp, final)
+        except OSError:
+            if final.exists():   # another worker finished the same scene first: keep theirs
+                shutil.rmtree(tmp, ignore_errors=True)
+                return None
+            raise
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return final
