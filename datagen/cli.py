@@ -86,13 +86,8 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
     (resume). OUT/runs/*.jsonl logs every scene; `datagen report OUT` sums them up."""
     from datagen.assets import AssetError, load_catalog
     from datagen.executor_ray import RayOptions, ray_available
-    from datagen.executors import (
-        DatasetMismatch,
-        default_workers,
-        parse_shard,
-        run_local,
-        shard_indices,
-    )
+    from datagen.executors import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
+    from datagen.layouts.scene import check_recipe
     from datagen.recipe.models import RecipeError, load_recipe
 
     if executor == "ray" and not ray_available():
@@ -109,6 +104,7 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
         raise click.BadParameter(str(e), param_hint="--shard") from None
     try:
         recipe = load_recipe(recipe_path).with_overrides(spp=spp, resolution=resolution)
+        check_recipe(recipe, str(recipe_path))
         catalog = load_catalog(library)
         # build bundled assets and read every stored one now: a bad asset fails before any rendering
         catalog.prepare(catalog.resolve_pool(recipe.objects.pool, where=f"{recipe_path}: objects.pool"))
@@ -175,7 +171,7 @@ def rerender(scene_json, out, variant, library):
 @click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
 def preview(directory):
     """Write a contact sheet per scene to DIR/previews/{index}.png (RGB, depth, instance, material)."""
-    from datagen.preview import write_previews
+    from datagen.checks.preview import write_previews
 
     paths = write_previews(directory)
     click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")
@@ -211,7 +207,7 @@ def shard(directories, out, samples_per_shard, max_shard_size, unit, split, spli
     from tqdm import tqdm
 
     from datagen.cli_export import _fractions
-    from datagen.shards import ShardError, shard_dataset
+    from datagen.shards.writer import ShardError, shard_dataset
 
     fractions = _fractions(None, None, split)
     if samples_per_shard is None and max_shard_size is None:

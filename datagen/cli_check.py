@@ -16,7 +16,7 @@ from datagen.cli_assets import LIBRARY_OPTION
 def verify(directory, no_physics, library):
     """Check every scene of DIRECTORY; print each failure; exit 1 if any scene fails."""
     from datagen.assets import load_catalog
-    from datagen.verify import scene_dirs, verify_scene
+    from datagen.checks.verify import scene_dirs, verify_scene
 
     scenes = scene_dirs(directory)
     if not scenes:
@@ -40,7 +40,7 @@ def verify(directory, no_physics, library):
               help="where stats.json and stats.png go (default: DIRECTORY)")
 def stats(directory, out):
     """Counts per class, material and barrier type, depth range, pixel shares, histograms (stats.png)."""
-    from datagen.stats import write_stats
+    from datagen.checks.stats import write_stats
 
     result, json_path, png_path = write_stats(directory, out)
     click.echo(f"{result['scenes']} scene(s), {result['views']} view(s); depth {result['depth_range_m'][0]:.3f}-"

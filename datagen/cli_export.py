@@ -43,7 +43,8 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
     """Multi-view scenes of DIRECTORY -> MVSNet / BlendedMVS layout in OUT (MVSFormer, IterMVS)."""
     from tqdm import tqdm
 
-    from datagen.exporters.mvsnet import ExportError, export_mvsnet
+    from datagen.exporters.base import ExportError
+    from datagen.exporters.mvsnet import export_mvsnet
 
     try:
         summary = export_mvsnet(directory, out, size=size, layout=layout, split=split, split_seed=split_seed,
@@ -74,7 +75,7 @@ def pointcloud(directory, out, stride):
 def _report(run, fmt: str, out: Path) -> None:
     """Run an exporter, turn its ExportError into a clean message and print a one-line summary (the exporter
     logs one warning line per skipped scene)."""
-    from datagen.exporters.mvsnet import ExportError
+    from datagen.exporters.base import ExportError
 
     try:
         summary = run()

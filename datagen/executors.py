@@ -32,7 +32,7 @@ from datagen.recipe.models import Recipe
 from datagen.render import backend
 from datagen.render.backend import choose
 from datagen.runlog import RunLog
-from datagen.sampling import dataset_classes
+from datagen.layouts.scene import dataset_classes
 from datagen.scene_dir import destination
 from datagen.scene_dir.destination import is_url
 from datagen.scene_dir.writer import is_complete, remove_stale_temps, write_classes

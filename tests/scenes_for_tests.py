@@ -6,7 +6,7 @@ from datagen.assets import load_catalog
 from datagen.geometry.cameras import intrinsics, look_at
 from datagen.geometry.transforms import rigid
 from datagen.materials.looks import diffuse
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
 from datagen.spec.models import CameraSpec, ObjectSpec, Primitive, matrix
 
 

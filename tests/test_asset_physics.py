@@ -47,7 +47,7 @@ def test_ball_falls_into_the_mug_instead_of_resting_on_its_hull(catalog):
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_settled_bundled_items_do_not_sink_into_each_other(catalog, seed):
-    from datagen.sampling import sample_scene
+    from datagen.layouts.scene import sample_scene
 
     recipe = tiny_recipe()
     recipe = recipe.model_copy(update={"objects": recipe.objects.model_copy(update={"pool": ("origin:bundled",)})})

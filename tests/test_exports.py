@@ -17,7 +17,7 @@ from datagen.exporters.bop import export_bop, silhouette
 from datagen.exporters.completion import export_completion
 from datagen.exporters.crestereo import disparity_png, export_crestereo
 from datagen.exporters.mono import export_mono
-from datagen.exporters.mvsnet import ExportError
+from datagen.exporters.base import ExportError
 from datagen.exporters.pfm import read_pfm
 from datagen.exporters.sceneflow import export_sceneflow
 from datagen.recipe.models import parse_recipe

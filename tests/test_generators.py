@@ -5,14 +5,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from datagen.assets.generators import (
-    DEFAULT_CATEGORIES,
-    DEFAULT_ITEMS,
-    GENERATORS,
-    PARAMETERS,
-    TEXTURE_SIZE,
-    generate,
-)
+from datagen.assets.generators import (DEFAULT_CATEGORIES, DEFAULT_ITEMS, GENERATORS, PARAMETERS, TEXTURE_SIZE,
+    generate)
 
 SEED = 7
 ITEM_IDS = sorted(DEFAULT_ITEMS)

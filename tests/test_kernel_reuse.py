@@ -90,7 +90,7 @@ def test_the_palette_holds_every_bsdf_a_recipe_draws(jit, catalog, recipe_path: 
     from datagen.recipe.models import load_recipe
     from datagen.render.kernel_palette import missing
     from datagen.render.scene_dict import build_scene_dict
-    from datagen.sampling import sample_scene
+    from datagen.layouts.scene import sample_scene
 
     recipe = load_recipe(recipe_path).with_overrides(spp=1, resolution=(16, 16))
     drawn: list = []
@@ -109,7 +109,7 @@ from datagen.render import backend, kernel_palette
 from datagen.assets import load_catalog
 from datagen.physics.settle import SceneRejected, settle
 from datagen.pipeline import render_spec
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
 
 backend.activate(None)
 catalog = load_catalog()

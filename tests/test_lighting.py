@@ -11,13 +11,8 @@ from datagen.recipe.models import load_recipe
 from datagen.recipe.resources import illuminants
 from datagen.render.cie import cie_xyz
 from datagen.render.load import load, render_rgb
-from datagen.sampling import sample_scene
-from datagen.spec.models import (
-    EmissionSpec,
-    EnvironmentSpec,
-    PanelLightSpec,
-    SphereLightSpec,
-)
+from datagen.layouts.scene import sample_scene
+from datagen.spec.models import EmissionSpec, EnvironmentSpec, PanelLightSpec, SphereLightSpec
 
 DOWN = camera(eye=(0.0, 0.0, 0.6), target=(0.0, 0.0, 0.0), width=24, height=24, fov=40.0)
 LUMA = np.array([0.2126, 0.7152, 0.0722])     # linear sRGB -> Y
@@ -123,7 +118,7 @@ def test_an_hdri_folder_gives_each_scene_one_of_its_files(catalog, monkeypatch):
 
 
 def test_sky_and_studio_environments_render(backend, catalog):
-    from datagen.lighting import _sky, _studio
+    from datagen.layouts.lighting import _sky, _studio
 
     base = analytic_spec([DOWN], spp=4)
     for kind, params in (("sky", _sky(np.random.default_rng(0))), ("studio", _studio(np.random.default_rng(0)))):

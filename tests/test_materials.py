@@ -10,24 +10,10 @@ import yaml
 from conftest import ROOT, tiny_recipe
 
 from datagen.materials.families import sample_family
-from datagen.materials.textures import (
-    environment_image,
-    fractal_noise,
-    height_map,
-    normal_map,
-    texture_image,
-)
-from datagen.recipe.families import (
-    CLASS_IDS,
-    COLOUR_KEY,
-    NEUTRAL_METALS,
-    TEXTURE_KINDS,
-    TEXTURELESS_ALBEDO,
-    family_names,
-    load_family,
-    values_of,
-)
-from datagen.sampling import sample_scene
+from datagen.materials.textures import environment_image, fractal_noise, height_map, normal_map, texture_image
+from datagen.recipe.families import (CLASS_IDS, COLOUR_KEY, NEUTRAL_METALS, TEXTURE_KINDS, TEXTURELESS_ALBEDO,
+    family_names, load_family, values_of)
+from datagen.layouts.scene import sample_scene
 
 FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")
 
@@ -191,7 +177,7 @@ def test_noise_is_tileable_and_normal_maps_have_the_requested_tilt():
 
 @pytest.mark.parametrize("kind", ["sky", "studio"])
 def test_procedural_environments_have_unit_mean_and_are_seeded(kind):
-    from datagen.lighting import _sky, _studio
+    from datagen.layouts.lighting import _sky, _studio
 
     params = (_sky if kind == "sky" else _studio)(np.random.default_rng(2))
     img = environment_image(kind, params, seed=9)

@@ -8,12 +8,13 @@ from conftest import ROOT
 from PIL import Image
 
 from datagen.executors import run_local
-from datagen.exporters.mvsnet import ExportError, export_mvsnet, split_scans
+from datagen.exporters.base import ExportError, split_scans
+from datagen.exporters.mvsnet import export_mvsnet
 from datagen.exporters.pfm import pfm_bytes, read_pfm
 from datagen.geometry.cameras import invert_rigid
 from datagen.recipe.models import parse_recipe
 from datagen.scene_dir.reader import complete_scenes, load_view, scene_json
-from datagen.verify import reprojection_errors
+from datagen.checks.verify import reprojection_errors
 
 
 def mvs_recipe(**render):

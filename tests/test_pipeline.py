@@ -13,7 +13,7 @@ from conftest import ROOT, tiny_recipe
 from datagen.executors import run_local
 from datagen.physics.settle import settle
 from datagen.physics.settle import SceneRejected, max_penetration, outside_container
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.writer import scene_dir
 
@@ -207,7 +207,7 @@ def test_environment_radiance_zero_renders_with_the_sphere_light_only(backend, c
 def test_preview_tiles_show_the_scene_arrays(batch):
     from PIL import Image
 
-    from datagen.preview import write_previews
+    from datagen.checks.preview import write_previews
 
     paths = write_previews(batch)
     assert [p.name for p in paths] == ["000000.png", "000001.png", "000002.png"]

@@ -1,5 +1,5 @@
 """WebDataset shards of a mixed dataset (shelf, tabletop, ToteMVS): read back by webdataset itself and by
-datagen.io, deterministic, resumable, skipping corrupt scenes."""
+datagen.shards.reader, deterministic, resumable, skipping corrupt scenes."""
 import hashlib
 import json
 import logging
@@ -12,10 +12,10 @@ import yaml
 from conftest import ROOT
 
 from datagen.executors import run_local
-from datagen.io import read_scenes, read_shards
+from datagen.shards.reader import read_scenes, read_shards
 from datagen.recipe.models import parse_recipe
 from datagen.scene_dir.imageio import read_exr, read_png
-from datagen.shards import ShardError, shard_dataset
+from datagen.shards.writer import ShardError, shard_dataset
 
 
 def small(recipe: str, resolution):
@@ -97,7 +97,7 @@ def test_shards_are_byte_identical_and_split_by_scene(mixed, tmp_path):
 
 
 def test_an_interrupted_run_leaves_no_half_shard_and_resumes(mixed, tmp_path, monkeypatch):
-    import datagen.shards as shards
+    import datagen.shards.writer as shards
 
     reference = tmp_path / "reference"
     shard_dataset(mixed, reference, unit="view", per_shard=2, fractions=(1.0, 0.0, 0.0))

@@ -10,7 +10,7 @@ from conftest import ASSETS_REAL, GTCHECK, ROOT
 from datagen.executors import run_local
 from datagen.recipe.models import load_recipe
 from datagen.scene_dir.writer import scene_dir
-from datagen.verify import verify_scene
+from datagen.checks.verify import verify_scene
 
 RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 

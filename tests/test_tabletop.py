@@ -15,7 +15,7 @@ from datagen.geometry.packaging import clearance
 from datagen.physics.settle import settle
 from datagen.pipeline import render_spec
 from datagen.recipe.models import parse_recipe
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
 from datagen.scene_dir.imageio import read_png
 from datagen.scene_dir.writer import scene_dir
 

@@ -3,19 +3,9 @@ import numpy as np
 import pytest
 
 from datagen.geometry.cameras import intrinsics, invert_rigid, look_at, mitsuba_to_world
-from datagen.geometry.transforms import (
-    matrix_to_quat,
-    quat_to_matrix,
-    random_quaternion,
-)
+from datagen.geometry.transforms import matrix_to_quat, quat_to_matrix, random_quaternion
 from datagen.render import backend
-from datagen.scene_dir.imageio import (
-    read_exr,
-    read_png,
-    to_srgb8,
-    write_depth,
-    write_png,
-)
+from datagen.scene_dir.imageio import read_exr, read_png, to_srgb8, write_depth, write_png
 from datagen.spec.seeding import STREAMS, stream
 
 

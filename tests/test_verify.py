@@ -182,7 +182,7 @@ def test_verify_catches_a_missing_file_and_a_floating_item(datasets, tmp_path):
 
 
 def test_stats_count_what_scene_json_lists(datasets, tmp_path):
-    from datagen.stats import write_stats
+    from datagen.checks.stats import write_stats
 
     stats, json_path, png_path = write_stats(datasets / "mvs", tmp_path)
     items = [o for i in (0, 1) for o in json.loads((datasets / "mvs" / "scenes" / f"{i:06d}" / "scene.json")

@@ -24,7 +24,7 @@ from datagen.physics.settle import SceneRejected
 from datagen.recipe.models import load_recipe, parse_recipe
 from datagen.render import backend
 from datagen.render.scene_dict import build_scene_dict
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET = 0.01

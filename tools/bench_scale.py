@@ -23,7 +23,7 @@ from datagen.physics.settle import SceneRejected
 from datagen.pipeline import Timer, render_spec
 from datagen.recipe.models import load_recipe
 from datagen.render import backend
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 RECIPE = ROOT / "scenes" / "tote.yaml"

@@ -14,17 +14,8 @@ import numpy as np
 import trimesh
 
 from datagen.assets import load_catalog
-from datagen.exporters.scene_export import (
-    READ_ERRORS,
-    ExportSummary,
-    Skip,
-    Unit,
-    camera,
-    read_channel,
-    read_rgb,
-    require,
-    run_export,
-)
+from datagen.exporters.base import (READ_ERRORS, ExportSummary, Skip, Unit, camera, read_channel, read_rgb,
+    require, run_export)
 from datagen.geometry.objects import object_geometry
 from datagen.scene_dir.imageio import read_png, write_png
 from datagen.spec.models import ObjectSpec

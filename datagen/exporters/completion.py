@@ -12,16 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.exporters.mvsnet import ExportError
-from datagen.exporters.scene_export import (
-    ExportSummary,
-    Skip,
-    Unit,
-    read_channel,
-    read_rgb,
-    run_export,
-    view_units,
-)
+from datagen.exporters.base import ExportError
+from datagen.exporters.base import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
 from datagen.scene_dir.imageio import write_png
 
 PATTERNS = ("uniform", "lines")

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from datagen.exporters.base import ExportError, split_scans
 from datagen.exporters.pfm import pfm_bytes
 from datagen.exporters.resize import fit
 from datagen.exporters.view_selection import pair_scores, pair_txt
@@ -33,12 +34,8 @@ JPEG_QUALITY = 95
 LAYOUTS = ("blendedmvs", "eval")
 
 
-class ExportError(ValueError):
-    """Input that cannot be exported (named with the scene and what is wrong)."""
-
-
 @dataclass(frozen=True)
-class ExportSummary:
+class MvsnetSummary:
     scans: list[str]
     skipped: list[str]
     splits: dict[str, list[str]]
@@ -113,22 +110,9 @@ def _itermvs_links(out: Path, scan: str) -> None:
     _replace_dir(tmp, out / "itermvs" / scan)
 
 
-def split_scans(scans: list[str], fractions: tuple[float, float, float], seed: int) -> dict[str, list[str]]:
-    """train / val / test by scene: a fixed-seed shuffle cut at the fractions; each list sorted."""
-    if any(f < 0 for f in fractions) or not 0.999 < sum(fractions) < 1.001:
-        raise ExportError(f"split fractions must be >= 0 and sum to 1, got {list(fractions)}")
-    order = [scans[i] for i in np.random.default_rng(seed).permutation(len(scans))]
-    n_val = round(fractions[1] * len(order))
-    if fractions[1] > 0 and len(order) >= 2:
-        n_val = max(n_val, 1)            # a small export still gets a validation scene
-    n_train = min(round(fractions[0] * len(order)), len(order) - n_val)
-    return {"train": sorted(order[:n_train]), "val": sorted(order[n_train:n_train + n_val]),
-            "test": sorted(order[n_train + n_val:])}
-
-
 def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None, layout: str = "blendedmvs",
                   split: tuple[float, float, float] = (0.95, 0.05, 0.0), split_seed: int = 0,
-                  mvsformer_links: bool = True, progress=None) -> ExportSummary:
+                  mvsformer_links: bool = True, progress=None) -> MvsnetSummary:
     if layout not in LAYOUTS:
         raise ExportError(f"unknown layout {layout!r}; layouts are {', '.join(LAYOUTS)}")
     scenes = complete_scenes(root)
@@ -171,7 +155,7 @@ def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None,
                                                        "split": list(split), "split_seed": split_seed,
                                                        "scans": len(scans), "skipped": skipped}, indent=1) + "\n")
     atomic_write_text(out / "README.md", README[layout])
-    return ExportSummary(scans, skipped, splits)
+    return MvsnetSummary(scans, skipped, splits)
 
 
 README = {"blendedmvs": """# MVSNet / BlendedMVS export (datagen)

@@ -15,18 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.exporters.mvsnet import ExportError
+from datagen.exporters.base import ExportError
 from datagen.exporters.pfm import pfm_bytes
-from datagen.exporters.scene_export import (
-    ExportSummary,
-    Skip,
-    Unit,
-    barrier_free_rgb,
-    read_channel,
-    read_rgb,
-    run_export,
-    stereo_plan,
-)
+from datagen.exporters.base import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
+    run_export, stereo_plan)
 from datagen.scene_dir.imageio import write_png
 
 FORBIDDEN_IN_OUT = ("left", "frames_finalpass", "frames_cleanpass", "disparity", ".png")

@@ -5,17 +5,8 @@ from typing import Any
 
 import numpy as np
 
-from datagen.recipe.families import (
-    CLASS_IDS,
-    COLOUR_KEY,
-    DIELECTRICS,
-    EXT_IOR,
-    NEUTRAL_METALS,
-    TEXTURELESS_ALBEDO,
-    BumpCfg,
-    FamilyCfg,
-    TextureCfg,
-)
+from datagen.recipe.families import (CLASS_IDS, COLOUR_KEY, DIELECTRICS, EXT_IOR, NEUTRAL_METALS,
+    TEXTURELESS_ALBEDO, BumpCfg, FamilyCfg, TextureCfg)
 from datagen.spec.models import BumpSpec, MaterialSpec, TextureSpec
 
 

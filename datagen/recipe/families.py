@@ -19,14 +19,7 @@ from pydantic import (
     model_validator,
 )
 
-from datagen.recipe.distributions import (
-    Choice,
-    Constant,
-    Dist,
-    Frozen,
-    check_dist,
-    parse_dist,
-)
+from datagen.recipe.distributions import Choice, Constant, Dist, Frozen, check_dist, parse_dist
 from datagen.recipe.resources import MATERIALS_DIR
 from datagen.recipe.validation import format_errors
 

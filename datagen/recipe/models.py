@@ -19,15 +19,7 @@ from pydantic import (
 )
 
 from datagen.materials import spectra
-from datagen.recipe.distributions import (
-    Choice,
-    Constant,
-    Dist,
-    Frozen,
-    Uniform,
-    check_dist,
-    parse_dist,
-)
+from datagen.recipe.distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
 from datagen.recipe.families import FamilyCfg, load_family
 from datagen.recipe.validation import format_errors
 
@@ -507,12 +499,6 @@ def load_recipe(path: str | Path) -> Recipe:
         if not Path(model).is_file():
             raise RecipeError(f"{path}: shelf.model: no SDF file at {model!r} ({Path(model).resolve()}); expected "
                               "'procedural' or the path of a static SDF shelf model")
-        from datagen.geometry.sdf import read_sdf
-
-        try:
-            read_sdf(model)
-        except (OSError, ValueError) as e:
-            raise RecipeError(f"{path}: shelf.model: {e}") from None
     env = recipe.lighting.environment
     if env.type == "hdri" and not hdri_files(env.path):
         raise RecipeError(f"{path}: lighting.environment.path: no HDRI at {env.path!r} (looked for a file, or a folder "

@@ -14,12 +14,7 @@ import numpy as np
 from datagen.materials import spectra
 from datagen.materials.textures import environment_image
 from datagen.render.cie import cie_xyz
-from datagen.spec.models import (
-    EmissionSpec,
-    EnvironmentSpec,
-    PanelLightSpec,
-    RenderSpec,
-)
+from datagen.spec.models import EmissionSpec, EnvironmentSpec, PanelLightSpec, RenderSpec
 
 
 def is_spectral() -> bool:

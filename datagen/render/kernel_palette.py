@@ -26,14 +26,7 @@ import numpy as np
 from datagen.assets import Catalog, Part
 from datagen.assets.storage import read_entry
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE, diffuse
-from datagen.recipe.families import (
-    COLOUR_KEY,
-    DIELECTRICS,
-    EXT_IOR,
-    FamilyCfg,
-    VariantCfg,
-    values_of,
-)
+from datagen.recipe.families import COLOUR_KEY, DIELECTRICS, EXT_IOR, FamilyCfg, VariantCfg, values_of
 from datagen.recipe.models import Recipe
 from datagen.render.materials import to_mitsuba
 from datagen.render.scene_dict import mesh_object

@@ -14,12 +14,7 @@ import numpy as np
 from datagen.assets import Part
 from datagen.materials import spectra
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE
-from datagen.materials.textures import (
-    height_map,
-    normal_map,
-    srgb_to_linear,
-    texture_image,
-)
+from datagen.materials.textures import height_map, normal_map, srgb_to_linear, texture_image
 from datagen.render.bsdfs import plugin_name
 from datagen.render.emitters import is_spectral
 from datagen.spec.models import BumpSpec, MaterialSpec, TextureSpec

@@ -12,12 +12,7 @@ from datagen.geometry.objects import object_geometry
 from datagen.geometry.transforms import apply
 from datagen.materials.looks import part_class
 from datagen.materials.textures import srgb_to_linear
-from datagen.render.emitters import (
-    emission_dict,
-    environment_dict,
-    film_dict,
-    panel_dict,
-)
+from datagen.render.emitters import emission_dict, environment_dict, film_dict, panel_dict
 from datagen.render.integrator import register
 from datagen.render.materials import to_mitsuba
 from datagen.spec.models import CameraSpec, RenderSpec, SceneSpec

@@ -15,14 +15,7 @@ from datagen.assets import Catalog
 from datagen.geometry.cameras import mitsuba_to_world
 from datagen.materials.spectra import SRGB_LUMINANCE
 from datagen.render.scene_dict import build_scene_dict, sensor_dict
-from datagen.spec.models import (
-    ActiveStereoSpec,
-    CameraSpec,
-    NoiseSpec,
-    RenderSpec,
-    SceneSpec,
-    SensorSpec,
-)
+from datagen.spec.models import ActiveStereoSpec, CameraSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec
 from datagen.spec.sample import SensorDepth
 
 EMITTER_KEYS = ("environment", "light")

@@ -8,21 +8,9 @@ import uuid
 from pathlib import Path
 
 from datagen.scene_dir import destination
-from datagen.scene_dir.atomic import (
-    TMP_PREFIX,
-    atomic_write_text,
-    claimed_dir,
-    is_claimed,
-)
+from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
 from datagen.scene_dir.crops import crop_view
-from datagen.scene_dir.imageio import (
-    to_srgb8,
-    write_depth,
-    write_disparity,
-    write_normals,
-    write_png,
-    write_rgb_exr,
-)
+from datagen.scene_dir.imageio import to_srgb8, write_depth, write_disparity, write_normals, write_png, write_rgb_exr
 from datagen.scene_dir.readme import write_dataset_readme
 from datagen.spec.sample import Sample, ViewSample
 

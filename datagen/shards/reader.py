@@ -15,7 +15,7 @@ import numpy as np
 from PIL import Image
 
 from datagen.scene_dir.imageio import read_exr
-from datagen.shards import iter_samples
+from datagen.shards.writer import iter_samples
 
 
 def decode(field: str, data: bytes):

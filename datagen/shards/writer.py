@@ -20,7 +20,7 @@ from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
-from datagen.exporters.mvsnet import split_scans
+from datagen.exporters.base import split_scans
 from datagen.scene_dir.atomic import atomic_write_text
 from datagen.scene_dir.imageio import read_exr
 from datagen.scene_dir.reader import complete_scenes
@@ -37,7 +37,7 @@ class ShardError(ValueError):
 
 
 @dataclass(frozen=True)
-class Sample:
+class ShardSample:
     key: str                        # no dots (webdataset cuts the key at the first dot)
     split: str
     members: dict[str, bytes]       # field (e.g. "left.depth.npy") -> bytes
@@ -84,7 +84,7 @@ def dataset_name(root: Path) -> str:
     return name or "dataset"
 
 
-def scene_samples(scene: Path, unit: str, split: str, with_exr: bool, prefix: str = "") -> list[Sample]:
+def scene_samples(scene: Path, unit: str, split: str, with_exr: bool, prefix: str = "") -> list[ShardSample]:
     """The samples of one scene directory for a unit; stereo units of a scene without a pair give none."""
     spec = json.loads((scene / "scene.json").read_text())
     name = f"{prefix}s{scene.name}"
@@ -95,27 +95,27 @@ def scene_samples(scene: Path, unit: str, split: str, with_exr: bool, prefix: st
         members = dict(meta)
         for v in views:
             members.update(_prefixed(v, view_members(scene / v, with_exr)))
-        return [Sample(name, split, members)]
+        return [ShardSample(name, split, members)]
     if unit == "view":
-        return [Sample(f"{name}_{v}", split, {**meta, **view_members(scene / v, with_exr)}) for v in views]
+        return [ShardSample(f"{name}_{v}", split, {**meta, **view_members(scene / v, with_exr)}) for v in views]
     if unit == "pair":
         if not pair:
             return []
         members = dict(meta)
         for v in pair:
             members.update(_prefixed(v, view_members(scene / v, with_exr)))
-        return [Sample(f"{name}_{pair[0]}_{pair[1]}", split, members)]
+        return [ShardSample(f"{name}_{pair[0]}_{pair[1]}", split, members)]
     samples = []
     for crop in spec.get("crops", []):
         cdir = scene / "crops" / f"c{crop['container_id']:03d}"
         members = {**meta, "crop.json": (cdir / "crop.json").read_bytes()}
         for v in sorted(p.name for p in cdir.iterdir() if p.is_dir()):
             members.update(_prefixed(v, view_members(cdir / v, with_exr)))
-        samples.append(Sample(f"{name}_c{crop['container_id']:03d}", split, members))
+        samples.append(ShardSample(f"{name}_c{crop['container_id']:03d}", split, members))
     return samples
 
 
-def iter_samples(roots, unit: str, fractions, seed: int, with_exr: bool) -> Iterator[Sample]:
+def iter_samples(roots, unit: str, fractions, seed: int, with_exr: bool) -> Iterator[ShardSample]:
     """Every sample of the complete scenes under each root (keys prefixed with the root's folder name when there
     are several), scene by scene in index order, split by scene within each root; a scene that cannot be read
     is skipped with a warning."""
@@ -141,14 +141,14 @@ def iter_samples(roots, unit: str, fractions, seed: int, with_exr: bool) -> Iter
 class ShardPlan:
     split: str
     number: int
-    samples: list[Sample] = field(default_factory=list)
+    samples: list[ShardSample] = field(default_factory=list)
 
     @property
     def name(self) -> str:
         return f"{self.split}-{self.number:06d}.tar"
 
 
-def plan_shards(samples: Iterable[Sample], per_shard: int | None, max_bytes: int | None) -> Iterator[ShardPlan]:
+def plan_shards(samples: Iterable[ShardSample], per_shard: int | None, max_bytes: int | None) -> Iterator[ShardPlan]:
     """Group samples into shards per split, in order: a shard closes at per_shard samples, or before a sample
     would take it past max_bytes (a single larger sample gets a shard of its own)."""
     open_shards: dict[str, ShardPlan] = {}

@@ -11,30 +11,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from datagen.assets import Catalog
-from datagen.camera_poses import single_or_stereo
-from datagen.crops import shelf_crops
+from datagen.layouts.base import Layout, register
+from datagen.layouts.cameras import single_or_stereo
+from datagen.layouts.crops import shelf_crops
 from datagen.geometry.cameras import look_at, roll
 from datagen.geometry.sdf import read_sdf, shelf_cells
 from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid, rot_z
-from datagen.item_sampling import (
-    half_extents,
-    item_material,
-    item_shape,
-    item_volume,
-    pick,
-)
+from datagen.layouts.items import half_extents, item_material, item_shape, item_volume, pick
 from datagen.materials.looks import diffuse
-from datagen.recipe.models import BinsCfg, Recipe
-from datagen.spec.models import (
-    BarrierSpec,
-    CameraSpec,
-    ContainerSpec,
-    CropSpec,
-    MaterialSpec,
-    ObjectSpec,
-    Primitive,
-    matrix,
-)
+from datagen.recipe.models import RecipeError, BinsCfg, Recipe
+from datagen.spec.models import (BarrierSpec, CameraSpec, ContainerSpec, MaterialSpec, ObjectSpec,
+    Primitive, matrix)
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
 REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint
@@ -49,15 +36,6 @@ class Cell:
     lo: np.ndarray          # world, axis-aligned free space of one compartment; opening at lo[1]
     hi: np.ndarray
     object_id: int          # the object whose walls enclose it
-
-
-@dataclass(frozen=True)
-class ShelfLayout:
-    objects: tuple[ObjectSpec, ...]
-    containers: tuple[ContainerSpec, ...]
-    barriers: tuple[BarrierSpec, ...]
-    cameras: tuple[CameraSpec, ...]
-    crops: tuple[CropSpec, ...]
 
 
 def _scenery(instance_id: int, asset_id: str, semantic_id: int, pose: np.ndarray, material: MaterialSpec,
@@ -238,8 +216,18 @@ def shelf_cameras(recipe: Recipe, cells: list[Cell], rng: np.random.Generator) -
     return single_or_stereo(recipe.camera, rng, w2c)
 
 
+def check_model(recipe: Recipe, where: str) -> None:
+    """A shelf recipe's static SDF model reads (recipe/models.py checks that the file exists)."""
+    if recipe.shelf.model != "procedural":
+        try:
+            read_sdf(recipe.shelf.model)
+        except (OSError, ValueError) as e:
+            raise RecipeError(f"{where}: shelf.model: {e}") from None
+
+
+@register("shelf", paired=True, check=check_model)
 def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
-                 cams: np.random.Generator) -> ShelfLayout:
+                 cams: np.random.Generator) -> Layout:
     if recipe.shelf.model == "procedural":
         scenery, cells = procedural_shelf(recipe, catalog, layout, mats, first_id=1)
     else:
@@ -261,4 +249,5 @@ def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
     crop = recipe.shelf.crops
     crops = shelf_crops(cameras[0], tuple(containers), tuple(objects), tuple(barriers), crop.margin, crop.min_size,
                         crop.min_visible)
-    return ShelfLayout(tuple(objects), tuple(containers), tuple(barriers), cameras, crops)
+    return Layout(objects=tuple(objects), cameras=cameras, containers=tuple(containers), barriers=tuple(barriers),
+                  crops=crops)

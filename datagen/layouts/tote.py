@@ -1,46 +1,17 @@
-"""sample(recipe, catalog, seed, index) -> SceneSpec: layout, materials, lights and cameras before physics."""
+"""The tote domain: items dropped into a (randomly rotated) tote on the floor, or onto the floor, the camera or rig above looking down."""
 from __future__ import annotations
-
 import math
-
 import numpy as np
-
-from datagen import __version__
 from datagen.assets import Catalog
-from datagen.camera_poses import single_or_stereo
+from datagen.layouts.base import Layout, register
+from datagen.layouts.cameras import single_or_stereo
 from datagen.geometry.cameras import intrinsics, look_at
-from datagen.geometry.transforms import (
-    apply,
-    quat_to_matrix,
-    random_quaternion,
-    rigid,
-    rot_z,
-)
-from datagen.item_sampling import (
-    fixed_class_parts,
-    item_material,
-    item_shape,
-    spawn_points,
-)
-from datagen.lighting import sample_lights
+from datagen.geometry.transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
+from datagen.layouts.items import item_material, item_shape, spawn_points
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import CameraCfg, Recipe
-from datagen.shelf import sample_shelf
-from datagen.spec.models import (
-    MATERIAL_CLASSES,
-    ActiveStereoSpec,
-    CameraSpec,
-    FloorSpec,
-    NoiseSpec,
-    ObjectSpec,
-    Primitive,
-    RenderSpec,
-    SceneSpec,
-    SensorSpec,
-    matrix,
-)
-from datagen.spec.seeding import render_seed, sensor_seed, stream
-from datagen.tabletop import sample_tabletop
+from datagen.spec.models import (CameraSpec, ObjectSpec,
+    Primitive, matrix)
 
 
 def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tuple[CameraSpec, ...]:
@@ -70,22 +41,9 @@ def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tu
     return tuple(views)
 
 
-def _sensor(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -> SensorSpec | None:
-    cfg = recipe.sensor_depth
-    if cfg is None or (cfg.active_stereo is None and cfg.noise is None):
-        return None
-    stereo = ActiveStereoSpec(**cfg.active_stereo.model_dump()) if cfg.active_stereo else None
-    noise = NoiseSpec(**cfg.noise.model_dump()) if cfg.noise else None
-    return SensorSpec(seed=sensor_seed(dataset_seed, index, attempt), active_stereo=stereo, noise=noise)
-
-
-def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
-    """classes.json of a dataset: semantic ids from the catalog, the fixed material classes."""
-    return {"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}}
-
-
-def _tote_layout(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
-                 cams: np.random.Generator) -> tuple[list[ObjectSpec], tuple[CameraSpec, ...]]:
+@register("tote")
+def sample_tote(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
+                cams: np.random.Generator) -> Layout:
     """Items dropped into a tote on the floor (or onto the floor), the camera above looking down."""
     # the tote stands on the floor (z = 0); its origin is the centre of the inner floor's top face
     inner = tuple(float(v) for v in recipe.tote.inner_size.sample(layout))
@@ -129,39 +87,6 @@ def _tote_layout(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
                                   pose=matrix(tote_pose), material=tote_material,
                                   primitive=Primitive(type="tote", inner_size=inner, wall_thickness=wall)))
     cameras = _cameras(recipe.camera, cams, target=np.array([0.0, 0.0, wall]))
-    return objects, cameras
+    return Layout(tuple(objects), cameras)
 
 
-def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int, attempt: int = 0,
-                 recipe_hash: str | None = None) -> SceneSpec:
-    layout = stream(dataset_seed, index, "layout", attempt)
-    mats = stream(dataset_seed, index, "materials", attempt)
-    lighting = stream(dataset_seed, index, "lighting", attempt)
-    cams = stream(dataset_seed, index, "cameras", attempt)
-    if recipe.layout == "shelf":
-        shelf = sample_shelf(recipe, catalog, layout, mats, cams)
-        objects, containers, barriers, cameras, crops = (shelf.objects, shelf.containers, shelf.barriers,
-                                                         shelf.cameras, shelf.crops)
-    elif recipe.layout == "tabletop":
-        top = sample_tabletop(recipe, catalog, layout, mats, cams)
-        objects, barriers, cameras, containers, crops = top.objects, top.barriers, top.cameras, (), ()
-    else:
-        objects, cameras = _tote_layout(recipe, catalog, layout, mats, cams)
-        containers, barriers, crops = (), (), ()
-    objects, barriers = fixed_class_parts(tuple(objects), tuple(barriers), catalog)
-    floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
-                      material=diffuse(recipe.floor.color.sample(mats)))
-    return SceneSpec(
-        code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
-        dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
-        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
-                          seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
-                          camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
-                          integrator=recipe.render.integrator, sampler=recipe.render.sampler,
-                          paired=recipe.layout in ("shelf", "tabletop"), packaging_mask=recipe.layout == "tabletop"),
-        floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),
-        crops=tuple(crops),
-        lights=sample_lights(recipe.lighting, lighting), cameras=cameras,
-        classes=dataset_classes(catalog),
-        sensor=_sensor(recipe, dataset_seed, index, attempt),
-    )

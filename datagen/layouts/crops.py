@@ -4,13 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from datagen.spec.models import (
-    BarrierSpec,
-    CameraSpec,
-    ContainerSpec,
-    CropSpec,
-    ObjectSpec,
-)
+from datagen.spec.models import BarrierSpec, CameraSpec, ContainerSpec, CropSpec, ObjectSpec
 
 
 def opening_corners(container: ContainerSpec) -> np.ndarray:

@@ -4,39 +4,25 @@ looking down from a random direction. World frame: the table's top surface is ce
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from datagen.assets import Catalog
-from datagen.camera_poses import single_or_stereo
+from datagen.layouts.cameras import single_or_stereo
 from datagen.geometry.cameras import look_at
 from datagen.geometry.objects import primitive_geometry
 from datagen.geometry.packaging import package_mesh
 from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid
-from datagen.item_sampling import item_material, item_shape, pick, spawn_points
+from datagen.layouts.base import Layout, register
+from datagen.layouts.items import item_material, item_shape, pick, spawn_points
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import HardShellCfg, Recipe, SoftWrapCfg
-from datagen.spec.models import (
-    BarrierSpec,
-    CameraSpec,
-    MaterialSpec,
-    ObjectSpec,
-    Primitive,
-    matrix,
-)
+from datagen.spec.models import BarrierSpec, CameraSpec, MaterialSpec, ObjectSpec, Primitive, matrix
 
 TOP_THICKNESS = 0.03        # m, table top slab
 LEG = 0.045                 # m, square legs and conveyor rails
 RAIL_GAP = 0.006            # m between the belt and its rails (no flush seams)
 DROP_GAP = 0.01             # m between spawned packages, and above the table
-
-
-@dataclass(frozen=True)
-class TabletopLayout:
-    objects: tuple[ObjectSpec, ...]
-    barriers: tuple[BarrierSpec, ...]
-    cameras: tuple[CameraSpec, ...]
 
 
 def _static(instance_id: int, asset_id: str, semantic_id: int, material: MaterialSpec, boxes) -> ObjectSpec:
@@ -137,8 +123,9 @@ def table_cameras(recipe: Recipe, height: float, rng: np.random.Generator) -> tu
     return single_or_stereo(recipe.camera, rng, look_at(eye, target, up=(0.0, 0.0, 1.0)))
 
 
+@register("tabletop", paired=True, packaging_mask=True)
 def sample_tabletop(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
-                    cams: np.random.Generator) -> TabletopLayout:
+                    cams: np.random.Generator) -> Layout:
     cfg = recipe.tabletop
     statics, height = table_objects(recipe, catalog, layout, mats, first_id=1)
     pool = catalog.resolve_pool(recipe.objects.pool)
@@ -179,4 +166,4 @@ def sample_tabletop(recipe: Recipe, catalog: Catalog, layout: np.random.Generato
             objects.append(ObjectSpec(instance_id=b.instance_id, asset_id=b.kind, category="hard_packaging",
                                       role="packaging", semantic_id=b.semantic_id, material_class=b.material_class,
                                       pose=poses[b.item_id], material=b.material, item_id=b.item_id))
-    return TabletopLayout(tuple(objects), tuple(barriers), table_cameras(recipe, height, cams))
+    return Layout(objects=tuple(objects), cameras=table_cameras(recipe, height, cams), barriers=tuple(barriers))

@@ -1,4 +1,5 @@
-"""What the per-view exporters (sceneflow, crestereo, bop, mono, completion) share: plan every scene first
+"""The exporters' base: the shared error (ExportError), the train/val/test split of scans (split_scans), and what
+the per-view exporters (sceneflow, crestereo, bop, mono, completion) share: plan every scene first
 (cheap checks of scene.json and which files exist), split the exportable scenes, then read and write one unit
 (a scene, a crop or a view) at a time into a temp folder beside OUT that is renamed into place at the end, so
 OUT appears complete or not at all (an earlier export there is moved aside first, then deleted).
@@ -20,7 +21,6 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from datagen.exporters.mvsnet import ExportError, split_scans
 from datagen.scene_dir.atomic import TMP_PREFIX
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, scene_json
@@ -36,6 +36,23 @@ world_to_camera is a rigid 4x4. Depth is planar z (not ray length), 0 = no hit /
 ignores soft barriers (elastic bands, soft plastic film: `depth` is the surface behind them) and keeps hard
 plastic. Source files are the dataset's `scenes/{index:06d}/{view}/...` (see its README).
 """
+
+
+class ExportError(ValueError):
+    """Input that cannot be exported (named with the scene and what is wrong)."""
+
+
+def split_scans(scans: list[str], fractions: tuple[float, float, float], seed: int) -> dict[str, list[str]]:
+    """train / val / test by scene: a fixed-seed shuffle cut at the fractions; each list sorted."""
+    if any(f < 0 for f in fractions) or not 0.999 < sum(fractions) < 1.001:
+        raise ExportError(f"split fractions must be >= 0 and sum to 1, got {list(fractions)}")
+    order = [scans[i] for i in np.random.default_rng(seed).permutation(len(scans))]
+    n_val = round(fractions[1] * len(order))
+    if fractions[1] > 0 and len(order) >= 2:
+        n_val = max(n_val, 1)            # a small export still gets a validation scene
+    n_train = min(round(fractions[0] * len(order)), len(order) - n_val)
+    return {"train": sorted(order[:n_train]), "val": sorted(order[n_train:n_train + n_val]),
+            "test": sorted(order[n_train + n_val:])}
 
 
 class Skip(Exception):

@@ -5,13 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from datagen.recipe.models import EmitterCfg, LightingCfg, hdri_files
-from datagen.spec.models import (
-    EmissionSpec,
-    EnvironmentSpec,
-    LightsSpec,
-    PanelLightSpec,
-    SphereLightSpec,
-)
+from datagen.spec.models import EmissionSpec, EnvironmentSpec, LightsSpec, PanelLightSpec, SphereLightSpec
 
 
 def _pick(value, rng: np.random.Generator):

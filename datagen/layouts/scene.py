@@ -1,0 +1,66 @@
+"""sample(recipe, catalog, seed, index) -> SceneSpec: layout, materials, lights and cameras before physics.
+
+The domain's sampler (tote.py, shelf.py, tabletop.py) is looked up by the recipe's `layout` name (base.py)."""
+from __future__ import annotations
+
+
+
+from datagen import __version__
+from datagen.assets import Catalog
+from datagen.layouts.base import domain as layout_domain
+from datagen.layouts.items import fixed_class_parts
+from datagen.layouts.lighting import sample_lights
+from datagen.materials.looks import diffuse
+from datagen.recipe.models import Recipe
+from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, FloorSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec)
+from datagen.spec.seeding import render_seed, sensor_seed, stream
+
+
+def _sensor(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -> SensorSpec | None:
+    cfg = recipe.sensor_depth
+    if cfg is None or (cfg.active_stereo is None and cfg.noise is None):
+        return None
+    stereo = ActiveStereoSpec(**cfg.active_stereo.model_dump()) if cfg.active_stereo else None
+    noise = NoiseSpec(**cfg.noise.model_dump()) if cfg.noise else None
+    return SensorSpec(seed=sensor_seed(dataset_seed, index, attempt), active_stereo=stereo, noise=noise)
+
+
+def dataset_classes(catalog: Catalog) -> dict[str, dict[str, str]]:
+    """classes.json of a dataset: semantic ids from the catalog, the fixed material classes."""
+    return {"semantic": catalog.semantic_classes(), "material": {str(k): v for k, v in MATERIAL_CLASSES.items()}}
+
+
+def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int, attempt: int = 0,
+                 recipe_hash: str | None = None) -> SceneSpec:
+    layout = stream(dataset_seed, index, "layout", attempt)
+    mats = stream(dataset_seed, index, "materials", attempt)
+    lighting = stream(dataset_seed, index, "lighting", attempt)
+    cams = stream(dataset_seed, index, "cameras", attempt)
+    domain = layout_domain(recipe.layout)
+    placed = domain.sample(recipe, catalog, layout, mats, cams)
+    objects, containers, barriers, cameras, crops = (placed.objects, placed.containers, placed.barriers,
+                                                     placed.cameras, placed.crops)
+    objects, barriers = fixed_class_parts(tuple(objects), tuple(barriers), catalog)
+    floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
+                      material=diffuse(recipe.floor.color.sample(mats)))
+    return SceneSpec(
+        code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
+        dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
+        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
+                          seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
+                          camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
+                          integrator=recipe.render.integrator, sampler=recipe.render.sampler,
+                          paired=domain.paired, packaging_mask=domain.packaging_mask),
+        floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),
+        crops=tuple(crops),
+        lights=sample_lights(recipe.lighting, lighting), cameras=cameras,
+        classes=dataset_classes(catalog),
+        sensor=_sensor(recipe, dataset_seed, index, attempt),
+    )
+
+
+def check_recipe(recipe: Recipe, where: str) -> None:
+    """The domain's own pre-flight check of the files a recipe names (RecipeError), before any long work."""
+    check = layout_domain(recipe.layout).check
+    if check is not None:
+        check(recipe, where)
