@@ -12,7 +12,7 @@ from datagen.assets.check import check_library
 from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file
 from datagen.assets.storage import load_stored
-from datagen.cli import main
+from datagen.cli.main import main
 
 FAST = ImportOptions(collision_quality="fast")
 

@@ -14,9 +14,9 @@ import pytest
 from click.testing import CliRunner
 from conftest import ROOT
 
-from datagen import pipeline
-from datagen.cli import main
-from datagen.executors import parse_shard, run_local, shard_indices
+from datagen.run import pipeline
+from datagen.cli.main import main
+from datagen.run.local import parse_shard, run_local, shard_indices
 from datagen.recipe.models import load_recipe
 from datagen.scene_dir.imageio import read_png
 from datagen.scene_dir.writer import scene_dir
@@ -196,7 +196,7 @@ def test_a_killed_writers_temp_dir_is_removed_even_while_it_is_a_zombie(tmp_path
 @pytest.fixture(scope="module")
 def ray_here(backend):
     """Ray started on this machine (2 CPUs), once for the Ray tests; a run finds it and leaves it running."""
-    from datagen.executor_ray import RayOptions, _connect, ray_available
+    from datagen.run.ray_executor import RayOptions, _connect, ray_available
 
     if not ray_available():
         pytest.skip("ray is not installed (pip install 'datagen[ray]')")

@@ -11,8 +11,8 @@ import yaml
 from click.testing import CliRunner
 from conftest import ROOT, tiny_recipe
 
-from datagen.cli import main
-from datagen.executors import run_local
+from datagen.cli.main import main
+from datagen.run.local import run_local
 from datagen.exporters.bop import export_bop, silhouette
 from datagen.exporters.completion import export_completion
 from datagen.exporters.crestereo import disparity_png, export_crestereo

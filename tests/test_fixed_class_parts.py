@@ -11,7 +11,7 @@ import pytest
 from conftest import GTCHECK, tiny_recipe
 from PIL import Image
 
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.recipe.distributions import Constant
 from datagen.scene_dir.writer import scene_dir
 

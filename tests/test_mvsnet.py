@@ -7,7 +7,7 @@ import yaml
 from conftest import ROOT
 from PIL import Image
 
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.exporters.base import ExportError, split_scans
 from datagen.exporters.mvsnet import export_mvsnet
 from datagen.exporters.pfm import pfm_bytes, read_pfm

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from conftest import ROOT, tiny_recipe
 
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.physics.settle import settle
 from datagen.physics.settle import SceneRejected, max_penetration, outside_container
 from datagen.layouts.scene import sample_scene
@@ -165,7 +165,7 @@ def test_hdri_environment_renders(backend, catalog, tmp_path):
 
 
 def test_resuming_with_another_recipe_or_seed_is_refused(batch, catalog):
-    from datagen.executors import DatasetMismatch
+    from datagen.run.local import DatasetMismatch
 
     with pytest.raises(DatasetMismatch, match="another recipe or seed"):
         run_local(tiny_recipe(), catalog, SEED + 1, [0], batch, {}, progress=False)
@@ -187,7 +187,7 @@ def test_incomplete_dirs_are_replaced_and_live_temps_kept(backend, catalog, tmp_
 
 
 def test_foreign_class_table_is_refused_before_rendering(catalog, tmp_path):
-    from datagen.executors import DatasetMismatch
+    from datagen.run.local import DatasetMismatch
 
     (tmp_path / "classes.json").write_text('{"semantic": {"0": "background", "1": "cat"}, "material": {}}')
     with pytest.raises(DatasetMismatch, match="different class table"):

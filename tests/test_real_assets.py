@@ -10,8 +10,8 @@ from conftest import ASSETS_REAL, GTCHECK, ROOT
 from PIL import Image
 
 from datagen.assets import load_catalog
-from datagen.cli import main
-from datagen.executors import run_local
+from datagen.cli.main import main
+from datagen.run.local import run_local
 from datagen.physics.settle import max_penetration
 from datagen.recipe.models import load_recipe
 from datagen.scene_dir.imageio import read_png

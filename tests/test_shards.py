@@ -11,7 +11,7 @@ import pytest
 import yaml
 from conftest import ROOT
 
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.shards.reader import read_scenes, read_shards
 from datagen.recipe.models import parse_recipe
 from datagen.scene_dir.imageio import read_exr, read_png

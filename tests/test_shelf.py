@@ -10,11 +10,11 @@ from conftest import ASSETS_REAL, GTCHECK, ROOT
 from scenes_for_tests import analytic_spec, box
 
 from datagen.layouts.crops import opening_corners, project
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.geometry.cameras import backproject, intrinsics, look_at, sample_depth, stereo_right
 from datagen.physics.settle import settle
 from datagen.physics.settle import items_outside
-from datagen.pipeline import render_spec
+from datagen.run.pipeline import render_spec
 from datagen.recipe.models import RecipeError, load_recipe, parse_recipe
 from datagen.layouts.scene import sample_scene
 from datagen.scene_dir.crops import crop_camera

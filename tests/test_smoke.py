@@ -7,7 +7,7 @@ import pytest
 import yaml
 from conftest import ASSETS_REAL, GTCHECK, ROOT
 
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe
 from datagen.scene_dir.writer import scene_dir
 from datagen.checks.verify import verify_scene

@@ -8,12 +8,12 @@ import pytest
 import yaml
 from conftest import GTCHECK, ROOT
 
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.geometry.barriers import barrier_part, packaging_local
 from datagen.geometry.objects import object_geometry
 from datagen.geometry.packaging import clearance
 from datagen.physics.settle import settle
-from datagen.pipeline import render_spec
+from datagen.run.pipeline import render_spec
 from datagen.recipe.models import parse_recipe
 from datagen.layouts.scene import sample_scene
 from datagen.scene_dir.imageio import read_png

@@ -11,8 +11,8 @@ import yaml
 from conftest import ROOT
 from scenes_for_tests import analytic_spec, box, camera, sphere
 
-from datagen.executors import run_local
-from datagen.pipeline import render_spec
+from datagen.run.local import run_local
+from datagen.run.pipeline import render_spec
 from datagen.recipe.models import parse_recipe
 from datagen.render.groundtruth import cast
 from datagen.render.load import load

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 from datagen.assets import load_catalog
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe, parse_recipe
 from datagen.render import backend
 

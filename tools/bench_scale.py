@@ -17,10 +17,10 @@ import time
 from pathlib import Path
 
 from datagen.assets import load_catalog
-from datagen.executors import default_workers, run_local
+from datagen.run.local import default_workers, run_local
 from datagen.physics.settle import settle
 from datagen.physics.settle import SceneRejected
-from datagen.pipeline import Timer, render_spec
+from datagen.run.pipeline import Timer, render_spec
 from datagen.recipe.models import load_recipe
 from datagen.render import backend
 from datagen.layouts.scene import sample_scene

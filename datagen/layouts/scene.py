@@ -12,7 +12,8 @@ from datagen.layouts.items import fixed_class_parts
 from datagen.layouts.lighting import sample_lights
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import Recipe
-from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, FloorSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec)
+from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, FloorSpec, NoiseSpec, RenderSpec, SceneSpec,
+    SensorSpec)
 from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 

@@ -20,8 +20,7 @@ from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid
 from datagen.layouts.items import half_extents, item_material, item_shape, item_volume, pick
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import RecipeError, BinsCfg, Recipe
-from datagen.spec.models import (BarrierSpec, CameraSpec, ContainerSpec, MaterialSpec, ObjectSpec,
-    Primitive, matrix)
+from datagen.spec.models import BarrierSpec, CameraSpec, ContainerSpec, MaterialSpec, ObjectSpec, Primitive, matrix
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
 REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint

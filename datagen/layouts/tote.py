@@ -10,8 +10,7 @@ from datagen.geometry.transforms import apply, quat_to_matrix, random_quaternion
 from datagen.layouts.items import item_material, item_shape, spawn_points
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import CameraCfg, Recipe
-from datagen.spec.models import (CameraSpec, ObjectSpec,
-    Primitive, matrix)
+from datagen.spec.models import CameraSpec, ObjectSpec, Primitive, matrix
 
 
 def _cameras(cfg: CameraCfg, rng: np.random.Generator, target: np.ndarray) -> tuple[CameraSpec, ...]:

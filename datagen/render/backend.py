@@ -104,3 +104,10 @@ def activate(requested: str | None = None) -> Backend:
         log.info("%s is an RGB variant: black-body and illuminant lights are rendered as their linear sRGB colour, "
                  "and render.camera_response falls back to CIE", backend.variant)
     return backend
+
+
+def set_threads(threads: int) -> None:
+    """The renderer's thread count in this process (a worker's share of the cores)."""
+    import drjit as dr
+
+    dr.set_thread_count(threads)

@@ -1,6 +1,6 @@
 """Material records -> Mitsuba BSDFs, and the built-in looks that are not sampled from a family.
 
-The families themselves (parameter ranges, sampling) are in material_families.py and materials/*.yaml. A colour
+The families themselves (parameter ranges, sampling) are in recipe/families.py, materials/families.py and materials/*.yaml. A colour
 parameter may be "asset" (the object's own texture, vertex colours or base colour, per part) or "texture" (the
 record's procedural texture); a record may carry a bump map and, for soft films, haze.
 """

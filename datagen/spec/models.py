@@ -63,7 +63,7 @@ class Primitive(Spec):
     size: Vec3 | None = None                # box: full extents, centred at the object origin
     inner_size: Vec3 | None = None          # tote: inner x, y, z; origin at the centre of the floor's top face
     wall_thickness: float | None = None
-    path: str | None = None                 # sdf: a static SDF model (datagen/sdf_model.py), as the recipe names it
+    path: str | None = None                 # sdf: a static SDF model (datagen/geometry/sdf.py), as the recipe names it
     boxes: tuple[tuple[Vec3, Vec3], ...] | None = None   # boxes: static scenery as (centre, half extents) boxes
 
 

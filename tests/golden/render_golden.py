@@ -16,7 +16,7 @@ from pathlib import Path
 import drjit
 
 from datagen.assets import load_catalog
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe
 from datagen.render import backend
 

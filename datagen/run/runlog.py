@@ -15,7 +15,7 @@ import uuid
 from dataclasses import asdict
 from pathlib import Path
 
-from datagen.pipeline import Outcome
+from datagen.run.pipeline import Outcome
 from datagen.scene_dir.destination import SyncedFile, is_url
 
 

@@ -4,6 +4,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
+from datagen.recipe.families import family_names, load_family
+from datagen.cli.options import setup_backend
+from datagen.render.swatches import write_sheet
 
 
 @click.group()
@@ -14,8 +17,6 @@ def materials() -> None:
 @materials.command("list")
 def list_families():
     """Every family with its class and variants."""
-    from datagen.recipe.families import family_names, load_family
-
     for name in family_names():
         try:
             family = load_family(name)
@@ -37,9 +38,6 @@ def list_families():
 @click.option("--variant-backend", "backend_variant", default=None, help="Mitsuba variant (default: best available)")
 def sample(name, variant, count, out, seed, size, spp, textureless, backend_variant):
     """Render COUNT materials of a family on spheres into OUT/<family>.png, with their parameters in .json."""
-    from datagen.cli import _setup_backend
-    from datagen.recipe.families import load_family
-    from datagen.render.swatches import write_sheet
 
     try:
         family = load_family(name)
@@ -48,7 +46,7 @@ def sample(name, variant, count, out, seed, size, spp, textureless, backend_vari
     if variant is not None and variant not in family.variants:
         raise click.BadParameter(f"family {name!r} has no variant {variant!r}; variants: "
                                  f"{', '.join(sorted(family.variants))}", param_hint="--variant")
-    _setup_backend(backend_variant)
+    setup_backend(backend_variant)
     png, record = write_sheet(family, count, out, seed=seed, size=size, spp=spp, variant=variant,
                               textureless=textureless)
     click.echo(f"{count} swatch(es) of {name} in {png} (parameters in {record.name})")

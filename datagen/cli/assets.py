@@ -7,16 +7,20 @@ from pathlib import Path
 
 import click
 
+from datagen.cli.options import LIBRARY_OPTION
+from datagen.assets.meshread import MESH_SUFFIXES
+from datagen.assets import AssetError, library_dir
+from datagen.assets.entry import ImportOptions
+from datagen.assets.importer import import_file, material_hint
+from datagen.assets.manifest import read_manifest
+from datagen.assets import load_catalog
+from datagen.assets.storage import read_entry
+from datagen.assets.check import check_entry, check_library
+
 log = logging.getLogger("datagen.assets")
-
-LIBRARY_OPTION = click.option("--library", type=click.Path(file_okay=False, path_type=Path), default=None,
-                              help="asset library folder (default: $DATAGEN_ASSET_LIBRARY or ~/.local/share/datagen/assets)")
-
 
 def _mesh_files(paths: tuple[Path, ...]) -> list[Path]:
     """Files as given; folders searched for mesh files, leaving out existing collision meshes."""
-    from datagen.assets.meshread import MESH_SUFFIXES
-
     files = []
     for p in paths:
         if p.is_dir():
@@ -61,10 +65,6 @@ def import_(paths, manifest, asset_id, category, units, up, license_, material_c
     """Import mesh files (OBJ, PLY, STL, GLB/glTF, OFF) or folders of them into the asset library."""
     from pydantic import ValidationError
 
-    from datagen.assets import AssetError, library_dir
-    from datagen.assets.entry import ImportOptions
-    from datagen.assets.importer import import_file, material_hint
-    from datagen.assets.manifest import read_manifest
 
     base = dict(category=category, units=units, up=up, license=license_, material_class=material_class,
                 tags=tuple(tags), triangle_budget=triangle_budget, texture_cap=texture_cap, collision=collision,
@@ -105,8 +105,6 @@ def import_(paths, manifest, asset_id, category, units, up, license_, material_c
 @LIBRARY_OPTION
 def list_(library):
     """Every asset recipes can draw from: bundled defaults, primitives and the library."""
-    from datagen.assets import AssetError, load_catalog
-    from datagen.assets.storage import read_entry
 
     try:
         catalog = load_catalog(library)
@@ -132,8 +130,6 @@ def list_(library):
 @click.option("--bundled/--no-bundled", default=False, help="also build and check the bundled defaults")
 def check(library, bundled):
     """Re-validate every library entry; exit status 1 if any has a problem."""
-    from datagen.assets import AssetError, library_dir, load_catalog
-    from datagen.assets.check import check_entry, check_library
 
     lib = library_dir(library)
     results = check_library(lib)

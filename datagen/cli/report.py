@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 import click
+from datagen.run.report import format_summary, read_runs, summarise
 
 
 @click.command()
@@ -13,8 +14,6 @@ import click
 def report(directory, as_json):
     """Sum up DIR/runs/*.jsonl: scenes done / failed / skipped, scenes per hour, mean and share of each stage,
     the largest worker's peak memory, and each failed scene with its reason."""
-    from datagen.report import format_summary, read_runs, summarise
-
     if not read_runs(directory):
         raise click.ClickException(f"{directory}: no run logs (runs/*.jsonl)")
     summary = summarise(directory)

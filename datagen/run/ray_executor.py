@@ -16,13 +16,12 @@ import logging
 import os
 from collections import deque
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Iterator
 
-from datagen.assets import Catalog
-from datagen.pipeline import Outcome
-from datagen.recipe.models import Recipe
+from datagen.run.pipeline import Outcome
+from datagen.run.config import RunConfig
 from datagen.render import backend
+from datagen.run.worker import worker_scene
 
 log = logging.getLogger("datagen.executors")
 
@@ -51,17 +50,11 @@ def _prepare_worker(variant: str) -> None:
     backend.activate(variant)
 
 
-def _ray_scene(recipe: Recipe, seed: int, out: str, recipe_hash: str, library: Path | None, variant: str,
-               threads: int, index: int) -> Outcome:
+def _ray_scene(run: RunConfig, variant: str, threads: int, index: int) -> Outcome:
     """One Ray task, run in a Ray worker process: the backend once per process, then the scene as a pool task."""
-    import drjit
-
-
-    from datagen.executors import _worker_scene
-
     _prepare_worker(variant)
-    drjit.set_thread_count(threads)
-    return _worker_scene(recipe, seed, out, recipe_hash, library, index)
+    backend.set_threads(threads)
+    return worker_scene(run, index)
 
 
 def _connect(options: RayOptions) -> bool:
@@ -80,8 +73,7 @@ def _connect(options: RayOptions) -> bool:
     return True
 
 
-def in_ray(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: str, recipe_hash: str,
-           options: RayOptions, scenes_per_worker: int, variant: str) -> Iterator[Outcome]:
+def in_ray(run: RunConfig, todo: list[int], options: RayOptions, scenes_per_worker: int, variant: str) -> Iterator[Outcome]:
     """Run `todo` as Ray tasks, a bounded number submitted at a time, yielding outcomes as scenes finish.
     Ctrl-C submits no more, lets the submitted ones finish, then raises KeyboardInterrupt."""
     import ray
@@ -91,13 +83,13 @@ def in_ray(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: st
         gpus = 1 if variant.startswith("cuda") else 0
         task = ray.remote(num_cpus=options.cpus_per_task, num_gpus=gpus, max_retries=options.max_retries,
                           max_calls=scenes_per_worker)(_ray_scene)
-        recipe_ref = ray.put(recipe)
+        run_ref = ray.put(run)
         slots = max(1, int(ray.cluster_resources().get("CPU", 1) // options.cpus_per_task))
         queue, running = deque(todo), {}
 
         def submit() -> None:
             index = queue.popleft()
-            ref = task.remote(recipe_ref, seed, out, recipe_hash, catalog.library, variant,
+            ref = task.remote(run_ref, variant,
                               options.cpus_per_task, index)
             running[ref] = index
 

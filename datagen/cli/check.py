@@ -6,7 +6,11 @@ from pathlib import Path
 
 import click
 
-from datagen.cli_assets import LIBRARY_OPTION
+from datagen.cli.options import LIBRARY_OPTION
+from datagen.assets import load_catalog
+from datagen.checks.verify import scene_dirs, verify_scene
+from datagen.checks.stats import write_stats
+from datagen.checks.preview import write_previews
 
 
 @click.command()
@@ -15,8 +19,6 @@ from datagen.cli_assets import LIBRARY_OPTION
 @LIBRARY_OPTION
 def verify(directory, no_physics, library):
     """Check every scene of DIRECTORY; print each failure; exit 1 if any scene fails."""
-    from datagen.assets import load_catalog
-    from datagen.checks.verify import scene_dirs, verify_scene
 
     scenes = scene_dirs(directory)
     if not scenes:
@@ -40,8 +42,6 @@ def verify(directory, no_physics, library):
               help="where stats.json and stats.png go (default: DIRECTORY)")
 def stats(directory, out):
     """Counts per class, material and barrier type, depth range, pixel shares, histograms (stats.png)."""
-    from datagen.checks.stats import write_stats
-
     result, json_path, png_path = write_stats(directory, out)
     click.echo(f"{result['scenes']} scene(s), {result['views']} view(s); depth {result['depth_range_m'][0]:.3f}-"
                f"{result['depth_range_m'][1]:.3f} m; transparent pixels {100 * result['pixel_share_transparent']:.1f} %, "
@@ -49,3 +49,13 @@ def stats(directory, out):
     for key in ("items_per_material_class", "items_per_material_family", "barriers_per_type"):
         click.echo(f"  {key}: {result[key]}")
     click.echo(f"wrote {json_path} and {png_path}")
+
+
+@click.command()
+@click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
+def preview(directory):
+    """Write a contact sheet per scene to DIR/previews/{index}.png (RGB, depth, instance, material)."""
+    paths = write_previews(directory)
+    click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")
+
+

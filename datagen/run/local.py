@@ -6,32 +6,27 @@ worker count, the shard and the order in which scenes finish never change a byte
 """
 from __future__ import annotations
 
-import functools
 import json
 import logging
 import multiprocessing
 import os
-import resource
-import signal
-import socket
-import sys
 import time
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import replace
 from pathlib import Path
 from typing import Iterable, Iterator
 
 from tqdm import tqdm
 
-from datagen.assets import Catalog, load_catalog
-from datagen.executor_ray import RayOptions, in_ray
-from datagen.pipeline import Outcome, generate_scene
+from datagen.assets import Catalog
+from datagen.run.ray_executor import RayOptions, in_ray
+from datagen.run.pipeline import Outcome
 from datagen.recipe.models import Recipe
-from datagen.render import backend
 from datagen.render.backend import choose
-from datagen.runlog import RunLog
+from datagen.run.config import RunConfig
+from datagen.run.runlog import RunLog
+from datagen.run.worker import make_scene, start_worker, with_process, worker_scene
 from datagen.layouts.scene import dataset_classes
 from datagen.scene_dir import destination
 from datagen.scene_dir.destination import is_url
@@ -74,12 +69,6 @@ def shard_indices(scenes: int, shard: tuple[int, int] | None) -> list[int]:
     return list(range(k, scenes, total))
 
 
-def peak_rss_mb() -> float:
-    """Peak resident memory of this process so far, in MB (ru_maxrss is KiB on Linux, bytes on macOS)."""
-    kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / (1024 if sys.platform == "darwin" else 1)
-    return round(kib / 1024, 1)
-
-
 def _first_scene(out) -> tuple[str, dict] | None:
     """(where, content) of the lowest complete scene's scene.json in OUT (a path or a URL), or None."""
     if is_url(out):
@@ -100,71 +89,10 @@ def check_same_dataset(out, recipe_hash: str, seed: int) -> None:
                 f"seed {spec.get('dataset_seed')}; this run: {recipe_hash[:12]}, seed {seed}); use another --out")
 
 
-def make_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out, recipe_hash: str) -> Outcome:
-    """generate_scene into OUT; for a URL, into a local staging folder that is then uploaded (destination.py)."""
-    if not is_url(out):
-        return generate_scene(recipe, catalog, seed, index, Path(out), recipe_hash)
-    with destination.staging_dir() as stage:
-        outcome = generate_scene(recipe, catalog, seed, index, Path(stage), recipe_hash)
-        if not outcome.ok:
-            return outcome
-        t0 = time.perf_counter()
-        try:
-            destination.publish_scene(Path(stage), out, index)
-        except Exception as e:  # noqa: BLE001 - a failed upload fails this scene, not the run
-            return replace(outcome, ok=False, error=f"upload to {out}: {type(e).__name__}: {e}")
-        return replace(outcome, seconds={**outcome.seconds, "upload": time.perf_counter() - t0})
-
-
-def _with_process(outcome: Outcome) -> Outcome:
-    """The outcome, stamped with the host and process that made it and that process's peak memory."""
-    return replace(outcome, host=socket.gethostname(), worker=os.getpid(), peak_rss_mb=peak_rss_mb())
-
-
-def _in_process(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: Path,
-                recipe_hash: str) -> Iterator[Outcome]:
+def _in_process(run: RunConfig, catalog: Catalog, todo: list[int]) -> Iterator[Outcome]:
     """One scene after another in this process (the backend must already be active here)."""
     for index in todo:
-        yield _with_process(make_scene(recipe, catalog, seed, index, out, recipe_hash))
-
-
-@functools.lru_cache(maxsize=1)
-def _worker_catalog(library: Path | None) -> Catalog:
-    """The catalog, read once per worker process: a Catalog holds builder functions that cannot be pickled."""
-    return load_catalog(library)
-
-
-def _leave_terminal_group(parent: int) -> None:
-    """Keep the terminal's Ctrl-C away from this worker, and die with the parent.
-
-    Mitsuba catches SIGINT during a render and returns the partial image as if it were complete, which a worker
-    would then write as a finished scene. So a worker leaves the terminal's process group: Ctrl-C reaches the
-    parent alone, which stops handing out scenes and waits for the ones in flight. Linux kills the worker when its
-    parent dies, so killing the parent (even with SIGKILL) still ends the whole run."""
-    os.setpgrp()
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        ctypes.CDLL(None).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
-    if os.getppid() != parent:   # the parent died before prctl took effect
-        os._exit(1)
-
-
-def _start_worker(variant: str | None, threads: int, library: Path | None, parent: int) -> None:
-    """Pool initializer, once per worker process: the parent's Mitsuba variant (a spawned process starts bare),
-    this worker's share of the cores for the renderer's threads, and the catalog."""
-    import drjit
-
-
-    _leave_terminal_group(parent)
-    backend.activate(variant)
-    drjit.set_thread_count(threads)
-    _worker_catalog(library)
-
-
-def _worker_scene(recipe: Recipe, seed: int, out: Path, recipe_hash: str, library: Path | None, index: int) -> Outcome:
-    """One pool task: scene `index`, start to finish, in the worker process."""
-    return _with_process(make_scene(recipe, _worker_catalog(library), seed, index, out, recipe_hash))
+        yield with_process(make_scene(run, catalog, index))
 
 
 def _drain(pool: ProcessPoolExecutor, queue: deque, in_flight: int, task: tuple) -> Iterator[Outcome]:
@@ -209,18 +137,17 @@ def _drain(pool: ProcessPoolExecutor, queue: deque, in_flight: int, task: tuple)
         raise KeyboardInterrupt
 
 
-def _in_pool(recipe: Recipe, catalog: Catalog, seed: int, todo: list[int], out: Path, recipe_hash: str,
-             workers: int, scenes_per_worker: int, variant: str | None) -> Iterator[Outcome]:
+def _in_pool(run: RunConfig, todo: list[int], workers: int, scenes_per_worker: int, variant: str | None) -> Iterator[Outcome]:
     """`workers` spawned processes (fork would copy the parent's renderer and JIT state), each replaced after
     `scenes_per_worker` scenes; together their renderer threads use the usable cores once."""
     threads = max(1, usable_cores() // workers)
     log.info("%d worker processes x %d renderer threads, each worker replaced after %d scenes",
              workers, threads, scenes_per_worker)
     queue = deque(todo)
-    task = (_worker_scene, recipe, seed, out, recipe_hash, catalog.library)
+    task = (worker_scene, run)
     while queue:   # a new pool after a worker died; normally one pass
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_start_worker,
-                                 initargs=(variant, threads, catalog.library, os.getpid()),
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=start_worker,
+                                 initargs=(variant, threads, run.library, os.getpid()),
                                  max_tasks_per_child=scenes_per_worker) as pool:
             yield from _drain(pool, queue, workers, task)
 
@@ -239,12 +166,13 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     workers=1 with `in_process` renders here, in order, with the backend already active in this process; otherwise
     a pool of `workers` processes activates `variant` itself (None: choose as `backend.activate` does). The command
     line always uses the pool: Ctrl-C then reaches only the parent, never a render in progress (Mitsuba would end
-    it early and return the partial image). With `ray`, the scenes run as Ray tasks instead (executor_ray.py) and
+    it early and return the partial image). With `ray`, the scenes run as Ray tasks instead (ray_executor.py) and
     `workers` is not used."""
     out = out if is_url(out) else Path(out)
     indices = list(indices)
     recipe_hash = recipe.digest()
     check_same_dataset(out, recipe_hash, seed)
+    run = RunConfig(recipe, seed, out, recipe_hash, catalog.library)
     try:
         write_classes(out, dataset_classes(catalog))
     except ValueError as e:
@@ -263,12 +191,11 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     runlog = RunLog(out, {**header, "scenes": len(indices), "todo": len(todo), "workers": workers,
                           "executor": "ray" if ray else "local"})
     if ray is not None:
-        scenes = in_ray(recipe, catalog, seed, todo, out, recipe_hash, ray, scenes_per_worker,
-                        variant or choose().variant)
+        scenes = in_ray(run, todo, ray, scenes_per_worker, variant or choose().variant)
     elif workers == 1 and in_process:
-        scenes = _in_process(recipe, catalog, seed, todo, out, recipe_hash)
+        scenes = _in_process(run, catalog, todo)
     else:
-        scenes = _in_pool(recipe, catalog, seed, todo, out, recipe_hash, workers, scenes_per_worker, variant)
+        scenes = _in_pool(run, todo, workers, scenes_per_worker, variant)
     outcomes = []
     started = time.perf_counter()
     bar = _progress_bar(len(todo), progress)

@@ -5,23 +5,15 @@ from pathlib import Path
 
 import click
 
-
-def _size(ctx, param, value):
-    from datagen.cli import _resolution
-
-    return _resolution(ctx, param, value)
-
-
-def _fractions(ctx, param, value):
-    try:
-        parts = tuple(float(v) for v in value.split(","))
-        if len(parts) == 2:
-            parts = (*parts, 0.0)
-        if len(parts) != 3:
-            raise ValueError
-        return parts
-    except ValueError:
-        raise click.BadParameter(f"expected TRAIN,VAL[,TEST] fractions, got {value!r}") from None
+from datagen.cli.options import parse_fractions, parse_size
+from datagen.exporters.base import ExportError
+from datagen.exporters.mvsnet import export_mvsnet
+from datagen.exporters.pointcloud import export_pointclouds
+from datagen.exporters.sceneflow import export_sceneflow
+from datagen.exporters.crestereo import export_crestereo
+from datagen.exporters.bop import export_bop
+from datagen.exporters.mono import export_mono
+from datagen.exporters.completion import export_completion
 
 
 @click.group()
@@ -32,10 +24,10 @@ def export() -> None:
 @export.command("mvsnet")
 @click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.argument("out", type=click.Path(file_okay=False, path_type=Path))
-@click.option("--size", callback=_size, default=None,
+@click.option("--size", callback=parse_size, default=None,
               help="WIDTHxHEIGHT: scale to cover and centre-crop, K adjusted (IterMVS 768x576, MVSFormer 2048x1536)")
 @click.option("--layout", type=click.Choice(["blendedmvs", "eval"]), default="blendedmvs", show_default=True)
-@click.option("--split", "split", callback=_fractions, default="0.95,0.05,0", show_default=True,
+@click.option("--split", "split", callback=parse_fractions, default="0.95,0.05,0", show_default=True,
               help="train,val,test fractions of scenes")
 @click.option("--split-seed", type=int, default=0, show_default=True)
 @click.option("--no-mvsformer-links", is_flag=True, help="do not add the {scan}/{scan} -> . links MVSFormer needs")
@@ -43,8 +35,6 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
     """Multi-view scenes of DIRECTORY -> MVSNet / BlendedMVS layout in OUT (MVSFormer, IterMVS)."""
     from tqdm import tqdm
 
-    from datagen.exporters.base import ExportError
-    from datagen.exporters.mvsnet import export_mvsnet
 
     try:
         summary = export_mvsnet(directory, out, size=size, layout=layout, split=split, split_seed=split_seed,
@@ -64,8 +54,6 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
 @click.option("--stride", type=click.IntRange(min=1), default=1, show_default=True, help="keep every N-th pixel")
 def pointcloud(directory, out, stride):
     """One labelled PLY per scene: visible points (depth) and object back surfaces (depth_back) in world frame."""
-    from datagen.exporters.pointcloud import export_pointclouds
-
     paths = export_pointclouds(directory, out, stride)
     if not paths:
         raise click.ClickException(f"{directory}: no complete scene directories")
@@ -75,8 +63,6 @@ def pointcloud(directory, out, stride):
 def _report(run, fmt: str, out: Path) -> None:
     """Run an exporter, turn its ExportError into a clean message and print a one-line summary (the exporter
     logs one warning line per skipped scene)."""
-    from datagen.exporters.base import ExportError
-
     try:
         summary = run()
     except ExportError as e:
@@ -99,7 +85,7 @@ SPLIT_SEED = click.option("--split-seed", type=int, default=0, show_default=True
 
 
 def _split(default: str, what: str = "train,val,test fractions of scenes"):
-    return click.option("--split", "split", callback=_fractions, default=default, show_default=True, help=what)
+    return click.option("--split", "split", callback=parse_fractions, default=default, show_default=True, help=what)
 
 
 @export.command("sceneflow")
@@ -111,8 +97,6 @@ def _split(default: str, what: str = "train,val,test fractions of scenes"):
 @SPLIT_SEED
 def sceneflow(directory, out, crops, cleanpass, split, split_seed):
     """Stereo scenes -> SceneFlow FlyingThings3D layout (RAFT-Stereo root OUT, IGEV root OUT/FlyingThings3D)."""
-    from datagen.exporters.sceneflow import export_sceneflow
-
     _report(lambda: export_sceneflow(directory, out, crops=crops, cleanpass=cleanpass, split=split,
                                      split_seed=split_seed, progress=_progress("sceneflow")), "sceneflow", out)
 
@@ -126,8 +110,6 @@ def sceneflow(directory, out, crops, cleanpass, split, split_seed):
 @SPLIT_SEED
 def crestereo(directory, out, crops, nobarrier, split, split_seed):
     """Stereo scenes -> CREStereo's flat layout: *_left.jpg, *_right.jpg, *_left.disp.png, *_right.disp.png."""
-    from datagen.exporters.crestereo import export_crestereo
-
     _report(lambda: export_crestereo(directory, out, crops=crops, nobarrier=nobarrier, split=split,
                                      split_seed=split_seed, progress=_progress("crestereo")), "crestereo", out)
 
@@ -141,8 +123,6 @@ def crestereo(directory, out, crops, nobarrier, split, split_seed):
 @SPLIT_SEED
 def bop(directory, out, obj_ids, split, split_seed):
     """Scenes -> BOP 6D-pose format (items only, mm; depth_scale 0.1), models from the asset catalog."""
-    from datagen.exporters.bop import export_bop
-
     _report(lambda: export_bop(directory, out, obj_ids=obj_ids, split=split, split_seed=split_seed,
                                progress=_progress("bop")), "bop", out)
 
@@ -155,8 +135,6 @@ def bop(directory, out, obj_ids, split, split_seed):
 @SPLIT_SEED
 def mono(directory, out, nobarrier, split, split_seed):
     """Every view -> rgb.png, depth.npy (m), valid.png for monocular depth."""
-    from datagen.exporters.mono import export_mono
-
     _report(lambda: export_mono(directory, out, nobarrier=nobarrier, split=split, split_seed=split_seed,
                                 progress=_progress("mono")), "mono", out)
 
@@ -175,8 +153,6 @@ def mono(directory, out, nobarrier, split, split_seed):
 @SPLIT_SEED
 def completion(directory, out, density, pattern, line_step, seed, split, split_seed):
     """Every view -> rgb.png, depth_gt.npy and sparse depth seeds (seeds.npy, sparse_depth.npy/.png)."""
-    from datagen.exporters.completion import export_completion
-
     _report(lambda: export_completion(directory, out, density=density, pattern=pattern, line_step=line_step,
                                       seed=seed, split=split, split_seed=split_seed,
                                       progress=_progress("completion")), "completion", out)
