@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from datagen.assets.generators import (DEFAULT_CATEGORIES, DEFAULT_ITEMS, GENERATORS, PARAMETERS, TEXTURE_SIZE,
-    generate)
+from datagen.assets.generators.items import DEFAULT_CATEGORIES, DEFAULT_ITEMS, GENERATORS, PARAMETERS, generate
+from datagen.assets.generators.labels import TEXTURE_SIZE
 
 SEED = 7
 ITEM_IDS = sorted(DEFAULT_ITEMS)

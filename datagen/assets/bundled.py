@@ -10,7 +10,8 @@ import hashlib
 import json
 from pathlib import Path
 
-from datagen.assets.catalog import PRIMITIVES, CatalogItem
+from datagen.assets.catalog_item import PRIMITIVES, CatalogItem
+from datagen.assets.generators.items import DEFAULT_ITEMS, GENERATORS, VERSION, generate
 from datagen.assets.entry import ImportOptions
 from datagen.assets.errors import AssetError
 from datagen.assets.importer import import_file, import_source
@@ -46,14 +47,12 @@ def _build_pybullet(asset_id: str, rel: str, options: ImportOptions) -> None:
 
 
 def _build_generated(asset_id: str, kind: str, params: dict, options: ImportOptions) -> None:
-    from datagen.assets import generators
-
     seed = int(hashlib.sha256(asset_id.encode()).hexdigest()[:8], 16)   # stable per id, independent of order
-    description = json.dumps([kind, params, seed, getattr(generators, "VERSION", "1")], sort_keys=True)
+    description = json.dumps([kind, params, seed, VERSION], sort_keys=True)
     sha = hashlib.sha256(description.encode()).hexdigest()
 
     def read():
-        item = generators.generate(kind, params, seed)
+        item = generate(kind, params, seed)
         return list(item.parts), []
 
     import_source(read, f"generated:{kind}", sha, options, cache_dir() / "bundled" / asset_id, asset_id)
@@ -84,8 +83,6 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
             items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
                                           materialise=build)
         elif source == "generated":
-            from datagen.assets.generators import DEFAULT_ITEMS, GENERATORS
-
             if "item" in e:
                 if e["item"] not in DEFAULT_ITEMS:
                     raise AssetError(f"{where}: assets.{asset_id}.item: expected one of {sorted(DEFAULT_ITEMS)}")

@@ -5,10 +5,11 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import yaml
 
+from datagen.assets.bundled import bundled_items
+from datagen.assets.catalog_item import CatalogItem
 from datagen.assets.errors import AssetError
 from datagen.assets.storage import ENTRY_FILE, StoredAsset, library_dir, load_stored, read_entry
 
@@ -17,20 +18,6 @@ log = logging.getLogger("datagen.assets")
 BUNDLED_CATALOG = Path(__file__).resolve().parent.parent.parent / "assets" / "catalog.yaml"
 SCENERY_CLASSES = ("background", "floor", "tote", "light", "shelf", "elastic_band", "table", "soft_packaging",
                    "hard_packaging")   # semantic ids 0..8; asset categories follow
-PRIMITIVES = ("box", "sphere", "cylinder")
-
-
-@dataclass(frozen=True)
-class CatalogItem:
-    asset_id: str
-    category: str
-    tags: tuple[str, ...]
-    origin: str                                  # primitive | bundled | library
-    primitive: str | None = None                 # analytic shapes (box, sphere, cylinder), sized by the recipe
-    folder: Path | None = None                   # entry folder (bundled: in the cache, made on first use)
-    materialise: Callable[[], None] | None = None  # builds a bundled entry's folder if it is missing or stale
-
-
 @dataclass(frozen=True)
 class Catalog:
     entries: dict[str, CatalogItem]
@@ -88,8 +75,6 @@ class Catalog:
 
 
 def _bundled_items(path: Path) -> dict[str, CatalogItem]:
-    from datagen.assets.bundled import bundled_items
-
     try:
         data = yaml.safe_load(path.read_text()) or {}
     except FileNotFoundError:

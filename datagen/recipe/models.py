@@ -18,7 +18,7 @@ from pydantic import (
     model_validator,
 )
 
-from datagen.materials import spectra
+from datagen.recipe.resources import camera_responses, spectrum_kinds
 from datagen.recipe.distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
 from datagen.recipe.families import FamilyCfg, load_family
 from datagen.recipe.validation import format_errors
@@ -59,7 +59,7 @@ class RenderCfg(Frozen):
     @field_validator("camera_response")
     @classmethod
     def _known_camera(cls, v):
-        known = ("cie", *sorted(spectra.camera_responses()))
+        known = ("cie", *sorted(camera_responses()))
         if v not in known:
             raise ValueError(f"unknown camera response {v!r}; expected one of {', '.join(known)}")
         return v
@@ -139,7 +139,7 @@ class ObjectsCfg(Frozen):
 def _spectrum(value: Any) -> Any:
     """A light's spectrum: one name or a choice of names among rgb, blackbody and materials/illuminants.yaml."""
     names = value["choice"] if isinstance(value, dict) and "choice" in value else [value]
-    known = spectra.spectrum_kinds()
+    known = spectrum_kinds()
     for name in names:
         if name not in known:
             raise ValueError(f"unknown spectrum {name!r}; expected one of {', '.join(known)}")
