@@ -108,7 +108,7 @@ from conftest import tiny_recipe
 from datagen.render import backend, kernel_palette
 from datagen.assets import load_catalog
 from datagen.physics.settle import SceneRejected, settle
-from datagen.pipeline import render_spec
+from datagen.run.pipeline import render_spec
 from datagen.layouts.scene import sample_scene
 
 backend.activate(None)

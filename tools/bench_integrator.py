@@ -23,6 +23,7 @@ from datagen.physics.settle import settle
 from datagen.physics.settle import SceneRejected
 from datagen.recipe.models import load_recipe, parse_recipe
 from datagen.render import backend
+from datagen.render.objects import to_objects
 from datagen.render.scene_dict import build_scene_dict
 from datagen.layouts.scene import sample_scene
 
@@ -68,7 +69,7 @@ def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
     for key, value in d.items():
         if key.startswith("sensor_") and isinstance(value, dict):
             d[key] = {**value, "sampler": {"type": sampler}}
-    return mi.load_dict(d, optimize=False)
+    return mi.load_dict(to_objects(d), optimize=False)
 
 
 def render(scene, spp: int, seed: int):

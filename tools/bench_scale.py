@@ -33,7 +33,7 @@ JIT_SCRIPT = """
 import json, sys
 sys.path.insert(0, sys.argv[1])
 from bench_scale import RECIPE, jit_figures
-from datagen import backend
+from datagen.render import backend
 from datagen.assets import load_catalog
 from datagen.recipe import load_recipe
 backend.activate(None)
@@ -42,9 +42,9 @@ print(json.dumps(jit_figures(load_recipe(RECIPE), load_catalog(), 4)))
 RSS_SCRIPT = """
 import resource, sys
 from pathlib import Path
-from datagen import backend
+from datagen.render import backend
 from datagen.assets import load_catalog
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.recipe import load_recipe
 backend.activate(None)
 w, h = (int(v) for v in sys.argv[2].split("x"))

@@ -35,27 +35,23 @@ def emission_dict(emission: EmissionSpec) -> dict:
 
 def environment_dict(env: EnvironmentSpec) -> dict | None:
     """The environment emitter, or None when its radiance is 0 (Mitsuba refuses an emitter with no energy)."""
-    import mitsuba as mi
-
     if env.radiance <= 0:
         return None
     # Mitsuba's envmap has +y up; our world is z up
-    to_world = mi.ScalarTransform4f().rotate([0, 0, 1], env.rotation_deg).rotate([1, 0, 0], 90)
+    to_world = [["rotate", [0, 0, 1], env.rotation_deg], ["rotate", [1, 0, 0], 90]]
     if env.type == "hdri":
         return {"type": "envmap", "filename": str(Path(env.path).resolve()), "scale": env.radiance, "to_world": to_world}
     if env.type in ("sky", "studio"):
         # the radiance goes into the pixels: Mitsuba compiles `scale` into the render kernel as a constant
         pixels = environment_image(env.type, env.params, env.seed) * np.float32(env.radiance)
-        return {"type": "envmap", "bitmap": mi.Bitmap(pixels), "to_world": to_world}
+        return {"type": "envmap", "bitmap": pixels, "to_world": to_world}
     return {"type": "constant", "radiance": {"type": "rgb", "value": [env.radiance] * 3}}
 
 
 def panel_dict(panel: PanelLightSpec) -> dict:
-    import mitsuba as mi
-
     # a Mitsuba rectangle spans [-1, 1]^2 and faces +z; flip it to face the floor
-    to_world = (mi.ScalarTransform4f().translate(list(panel.center)).rotate([0, 0, 1], panel.yaw_deg)
-                .scale([panel.size[0] / 2, panel.size[1] / 2, 1.0]).rotate([1, 0, 0], 180))
+    to_world = [["translate", list(panel.center)], ["rotate", [0, 0, 1], panel.yaw_deg],
+                ["scale", [panel.size[0] / 2, panel.size[1] / 2, 1.0]], ["rotate", [1, 0, 0], 180]]
     return {"type": "rectangle", "to_world": to_world,
             "emitter": {"type": "area", "radiance": emission_dict(panel.emission)}}
 

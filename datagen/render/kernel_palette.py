@@ -29,7 +29,8 @@ from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE, diffuse
 from datagen.recipe.families import COLOUR_KEY, DIELECTRICS, EXT_IOR, FamilyCfg, VariantCfg, values_of
 from datagen.recipe.models import Recipe
 from datagen.render.materials import to_mitsuba
-from datagen.render.scene_dict import mesh_object
+from datagen.render.objects import is_asset_texture, to_objects
+from datagen.render.scene_dict import mesh_dict
 from datagen.spec.models import BumpSpec, MaterialSpec, TextureSpec
 
 log = logging.getLogger(__name__)
@@ -140,12 +141,12 @@ def signature(node) -> str:
     """A BSDF dict's type tree: plugin types, names and bitmap sizes, with every number left out."""
     import mitsuba as mi
 
+    if is_asset_texture(node):     # an asset's image, loaded once per process (objects.asset_texture)
+        return f"texture{tuple(mi.traverse(to_objects(node))['data'].shape)}"
     if isinstance(node, dict):
         return "{" + ",".join(f"{k}:{signature(v)}" for k, v in sorted(node.items())) + "}"
-    if isinstance(node, mi.Bitmap):
-        return f"bitmap{node.width()}x{node.height()}x{node.channel_count()}"
-    if isinstance(node, mi.Texture):     # a loaded image (materials.asset_texture)
-        return f"texture{tuple(mi.traverse(node)['data'].shape)}"
+    if isinstance(node, np.ndarray):     # a bitmap's pixels, H x W (x C)
+        return f"bitmap{node.shape[1]}x{node.shape[0]}x{node.shape[2] if node.ndim == 3 else 1}"
     if isinstance(node, (str, bool)):
         return str(node)
     if isinstance(node, (list, tuple)) and node and isinstance(node[0], (list, tuple)):
@@ -159,14 +160,13 @@ def _shapes(bsdf: dict):
     like a BSDF's."""
     import mitsuba as mi
 
-
     scene = {"type": "scene", "sphere": {"type": "sphere", "bsdf": bsdf}, "rectangle": {"type": "rectangle", "bsdf": bsdf}}
     triangle = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     for k, (uv, colours) in enumerate(itertools.product((False, True), repeat=2)):
         part = Part("palette", triangle, np.array([[0, 1, 2]]), normals=np.tile([0.0, 0.0, 1.0], (3, 1)),
                     uv=triangle[:, :2] if uv else None, colors=np.full((3, 3), 0.5) if colours else None)
-        scene[f"mesh_{k}"] = mesh_object(f"palette_{k}", part, np.eye(4), bsdf)
-    return mi.load_dict(scene)
+        scene[f"mesh_{k}"] = mesh_dict(f"palette_{k}", part, np.eye(4), bsdf)
+    return mi.load_dict(to_objects(scene))
 
 
 # built on first use, kept for the life of the process
@@ -205,7 +205,7 @@ def _loaded(bsdfs: list[dict]) -> Iterator:
 
     for bsdf in bsdfs:
         try:
-            yield mi.load_dict(bsdf)
+            yield mi.load_dict(to_objects(bsdf))
         except RuntimeError as e:
             log.debug("kernel palette: Mitsuba refuses %s: %s", signature(bsdf), e)
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from datagen.assets import Catalog
+from datagen.render.objects import to_objects
 from datagen.render.scene_dict import Label, build_scene_dict, without_barriers
 from datagen.spec.models import SceneSpec
 
@@ -30,7 +31,8 @@ class LoadedScene:
 def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
     import mitsuba as mi
 
-    scene_dict, labels = build_scene_dict(spec, catalog)
+    plain, labels = build_scene_dict(spec, catalog)
+    scene_dict = to_objects(plain)   # meshes made once, shared by the paired scenes
     # optimize=False: merging shapes would lose the shape -> instance map (DESIGN.md). parallel=False: objects are
     # made in a fixed order, so they get the same Dr.Jit ids scene after scene, and the render kernel holds some
     # (the environment's, kernel_palette.py); loading in threads made 1 scene in 6 recompile

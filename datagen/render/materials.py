@@ -1,7 +1,7 @@
-"""Material records -> Mitsuba BSDFs, and the built-in looks that are not sampled from a family.
+"""Material records -> Mitsuba BSDF dicts, as plain data (objects.py turns them into Mitsuba's).
 
-The families themselves (parameter ranges, sampling) are in recipe/families.py, materials/families.py and materials/*.yaml. A colour
-parameter may be "asset" (the object's own texture, vertex colours or base colour, per part) or "texture" (the
+The families themselves (parameter ranges, sampling) are in recipe/families.py, materials/families.py and
+materials/*.yaml; the built-in looks in materials/looks.py. A colour parameter may be "asset" (the object's own texture, vertex colours or base colour, per part) or "texture" (the
 record's procedural texture); a record may carry a bump map and, for soft films, haze.
 """
 from __future__ import annotations
@@ -20,32 +20,22 @@ from datagen.render.emitters import is_spectral
 from datagen.spec.models import BumpSpec, MaterialSpec, TextureSpec
 
 COLOUR_KEYS = ("reflectance", "diffuse_reflectance", "specular_reflectance", "specular_transmittance")
-def _appearance(part: Part | None, texture: Path | None):
-    """The Mitsuba texture for an "asset" colour on one part (a loaded texture object for an image file)."""
-    if texture is not None:
-        import mitsuba as mi
 
-        return asset_texture(str(texture), mi.variant())
+
+def _appearance(part: Part | None, texture: Path | None):
+    """The Mitsuba texture for an "asset" colour on one part (an image file is loaded once per process by
+    objects.to_objects)."""
+    if texture is not None:
+        return {"type": "bitmap", "filename": str(texture), "filter_type": "bilinear"}
     if part is not None and part.colors is not None:
         return {"type": "mesh_attribute", "name": "vertex_color"}
     base = part.base_color if part is not None else (0.7, 0.7, 0.7)
     return {"type": "rgb", "value": [float(x) for x in srgb_to_linear(base)]}
 
 
-@lru_cache(maxsize=64)
-def asset_texture(filename: str, variant: str):
-    """An asset's texture image, loaded once per process and shared by every scene that shows it: reading a
-    512x512 PNG and turning it into spectral coefficients takes ~30 ms, a few times per scene."""
-    import mitsuba as mi
-
-    return mi.load_dict({"type": "bitmap", "filename": filename, "filter_type": "bilinear"})
-
-
 def _bitmap(pixels: np.ndarray, raw: bool) -> dict:
     """A procedural image as a repeating bitmap texture; its uv scale is drawn into the pixels (textures.py)."""
-    import mitsuba as mi
-
-    return {"type": "bitmap", "bitmap": mi.Bitmap(pixels), "raw": raw, "filter_type": "bilinear", "wrap_mode": "repeat"}
+    return {"type": "bitmap", "bitmap": pixels, "raw": raw, "filter_type": "bilinear", "wrap_mode": "repeat"}
 
 
 def texture_dict(texture: TextureSpec) -> dict:

@@ -1,4 +1,5 @@
-"""SceneSpec -> Mitsuba scene dict: a pure function of the spec (needs only an active variant, no rendering)."""
+"""SceneSpec -> Mitsuba scene dict as plain data (numbers, strings, lists, numpy arrays; objects.py makes it
+Mitsuba's): a pure function of the spec and the active variant (its plugin names and spectra), no rendering."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,6 +15,7 @@ from datagen.materials.looks import part_class
 from datagen.materials.textures import srgb_to_linear
 from datagen.render.emitters import emission_dict, environment_dict, film_dict, panel_dict
 from datagen.render.integrator import register
+from datagen.render.objects import MESH
 from datagen.render.materials import to_mitsuba
 from datagen.spec.models import CameraSpec, RenderSpec, SceneSpec
 
@@ -35,38 +37,26 @@ def barrier_key(instance_id: int) -> str:
     return f"barrier_{instance_id:05d}"
 
 
-def mesh_object(name: str, part: Part, pose: np.ndarray, bsdf: dict):
-    """A Mitsuba mesh of a part placed by a rigid pose, with the BSDF of `bsdf`."""
-    import mitsuba as mi
-
-    props = mi.Properties()
-    props["bsdf"] = mi.load_dict(bsdf)
+def mesh_dict(name: str, part: Part, pose: np.ndarray, bsdf: dict) -> dict:
+    """A plain mesh node (objects.py makes it an mi.Mesh) of a part placed by a rigid pose, with `bsdf`."""
     vertices = apply(pose, part.vertices)
     normals = np.asarray(part.normals, dtype=np.float64) @ pose[:3, :3].T   # rigid pose: rotate normals alike
-    mesh = mi.Mesh(name, len(vertices), len(part.faces), props=props, has_vertex_normals=True,
-                   has_vertex_texcoords=part.uv is not None)
-    params = mi.traverse(mesh)
-    buffers = [("vertex_positions", vertices, np.float32), ("vertex_normals", normals, np.float32),
-               ("faces", part.faces, np.uint32)]
+    node = {"type": MESH, "name": name, "bsdf": bsdf,
+            "vertex_positions": np.ascontiguousarray(vertices, dtype=np.float32),
+            "vertex_normals": np.ascontiguousarray(normals, dtype=np.float32),
+            "faces": np.ascontiguousarray(part.faces, dtype=np.uint32)}
     if part.uv is not None:
         # our uv follow OBJ (origin bottom-left); Mitsuba's bitmap lookup has its origin at the top-left
-        buffers.append(("vertex_texcoords", np.c_[part.uv[:, 0], 1.0 - part.uv[:, 1]], np.float32))
-    # the buffers' own types: flat JIT arrays on llvm/cuda, dr.scalar.ArrayX* on scalar variants
-    for key, values, dtype in buffers:
-        params[key] = type(params[key])(np.ascontiguousarray(values, dtype=dtype).ravel())
-    params.update()
+        node["vertex_texcoords"] = np.ascontiguousarray(np.c_[part.uv[:, 0], 1.0 - part.uv[:, 1]], dtype=np.float32)
     if part.colors is not None:
-        linear = srgb_to_linear(part.colors)
-        mesh.add_attribute("vertex_color", 3, np.ascontiguousarray(linear, dtype=np.float32).ravel().tolist())
-    return mesh
+        node["vertex_color"] = np.ascontiguousarray(srgb_to_linear(part.colors), dtype=np.float32)
+    return node
 
 
 def sensor_dict(camera: CameraSpec, render: RenderSpec) -> dict:
-    import mitsuba as mi
-
     return {
         "type": "perspective", "fov": camera.fov_x_deg, "fov_axis": "x", "near_clip": 0.01, "far_clip": 1000.0,
-        "to_world": mi.ScalarTransform4f(mitsuba_to_world(np.asarray(camera.world_to_camera)).tolist()),
+        "to_world": [["matrix", mitsuba_to_world(np.asarray(camera.world_to_camera)).tolist()]],
         "film": film_dict(render, camera.width, camera.height),
         "sampler": {"type": render.sampler},
     }
@@ -89,9 +79,8 @@ def batch_sensor_dict(spec: SceneSpec) -> dict:
 
 def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = None) -> tuple[dict, dict[str, Label]]:
     """The Mitsuba dict of a scene (one sensor per camera, in order) and the label of every shape key; `bsdfs`,
-    when given, collects the BSDF dict of every shape (kernel_palette checks them)."""
-    import mitsuba as mi
-
+    when given, collects the BSDF dict of every shape (kernel_palette checks them). Plain data throughout:
+    objects.to_objects turns it into what mi.load_dict takes."""
     def shape_bsdf(material, part=None, texture=None) -> dict:
         bsdf = to_mitsuba(material, part, texture)
         if bsdfs is not None:
@@ -111,7 +100,7 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
     floor = spec.floor
     scene["floor"] = {
         "type": "rectangle", "bsdf": shape_bsdf(floor.material),
-        "to_world": mi.ScalarTransform4f().translate([0, 0, floor.height]).scale([floor.half_extent] * 2 + [1]),
+        "to_world": [["translate", [0, 0, floor.height]], ["scale", [floor.half_extent] * 2 + [1]]],
     }
     labels["floor"] = Label(floor.instance_id, floor.semantic_id, floor.material_class)
 
@@ -131,13 +120,13 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
             if k in apart:   # drawn as its own instance, from its barrier below
                 continue
             part_key = key if len(geo.parts) == 1 else f"{key}_p{k}"
-            scene[part_key] = mesh_object(part_key, part, pose, shape_bsdf(obj.material, part, texture))
+            scene[part_key] = mesh_dict(part_key, part, pose, shape_bsdf(obj.material, part, texture))
             labels[part_key] = Label(obj.instance_id, obj.semantic_id, part_class(obj.material, part))
 
     for barrier in spec.barriers:
         key = barrier_key(barrier.instance_id)
         part = barrier_part(barrier, spec, catalog)
-        scene[key] = mesh_object(key, part, np.eye(4), shape_bsdf(barrier.material, part))
+        scene[key] = mesh_dict(key, part, np.eye(4), shape_bsdf(barrier.material, part))
         labels[key] = Label(barrier.instance_id, barrier.semantic_id, barrier.material_class)
 
     light = spec.lights.sphere
@@ -162,15 +151,8 @@ def _has_thin_sheet(node) -> bool:
 
 
 def has_thin_sheets(scene: dict) -> bool:
-    """Whether any shape of a scene dict has a thin-sheet BSDF (mi.Mesh parts carry theirs as loaded objects)."""
-    import mitsuba as mi
-
-    for key, value in scene.items():
-        if isinstance(value, dict) and _has_thin_sheet(value.get("bsdf")):
-            return True
-        if isinstance(value, mi.Mesh) and value.bsdf() is not None and mi.has_flag(value.bsdf().flags(), mi.BSDFFlags.Null):
-            return True
-    return False
+    """Whether any shape of a scene dict (meshes included: their nodes carry their BSDF dicts) has a thin sheet."""
+    return any(isinstance(value, dict) and _has_thin_sheet(value.get("bsdf")) for value in scene.values())
 
 
 def integrator_dict(spec: SceneSpec, scene: dict) -> dict:

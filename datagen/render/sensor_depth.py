@@ -14,6 +14,7 @@ import numpy as np
 from datagen.assets import Catalog
 from datagen.geometry.cameras import mitsuba_to_world
 from datagen.materials.spectra import SRGB_LUMINANCE
+from datagen.render.objects import to_objects
 from datagen.render.scene_dict import build_scene_dict, sensor_dict
 from datagen.spec.models import ActiveStereoSpec, CameraSpec, NoiseSpec, RenderSpec, SceneSpec, SensorSpec
 from datagen.spec.sample import SensorDepth
@@ -37,8 +38,6 @@ def dot_pattern(rng: np.random.Generator, size: int, density: float) -> np.ndarr
 
 def ir_scene_dict(spec: SceneSpec, catalog: Catalog, camera: CameraSpec, cfg: ActiveStereoSpec, seed: int) -> dict:
     """The scene with its lights replaced by the projector and ambient, and the two IR cameras as sensors."""
-    import mitsuba as mi
-
     scene, _ = build_scene_dict(spec, catalog)
     scene = {k: v for k, v in scene.items()
              if not (k.startswith("sensor_") or k in EMITTER_KEYS or k.startswith("light_panel_"))}
@@ -49,9 +48,9 @@ def ir_scene_dict(spec: SceneSpec, catalog: Catalog, camera: CameraSpec, cfg: Ac
     projector = right_of(camera, cfg.baseline / 2)       # midway between the cameras, looking the same way
     pattern = dot_pattern(np.random.default_rng(seed), cfg.dot_resolution, cfg.dot_density)
     scene["projector"] = {"type": "projector", "fov": cfg.projector_fov_deg, "scale": cfg.projector_power,
-                          "irradiance": {"type": "bitmap", "bitmap": mi.Bitmap(pattern), "raw": False,
+                          "irradiance": {"type": "bitmap", "bitmap": pattern, "raw": False,
                                          "filter_type": "nearest"},
-                          "to_world": mi.ScalarTransform4f(mitsuba_to_world(np.asarray(projector.world_to_camera)).tolist())}
+                          "to_world": [["matrix", mitsuba_to_world(np.asarray(projector.world_to_camera)).tolist()]]}
     if cfg.ambient > 0:
         scene["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": [cfg.ambient] * 3}}
     return scene
@@ -80,7 +79,7 @@ def match(left: np.ndarray, right: np.ndarray, cfg: ActiveStereoSpec, fx: float)
 def active_stereo(spec: SceneSpec, catalog: Catalog, camera: CameraSpec, cfg: ActiveStereoSpec, seed: int):
     import mitsuba as mi
 
-    scene = mi.load_dict(ir_scene_dict(spec, catalog, camera, cfg, seed), optimize=False)
+    scene = mi.load_dict(to_objects(ir_scene_dict(spec, catalog, camera, cfg, seed)), optimize=False)
     left = _grey8(np.array(mi.render(scene, sensor=0, spp=cfg.spp, seed=seed), dtype=np.float32))
     right = _grey8(np.array(mi.render(scene, sensor=1, spp=cfg.spp, seed=seed), dtype=np.float32))
     fx = float(np.asarray(camera.K)[0][0])

@@ -16,6 +16,7 @@ from PIL import Image, ImageDraw
 from datagen.materials.families import sample_family
 from datagen.recipe.families import FamilyCfg
 from datagen.render.emitters import emission_dict, environment_dict
+from datagen.render.objects import to_objects
 from datagen.render.materials import to_mitsuba
 from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import to_srgb8
@@ -41,19 +42,17 @@ def draw_materials(family: FamilyCfg, n: int, seed: int, variant: str | None = N
 
 
 def swatch_scene(material: MaterialSpec, size: int, spp_max_depth: int = 16) -> dict:
-    import mitsuba as mi
-
+    """The swatch's scene as plain data (objects.to_objects makes it Mitsuba's)."""
     r = SPHERE_RADIUS
     return {
         "type": "scene",
         "integrator": {"type": "path", "max_depth": spp_max_depth, "rr_depth": 8},
         "sensor": {"type": "perspective", "fov": 30, "fov_axis": "x",
-                   "to_world": mi.ScalarTransform4f().look_at(origin=[0, -0.55, 0.32], target=[0, 0, r * 0.9],
-                                                              up=[0, 0, 1]),
+                   "to_world": [["look_at", [0, -0.55, 0.32], [0, 0, r * 0.9], [0, 0, 1]]],
                    "film": {"type": "hdrfilm", "width": size, "height": size, "pixel_format": "rgb"},
                    "sampler": {"type": "independent"}},
         "environment": environment_dict(STAGE_ENVIRONMENT),
-        "floor": {"type": "rectangle", "bsdf": to_mitsuba(FLOOR), "to_world": mi.ScalarTransform4f().scale([1.5, 1.5, 1])},
+        "floor": {"type": "rectangle", "bsdf": to_mitsuba(FLOOR), "to_world": [["scale", [1.5, 1.5, 1]]]},
         "swatch": {"type": "sphere", "center": [0, 0, r], "radius": r, "bsdf": to_mitsuba(material)},
         "bulb": {"type": "sphere", "center": [0.4, -0.3, 0.9], "radius": 0.06,
                  "emitter": {"type": "area", "radiance": emission_dict(STAGE_LIGHT)}},
@@ -63,7 +62,7 @@ def swatch_scene(material: MaterialSpec, size: int, spp_max_depth: int = 16) -> 
 def render_swatch(material: MaterialSpec, size: int, spp: int, seed: int = 0) -> np.ndarray:
     import mitsuba as mi
 
-    scene = mi.load_dict(swatch_scene(material, size))
+    scene = mi.load_dict(to_objects(swatch_scene(material, size)))
     return np.array(mi.render(scene, spp=spp, seed=seed), dtype=np.float32)[..., :3]
 
 
