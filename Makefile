@@ -11,7 +11,7 @@ SHELF_SCENES ?= 6
 SHELF_RESOLUTION ?= 612x512
 SHELF_SPP    ?= 36
 
-.PHONY: setup llvm test smoke bench dataset shelf-dataset clean distclean
+.PHONY: setup llvm test test-fast smoke bench dataset shelf-dataset clean distclean
 
 setup: $(STAMP)
 
@@ -27,6 +27,10 @@ llvm:
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+# the unit tier: no Mitsuba, under a minute
+test-fast: setup
+	$(BIN)/python -m pytest -q tests/unit
 
 smoke: setup
 	$(BIN)/python -m pytest -q -m smoke

@@ -1,14 +1,10 @@
+"""Fixtures every tier shares; shared helpers live in helpers.py (tests/ is on the path)."""
 import logging
 import os
 import tempfile
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parent.parent
-SHARED = ROOT.parent / "shared"
-ASSETS_REAL = SHARED / "assets-real"
-GTCHECK = SHARED / "tools" / "gtcheck.py"
+from helpers import ROOT
 
 
 def pytest_configure(config):
@@ -31,11 +27,3 @@ def catalog():
     from datagen.assets import load_catalog
 
     return load_catalog()
-
-
-def tiny_recipe(**changes):
-    """A fast tote recipe (48x48, 4 spp) with optional top-level overrides, as a validated Recipe."""
-    from datagen.recipe.models import load_recipe
-
-    recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=4, resolution=(48, 48))
-    return recipe.model_copy(update=changes) if changes else recipe

@@ -1,6 +1,6 @@
 """Hand-built SceneSpecs with analytically known geometry."""
 import numpy as np
-from conftest import tiny_recipe
+from helpers import tiny_recipe
 
 from datagen.assets import load_catalog
 from datagen.geometry.cameras import intrinsics, look_at

@@ -1,18 +1,14 @@
-"""Material families: files validate, every sampled value stays in its declared range, sampling is seeded,
-scenes get many distinct materials, the textureless switch removes texture and colour, swatches render."""
+"""Material families, their sampling and the procedural textures and environments: no Mitsuba."""
 import json
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 import yaml
-from conftest import ROOT, tiny_recipe
-
+from helpers import tiny_recipe
 from datagen.materials.families import sample_family
 from datagen.materials.textures import environment_image, fractal_noise, height_map, normal_map, texture_image
+from datagen.recipe.families import values_of
 from datagen.recipe.families import (CLASS_IDS, COLOUR_KEY, NEUTRAL_METALS, TEXTURE_KINDS, TEXTURELESS_ALBEDO,
-    family_names, load_family, values_of)
+    family_names, load_family)
 from datagen.layouts.scene import sample_scene
 
 FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")
@@ -21,13 +17,6 @@ FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic"
 def test_the_five_families_are_bundled_with_their_classes():
     assert set(FAMILIES) <= set(family_names())
     assert {load_family(f).material_class for f in FAMILIES} == set(CLASS_IDS)
-
-
-def _within(value, param) -> bool:
-    names, numeric = values_of(param)
-    if names:
-        return value in names
-    return numeric[0] - 1e-12 <= value <= numeric[1] + 1e-12
 
 
 @pytest.mark.parametrize("name", FAMILIES)
@@ -108,27 +97,6 @@ def test_textureless_removes_texture_and_colour_from_non_transparent_items(catal
     assert n_glass > 0
 
 
-def test_textureless_render_has_no_texture_left(backend):
-    """A checkered sphere made textureless renders like a plain grey sphere (same seed), unlike the original."""
-    from datagen.materials.families import without_texture
-    from datagen.render.swatches import render_swatch
-    from datagen.spec.models import MaterialSpec
-
-    textured = MaterialSpec(family="diffuse", variant="matte", material_class=1,
-                            bsdf={"type": "diffuse", "reflectance": "texture"}, texture=_checks())
-    plain = MaterialSpec(family="diffuse", material_class=1, bsdf={"type": "diffuse", "reflectance": [0.6] * 3})
-    grey = render_swatch(plain, 48, 16)
-    assert np.abs(render_swatch(without_texture(textured), 48, 16) - grey).max() < 1e-5
-    assert np.abs(render_swatch(textured, 48, 16) - grey).mean() > 0.05
-
-
-def _checks():
-    from datagen.spec.models import TextureSpec
-
-    return TextureSpec(kind="checks", seed=0, resolution=64, uv_scale=1.0,
-                       params={"colours": [[0.05, 0.05, 0.05], [0.95, 0.95, 0.95]], "frequency": 8})
-
-
 def test_bad_family_file_names_file_and_key(tmp_path):
     bad = {"name": "brass", "material_class": "specular",
            "variants": {"polished": {"bsdf": "roughconductor", "params": {"alpha": {"uniform": [0.1, 2.0]}}}}}
@@ -188,21 +156,12 @@ def test_procedural_environments_have_unit_mean_and_are_seeded(kind):
     assert np.array_equal(img, environment_image(kind, params, seed=9))
 
 
-def test_materials_sample_cli_writes_a_sheet_and_its_parameters(tmp_path):
-    from datagen.recipe.families import load_family
-    from datagen.render.swatches import draw_materials
 
-    cli = [sys.executable, "-m", "datagen.cli", "materials", "sample"]
-    done = subprocess.run([*cli, "--family", "transparent", "-n", "4", "--size", "32", "--spp", "4", "--out",
-                           str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 0, done.stderr
-    from PIL import Image
-    with Image.open(tmp_path / "transparent.png") as im:
-        assert im.size == (64, 64)
-        pixels = np.asarray(im)
-    assert pixels.std() > 5, "swatches are rendered, not blank"
-    record = json.loads((tmp_path / "transparent.json").read_text())
-    expected = [m.model_dump(mode="json") for m in draw_materials(load_family("transparent"), 4, 0)]
-    assert record["materials"] == expected
-    bad = subprocess.run([*cli, "--family", "wood", "--out", str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
-    assert bad.returncode != 0 and "unknown material family 'wood'" in bad.stderr
+
+def _within(value, param) -> bool:
+    names, numeric = values_of(param)
+    if names:
+        return value in names
+    return numeric[0] - 1e-12 <= value <= numeric[1] + 1e-12
+
+

@@ -1,11 +1,11 @@
-"""CI smoke: every recipe in scenes/ renders small (96x96; stereo recipes 160x128) at 4 spp and passes the
-independent checker."""
+"""CI smoke: every recipe in scenes/ renders small (96x96; stereo recipes 160x128) at 4 spp and passes datagen's
+own verify, then the independent checker when ../shared is present."""
 import subprocess
 import sys
 
 import pytest
 import yaml
-from conftest import ASSETS_REAL, GTCHECK, ROOT
+from helpers import ASSETS_REAL, GTCHECK, ROOT
 
 from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe
@@ -34,6 +34,9 @@ def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
     outcomes = run_local(recipe, catalog, 0, [0], tmp_path, {}, progress=False)
     assert outcomes[0].ok, outcomes[0].error
     scene = scene_dir(tmp_path, 0)
+    # datagen's own checker runs whether or not ../shared is here
+    findings = verify_scene(scene, catalog)
+    assert not findings, "\n".join(map(str, findings))
     if not GTCHECK.is_file():
         pytest.skip(f"independent checker not found at {GTCHECK} (../shared is absent in this checkout)")
     # SGBM on a 4-spp render matches its noise, which is no evidence either way: test_shelf.py checks rendered
@@ -41,5 +44,3 @@ def test_recipe_renders_and_passes_gtcheck(path, backend, catalog, tmp_path):
     done = subprocess.run([sys.executable, str(GTCHECK), str(scene), "--no-sgbm"], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "SUMMARY PASS" in done.stdout
-    findings = verify_scene(scene, catalog)
-    assert not findings, "\n".join(map(str, findings))

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from conftest import ROOT
+from helpers import ROOT
 from scenes_for_tests import analytic_spec, box, camera, sphere
 
 from datagen.run.local import run_local

@@ -4,7 +4,7 @@ import re
 import numpy as np
 import pytest
 import yaml
-from conftest import ROOT
+from helpers import ROOT
 from PIL import Image
 
 from datagen.run.local import run_local
@@ -149,7 +149,7 @@ def test_eval_layout_keeps_cams_1_out_of_mvsformers_folder(mvs_dataset, tmp_path
 
 
 def test_single_view_scenes_are_refused_by_name(backend, catalog, tmp_path):
-    from conftest import tiny_recipe
+    from helpers import tiny_recipe
 
     run_local(tiny_recipe(), catalog, 0, [0], tmp_path / "single", {}, progress=False)
     with pytest.raises(ExportError, match=r"000000: .*1 view\(s\); multi-view stereo needs at least 3"):

@@ -3,7 +3,7 @@ import subprocess
 import sys
 
 import numpy as np
-from conftest import ROOT
+from helpers import ROOT
 from scenes_for_tests import analytic_spec, box, camera, ray_sphere_z, sphere
 
 from datagen.geometry.cameras import pixel_rays

@@ -3,7 +3,7 @@ illuminant SPDs have plausible colour temperatures; panels light the scene; the 
 an HDRI folder gives a different HDRI per scene."""
 import numpy as np
 import pytest
-from conftest import ASSETS_REAL, ROOT
+from helpers import ASSETS_REAL, ROOT
 from scenes_for_tests import analytic_spec, camera
 
 from datagen.materials import spectra

@@ -1,7 +1,7 @@
 """Decomposed collision models: concave items hold what falls into them, and nothing sinks into anything."""
 import numpy as np
 import pytest
-from conftest import tiny_recipe
+from helpers import tiny_recipe
 from scenes_for_tests import analytic_spec, camera
 
 from datagen.geometry.transforms import rigid

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import ROOT
+from helpers import ROOT
 
 RECIPES = sorted(p for p in (ROOT / "scenes").glob("*.yaml") if p.stem != "tote_scans")   # tote_scans needs a library
 
@@ -104,7 +104,7 @@ REUSE_SCRIPT = """
 import json, sys
 import drjit as dr
 sys.path.insert(0, sys.argv[1])
-from conftest import tiny_recipe
+from helpers import tiny_recipe
 from datagen.render import backend, kernel_palette
 from datagen.assets import load_catalog
 from datagen.physics.settle import SceneRejected, settle
@@ -144,7 +144,7 @@ def test_later_scenes_of_a_recipe_compile_no_kernel(jit, tmp_path):
     import subprocess
     import sys
 
-    done = subprocess.run([sys.executable, "-c", REUSE_SCRIPT, str(Path(__file__).parent)], capture_output=True,
+    done = subprocess.run([sys.executable, "-c", REUSE_SCRIPT, str(Path(__file__).resolve().parents[1])], capture_output=True,
                           text=True, env={**os.environ, "DRJIT_CACHE_DIR": str(tmp_path)}, timeout=300)
     assert done.returncode == 0, done.stderr[-3000:]
     result = json.loads(done.stdout.strip().splitlines()[-1])

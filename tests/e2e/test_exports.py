@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
-from conftest import ROOT, tiny_recipe
+from helpers import ROOT, tiny_recipe
 
 from datagen.cli.main import main
 from datagen.run.local import run_local

@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import ROOT
+from helpers import ROOT
 
 from datagen.assets import AssetError, load_catalog
 from datagen.recipe.models import RecipeError, load_recipe

@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from conftest import GTCHECK, ROOT
+from helpers import GTCHECK, ROOT
 
 from datagen.run.local import run_local
 from datagen.geometry.barriers import barrier_part, packaging_local

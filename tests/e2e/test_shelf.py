@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from conftest import ASSETS_REAL, GTCHECK, ROOT
+from helpers import ASSETS_REAL, GTCHECK, ROOT
 from scenes_for_tests import analytic_spec, box
 
 from datagen.layouts.crops import opening_corners, project

@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import ROOT, tiny_recipe
+from helpers import ROOT, tiny_recipe
 
 from datagen.run.local import run_local
 from datagen.physics.settle import settle
@@ -148,7 +148,7 @@ def test_dataset_readme_states_the_conventions(batch):
 
 
 def test_hdri_environment_renders(backend, catalog, tmp_path):
-    from conftest import ASSETS_REAL
+    from helpers import ASSETS_REAL
 
     from datagen.recipe.models import parse_recipe
 

@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import ASSETS_REAL, GTCHECK, ROOT
+from helpers import ASSETS_REAL, GTCHECK, ROOT
 from PIL import Image
 
 from datagen.assets import load_catalog

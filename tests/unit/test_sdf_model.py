@@ -6,7 +6,8 @@ import pytest
 
 from datagen.geometry.sdf import Cell, read_sdf, shelf_cells
 
-ASSETS_REAL = Path(__file__).resolve().parents[2] / "shared" / "assets-real"
+from helpers import ASSETS_REAL
+
 KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"
 
 needs_kiva = pytest.mark.skipif(not KIVA.is_file(), reason=f"real assets not found at {ASSETS_REAL} "

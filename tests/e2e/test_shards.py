@@ -9,7 +9,7 @@ import tarfile
 import numpy as np
 import pytest
 import yaml
-from conftest import ROOT
+from helpers import ROOT
 
 from datagen.run.local import run_local
 from datagen.shards.reader import read_scenes, read_shards

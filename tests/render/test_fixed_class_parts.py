@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import GTCHECK, tiny_recipe
+from helpers import GTCHECK, tiny_recipe
 from PIL import Image
 
 from datagen.run.local import run_local

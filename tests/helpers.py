@@ -1,0 +1,16 @@
+"""What the test tiers share (import it as `helpers`; pytest puts tests/ on the path): where the checkout and
+../shared live, and a fast tote recipe. Fixtures stay in conftest.py; nothing imports conftest."""
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = ROOT.parent / "shared"
+ASSETS_REAL = SHARED / "assets-real"
+GTCHECK = SHARED / "tools" / "gtcheck.py"
+
+
+def tiny_recipe(**changes):
+    """A fast tote recipe (48x48, 4 spp) with optional top-level overrides, as a validated Recipe."""
+    from datagen.recipe.models import load_recipe
+
+    recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=4, resolution=(48, 48))
+    return recipe.model_copy(update=changes) if changes else recipe
