@@ -2,12 +2,13 @@
 the paired render, depth_first and barrier mask in barrier scenes), and a sheet of its container crops."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
 
+from datagen.scene_dir import schema
+from datagen.scene_dir.reader import complete_scenes, scene_json
 from datagen.scene_dir.imageio import read_exr, read_png
 
 # viridis anchors: dark purple (far) -> yellow (near)
@@ -45,19 +46,19 @@ def colour_ids(ids: np.ndarray) -> np.ndarray:
 
 def _tiles(vdir: Path) -> list[tuple[str, np.ndarray]]:
     """(label, image) of a view: RGB (and without barriers), depth (and depth_first, the barrier mask), masks."""
-    depth = read_exr(vdir / "depth.exr")["Z"]
-    tiles = [("rgb", read_png(vdir / "rgb.png")[..., :3])]
-    if (vdir / "rgb_nobarrier.png").is_file():
-        tiles.append(("rgb without barrier", read_png(vdir / "rgb_nobarrier.png")[..., :3]))
+    depth = read_exr(vdir / schema.DEPTH)[schema.DEPTH_CHANNEL]
+    tiles = [("rgb", read_png(vdir / schema.RGB)[..., :3])]
+    if (vdir / schema.RGB_NOBARRIER).is_file():
+        tiles.append(("rgb without barrier", read_png(vdir / schema.RGB_NOBARRIER)[..., :3]))
     tiles.append(("depth (near=bright)", colour_depth(depth)))
-    if (vdir / "depth_first.exr").is_file():
-        tiles.append(("depth_first", colour_depth(read_exr(vdir / "depth_first.exr")["Z"], reference=depth)))
-        mask = read_png(vdir / "barrier_mask.png") > 0
+    if (vdir / schema.DEPTH_FIRST).is_file():
+        tiles.append(("depth_first", colour_depth(read_exr(vdir / schema.DEPTH_FIRST)[schema.DEPTH_CHANNEL], reference=depth)))
+        mask = read_png(vdir / schema.BARRIER_MASK) > 0
         tiles.append(("barrier_mask", np.repeat(mask[..., None] * np.uint8(255), 3, axis=-1)))
-    tiles += [("instance", colour_ids(read_png(vdir / "instance.png"))),
-              ("material", MATERIAL_COLOURS[np.clip(read_png(vdir / "material.png"), 0, 5)])]
-    if (vdir / "depth_sensor.exr").is_file():   # holes (black) where a real sensor would have none
-        tiles.append(("sensor depth (holes black)", colour_depth(read_exr(vdir / "depth_sensor.exr")["Z"], reference=depth)))
+    tiles += [("instance", colour_ids(read_png(vdir / schema.INSTANCE))),
+              ("material", MATERIAL_COLOURS[np.clip(read_png(vdir / schema.MATERIAL), 0, 5)])]
+    if (vdir / schema.DEPTH_SENSOR).is_file():   # holes (black) where a real sensor would have none
+        tiles.append(("sensor depth (holes black)", colour_depth(read_exr(vdir / schema.DEPTH_SENSOR)[schema.DEPTH_CHANNEL], reference=depth)))
     return tiles
 
 
@@ -72,7 +73,7 @@ def _fit(image: Image.Image, row_height: int) -> Image.Image:
 
 
 def contact_sheet(scene: Path) -> Image.Image:
-    spec = json.loads((scene / "scene.json").read_text())
+    spec = scene_json(scene)
     rows, names = [], []
     for view in spec["views"]:
         tiles = _tiles(scene / view)
@@ -88,11 +89,11 @@ def contact_sheet(scene: Path) -> Image.Image:
 
 def crop_sheet(scene: Path, height: int = 192) -> Image.Image | None:
     """Every container crop of a scene's first view, with barriers (top) and without (bottom), `height` px tall."""
-    spec = json.loads((scene / "scene.json").read_text())
+    spec = scene_json(scene)
     columns = []
     for crop in spec.get("crops", []):
-        vdir = scene / "crops" / f"c{crop['container_id']:03d}" / crop["view"]
-        pair = [read_png(vdir / name)[..., :3] for name in ("rgb.png", "rgb_nobarrier.png") if (vdir / name).is_file()]
+        vdir = scene / schema.CROPS / f"c{crop['container_id']:03d}" / crop["view"]
+        pair = [read_png(vdir / name)[..., :3] for name in (schema.RGB, schema.RGB_NOBARRIER) if (vdir / name).is_file()]
         tile = Image.fromarray(np.concatenate(pair, axis=0))
         tile = tile.resize((max(1, round(tile.width * height * len(pair) / tile.height)), height * len(pair)), Image.BOX)
         ImageDraw.Draw(tile).text((4, 4), f"c{crop['container_id']} bands {crop['band_count']}", fill=(255, 255, 255))
@@ -107,9 +108,7 @@ def write_previews(directory: Path) -> list[Path]:
     out = directory / "previews"
     out.mkdir(exist_ok=True)
     paths = []
-    for scene in sorted((directory / "scenes").glob("[0-9]" * 6)):
-        if not (scene / "scene.json").is_file():
-            continue
+    for scene in complete_scenes(directory):
         path = out / f"{scene.name}.png"
         tmp = out / f".tmp-{scene.name}.png"
         contact_sheet(scene).save(tmp, format="PNG")

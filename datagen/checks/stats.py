@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
+from datagen.scene_dir import schema
 from datagen.materials.spectra import SRGB_LUMINANCE
 from datagen.scene_dir.atomic import atomic_write_bytes, atomic_write_text
 from datagen.scene_dir.imageio import read_exr, read_png
@@ -39,18 +40,18 @@ def dataset_stats(root: Path) -> dict:
         for view in spec["views"]:
             vdir = scene / view
             views += 1
-            depth = read_exr(vdir / "depth.exr")["Z"]
+            depth = read_exr(vdir / schema.DEPTH)[schema.DEPTH_CHANNEL]
             valid = depth > 0
             total_px += depth.size
             valid_px += int(valid.sum())
             if valid.any():
                 depth_min, depth_max = min(depth_min, float(depth[valid].min())), max(depth_max, float(depth[valid].max()))
             depth_hist += np.histogram(depth[valid], bins=DEPTH_BINS)[0]
-            material = read_png(vdir / "material.png")
+            material = read_png(vdir / schema.MATERIAL)
             pixel_material += np.bincount(material.ravel(), minlength=6)[:6]
-            if (vdir / "barrier_mask.png").is_file():
-                barrier_px += int((read_png(vdir / "barrier_mask.png") > 0).sum())
-            rgb = read_png(vdir / "rgb.png")[..., :3].astype(np.float64)
+            if (vdir / schema.BARRIER_MASK).is_file():
+                barrier_px += int((read_png(vdir / schema.BARRIER_MASK) > 0).sum())
+            rgb = read_png(vdir / schema.RGB)[..., :3].astype(np.float64)
             bright_hist += np.histogram(rgb @ SRGB_LUMINANCE, bins=BRIGHTNESS_BINS)[0]
     return {
         "scenes": len(scenes), "views": views,

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
+from datagen.scene_dir import schema
 from datagen.geometry.cameras import backproject, invert_rigid, sample_depth
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
 from datagen.scene_dir.imageio import read_exr, read_png
@@ -81,14 +82,14 @@ class _Scene:
 
 def _load(scene: _Scene) -> bool:
     try:
-        scene.spec = SceneSpec.from_json((scene.path / "scene.json").read_text())
+        scene.spec = SceneSpec.from_json((scene.path / schema.SCENE_JSON).read_text())
     except (ValidationError, ValueError) as e:
-        scene.fail(None, "scene.json", f"does not validate: {str(e).splitlines()[0]}")
+        scene.fail(None, schema.SCENE_JSON, f"does not validate: {str(e).splitlines()[0]}")
         return False
     spec = scene.spec
     for camera in spec.cameras:
         v = camera.name
-        cam_path = scene.path / v / "camera.json"
+        cam_path = scene.path / v / schema.CAMERA_JSON
         if not cam_path.is_file():
             scene.fail(v, "files", "camera.json is missing")
             continue
@@ -99,23 +100,23 @@ def _load(scene: _Scene) -> bool:
         if np.abs(w2c[:3, :3] @ w2c[:3, :3].T - np.eye(3)).max() > 1e-5 or abs(np.linalg.det(w2c[:3, :3]) - 1) > 1e-5:
             scene.fail(v, "camera", "world_to_camera is not a rigid rotation")
         data = {"camera": cam, "K": np.asarray(camera.K), "w2c": w2c,
-                "rgb": scene.read(v, "rgb.png", "png"), "depth": scene.read(v, "depth.exr", "exr"),
-                "normal": scene.read(v, "normal.exr", "exr", ("X", "Y", "Z")),
-                "instance": scene.read(v, "instance.png", "png"), "semantic": scene.read(v, "semantic.png", "png"),
-                "material": scene.read(v, "material.png", "png")}
+                "rgb": scene.read(v, schema.RGB, "png"), "depth": scene.read(v, schema.DEPTH, "exr"),
+                "normal": scene.read(v, schema.NORMAL, "exr", schema.NORMAL_CHANNELS),
+                "instance": scene.read(v, schema.INSTANCE, "png"), "semantic": scene.read(v, schema.SEMANTIC, "png"),
+                "material": scene.read(v, schema.MATERIAL, "png")}
         if spec.render.depth_back:
-            data["depth_back"] = scene.read(v, "depth_back.exr", "exr")
-            data["object_depth"] = scene.read(v, "object_depth.exr", "exr")
+            data["depth_back"] = scene.read(v, schema.DEPTH_BACK, "exr")
+            data["object_depth"] = scene.read(v, schema.OBJECT_DEPTH, "exr")
         if spec.sensor is not None:
-            data["depth_sensor"] = scene.read(v, "depth_sensor.exr", "exr")
+            data["depth_sensor"] = scene.read(v, schema.DEPTH_SENSOR, "exr")
         if spec.barriers or spec.render.paired:
-            data["depth_first"] = scene.read(v, "depth_first.exr", "exr")
-            data["barrier_mask"] = scene.read(v, "barrier_mask.png", "png")
-            data["rgb_nobarrier"] = scene.read(v, "rgb_nobarrier.png", "png")
-        if (scene.path / v / "packaging.png").is_file():
-            data["packaging"] = scene.read(v, "packaging.png", "png")
-        if (scene.path / v / "disparity.exr").is_file():
-            data["disparity"] = scene.read(v, "disparity.exr", "exr", ("D",))
+            data["depth_first"] = scene.read(v, schema.DEPTH_FIRST, "exr")
+            data["barrier_mask"] = scene.read(v, schema.BARRIER_MASK, "png")
+            data["rgb_nobarrier"] = scene.read(v, schema.RGB_NOBARRIER, "png")
+        if (scene.path / v / schema.PACKAGING).is_file():
+            data["packaging"] = scene.read(v, schema.PACKAGING, "png")
+        if (scene.path / v / schema.DISPARITY).is_file():
+            data["disparity"] = scene.read(v, schema.DISPARITY, "exr", (schema.DISPARITY_CHANNEL,))
         expected = {"rgb": (np.uint8, 3), "instance": (np.uint16, 2), "semantic": (np.uint16, 2),
                     "material": (np.uint8, 2), "barrier_mask": (np.uint8, 2), "rgb_nobarrier": (np.uint8, 3)}
         for key, value in data.items():
@@ -323,7 +324,7 @@ def check_physics(scene: _Scene, catalog) -> None:
 
 def verify_scene(path: Path, catalog=None) -> list[Finding]:
     scene = _Scene(Path(path))
-    if not (scene.path / "scene.json").is_file():
+    if not (scene.path / schema.SCENE_JSON).is_file():
         return [Finding(scene.name, None, "files", "scene.json is missing")]
     if _load(scene):
         for check in (check_depth, check_ids, check_multiview, check_stereo, check_barrier_pair):
@@ -339,6 +340,6 @@ def verify_scene(path: Path, catalog=None) -> list[Finding]:
 def scene_dirs(root: Path) -> list[Path]:
     """Every scene folder, complete or not (verify reports the incomplete ones instead of skipping them)."""
     root = Path(root)
-    base = root / "scenes" if (root / "scenes").is_dir() else root
+    base = root / schema.SCENES if (root / schema.SCENES).is_dir() else root
     found = sorted(p for p in base.glob("[0-9]" * 6) if p.is_dir())
     return found or complete_scenes(root)

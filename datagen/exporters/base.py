@@ -21,6 +21,7 @@ from typing import Callable, Iterator
 
 import numpy as np
 
+from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import TMP_PREFIX
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, scene_json
@@ -95,7 +96,7 @@ def stereo_pair(spec: dict) -> tuple[str, str]:
 def barrier_free_rgb(folder: Path, spec: dict) -> str:
     """The file name of the barrier-free image: rgb_nobarrier.png in scenes with barriers, else rgb.png (a scene
     without barriers is its own barrier-free render)."""
-    return "rgb_nobarrier.png" if spec.get("barriers") or (folder / "rgb_nobarrier.png").is_file() else "rgb.png"
+    return schema.RGB_NOBARRIER if spec.get("barriers") or (folder / schema.RGB_NOBARRIER).is_file() else schema.RGB
 
 
 def stereo_plan(crops: bool, needed: Callable[[Path, dict], list[str]]):
@@ -114,7 +115,7 @@ def stereo_plan(crops: bool, needed: Callable[[Path, dict], list[str]]):
 
 
 def crop_folders(scene: Path) -> list[Path]:
-    folders = sorted(p for p in (scene / "crops").glob("c[0-9][0-9][0-9]") if (p / "crop.json").is_file())
+    folders = sorted(p for p in (scene / schema.CROPS).glob("c[0-9][0-9][0-9]") if (p / schema.CROP_JSON).is_file())
     if not folders:
         raise Skip("has no crops")
     return folders
@@ -142,7 +143,7 @@ def read_channel(path: Path, channel: str) -> np.ndarray:
 
 
 def camera(folder: Path) -> dict:
-    return json.loads((folder / "camera.json").read_text())
+    return json.loads((folder / schema.CAMERA_JSON).read_text())
 
 
 @contextmanager

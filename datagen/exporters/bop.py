@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from datagen.scene_dir import schema
 from datagen.assets import load_catalog
 from datagen.exporters.base import (READ_ERRORS, ExportSummary, Skip, Unit, camera, read_channel, read_rgb,
     require, run_export)
@@ -148,7 +149,7 @@ class _Bop:
         if not items:
             raise Skip("has no items (role 'item')")
         for v in spec["views"]:
-            require(scene / v, ["camera.json", "rgb.png", "depth.exr", "instance.png"], scene)
+            require(scene / v, [schema.CAMERA_JSON, schema.RGB, schema.DEPTH, schema.INSTANCE], scene)
         self.keys.update(model_key(o) for o in items)
         return [Unit(scene.name, scene, scene, tuple(spec["views"]), spec)]
 
@@ -181,8 +182,8 @@ class _Bop:
             vdir = unit.scene / v
             cam = camera(vdir)
             views.append({"K": np.asarray(cam["K"], float), "w2c": np.asarray(cam["world_to_camera"], float),
-                          "size": (int(cam["width"]), int(cam["height"])), "rgb": read_rgb(vdir / "rgb.png"),
-                          "depth": read_channel(vdir / "depth.exr", "Z"), "instance": read_png(vdir / "instance.png")})
+                          "size": (int(cam["width"]), int(cam["height"])), "rgb": read_rgb(vdir / schema.RGB),
+                          "depth": read_channel(vdir / schema.DEPTH, schema.DEPTH_CHANNEL), "instance": read_png(vdir / schema.INSTANCE)})
         return {"items": items, "meshes": [self.mesh(o) for o in items], "views": views}
 
     def write(self, out: Path, split: str, position: int, unit: Unit, data: dict, counts: dict) -> None:

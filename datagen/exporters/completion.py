@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen.scene_dir import schema
 from datagen.exporters.base import ExportError
 from datagen.exporters.base import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
 from datagen.scene_dir.imageio import write_png
@@ -60,12 +61,12 @@ def seeds_for(depth: np.ndarray, density: float, pattern: str, rng: np.random.Ge
 
 
 def _plan(scene: Path, spec: dict) -> list[Unit]:
-    return view_units(scene, spec, ["camera.json", "rgb.png", "depth.exr"])
+    return view_units(scene, spec, [schema.CAMERA_JSON, schema.RGB, schema.DEPTH])
 
 
 def _load(unit: Unit) -> dict:
     vdir = unit.folder / unit.views[0]
-    data = {"rgb": read_rgb(vdir / "rgb.png"), "depth": read_channel(vdir / "depth.exr", "Z")}
+    data = {"rgb": read_rgb(vdir / schema.RGB), "depth": read_channel(vdir / schema.DEPTH, schema.DEPTH_CHANNEL)}
     if data["rgb"].shape[:2] != data["depth"].shape:
         raise Skip(f"{unit.views[0]}: rgb.png and depth.exr differ in size")
     return data
@@ -89,7 +90,7 @@ def _write(density: float, pattern: str, seed: int, line_step: int | None):
         np.save(folder / "seeds.npy", seeds)
         np.save(folder / "sparse_depth.npy", sparse)
         write_png(folder / "sparse_depth.png", np.where(too_far, 0, mm).astype(np.uint16))
-        shutil.copyfile(unit.folder / unit.views[0] / "camera.json", folder / "camera.json")
+        shutil.copyfile(unit.folder / unit.views[0] / schema.CAMERA_JSON, folder / "camera.json")
         counts["seeds"] = counts.get("seeds", 0) + len(seeds)
         counts["valid_pixels"] = counts.get("valid_pixels", 0) + int((depth > 0).sum())
         counts["seeds_beyond_png_range"] = counts.get("seeds_beyond_png_range", 0) + int(too_far.sum())

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from datagen.scene_dir import schema
 from datagen.exporters.base import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
     run_export, stereo_plan)
 from datagen.scene_dir.imageio import write_png
@@ -36,8 +37,8 @@ def _jpeg(rgb: np.ndarray) -> bytes:
 
 
 def _plan(crops: bool, nobarrier: bool):
-    return stereo_plan(crops, lambda vdir, spec: [barrier_free_rgb(vdir, spec) if nobarrier else "rgb.png",
-                                                  "disparity.exr"])
+    return stereo_plan(crops, lambda vdir, spec: [barrier_free_rgb(vdir, spec) if nobarrier else schema.RGB,
+                                                  schema.DISPARITY])
 
 
 def _load(nobarrier: bool):
@@ -45,8 +46,8 @@ def _load(nobarrier: bool):
         data = {}
         for side, v in zip(("left", "right"), unit.views):
             vdir = unit.folder / v
-            rgb = read_rgb(vdir / (barrier_free_rgb(vdir, unit.spec) if nobarrier else "rgb.png"))
-            disp = read_channel(vdir / "disparity.exr", "D")
+            rgb = read_rgb(vdir / (barrier_free_rgb(vdir, unit.spec) if nobarrier else schema.RGB))
+            disp = read_channel(vdir / schema.DISPARITY, schema.DISPARITY_CHANNEL)
             if rgb.shape[:2] != disp.shape:
                 raise Skip(f"{v}: image and disparity.exr differ in size")
             data[side] = (rgb, disp)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen.scene_dir import schema
 from datagen.exporters.base import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
 from datagen.scene_dir.imageio import write_png
 
@@ -18,16 +19,16 @@ SPLITS = {"train": "train", "val": "val", "test": "test"}
 
 def _plan(scene: Path, spec: dict) -> list[Unit]:
     barriers = bool(spec.get("barriers"))
-    needed = ["camera.json", "rgb.png", "depth.exr"] + (["rgb_nobarrier.png", "depth_first.exr"] if barriers else [])
+    needed = [schema.CAMERA_JSON, schema.RGB, schema.DEPTH] + ([schema.RGB_NOBARRIER, schema.DEPTH_FIRST] if barriers else [])
     return view_units(scene, spec, needed)
 
 
 def _load(unit: Unit) -> dict:
     vdir = unit.folder / unit.views[0]
-    data = {"rgb": read_rgb(vdir / "rgb.png"), "depth": read_channel(vdir / "depth.exr", "Z")}
+    data = {"rgb": read_rgb(vdir / schema.RGB), "depth": read_channel(vdir / schema.DEPTH, schema.DEPTH_CHANNEL)}
     if unit.spec.get("barriers"):
-        data["rgb_nobarrier"] = read_rgb(vdir / "rgb_nobarrier.png")
-        data["depth_first"] = read_channel(vdir / "depth_first.exr", "Z")
+        data["rgb_nobarrier"] = read_rgb(vdir / schema.RGB_NOBARRIER)
+        data["depth_first"] = read_channel(vdir / schema.DEPTH_FIRST, schema.DEPTH_CHANNEL)
     if any(a.shape[:2] != data["depth"].shape for a in data.values()):
         raise Skip(f"{unit.views[0]}: images and depth differ in size")
     return data
@@ -43,7 +44,7 @@ def _write(nobarrier: bool):
         if "rgb_nobarrier" in data:
             write_png(folder / "rgb_nobarrier.png", data["rgb_nobarrier"])
             np.save(folder / "depth_first.npy", data["depth_first"])
-        shutil.copyfile(unit.folder / unit.views[0] / "camera.json", folder / "camera.json")
+        shutil.copyfile(unit.folder / unit.views[0] / schema.CAMERA_JSON, folder / "camera.json")
     return write
 
 

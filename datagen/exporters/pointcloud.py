@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen.scene_dir import schema
 from datagen.geometry.cameras import backproject
 from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import read_exr, read_png
@@ -27,9 +28,9 @@ def scene_points(scene: Path, stride: int = 1) -> np.ndarray:
     out = []
     for k, name in enumerate(scene_json(scene)["views"]):
         view = load_view(scene, name)
-        semantic = read_png(scene / name / "semantic.png")
+        semantic = read_png(scene / name / schema.SEMANTIC)
         layers = [(view.depth, 1)]
-        back_path = scene / name / "depth_back.exr"
+        back_path = scene / name / schema.DEPTH_BACK
         if back_path.is_file():
             back = read_exr(back_path)["Z"]
             layers.append((np.where(back > view.depth + 1e-6, back, 0.0), 0))   # zero-thickness pixels add nothing

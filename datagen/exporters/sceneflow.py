@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen.scene_dir import schema
 from datagen.exporters.base import ExportError
 from datagen.exporters.pfm import pfm_bytes
 from datagen.exporters.base import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
@@ -37,7 +38,7 @@ def check_out_path(out: Path) -> None:
 
 
 def _plan(crops: bool, cleanpass: bool):
-    return stereo_plan(crops, lambda vdir, spec: ["rgb.png", "disparity.exr"]
+    return stereo_plan(crops, lambda vdir, spec: [schema.RGB, schema.DISPARITY]
                        + ([barrier_free_rgb(vdir, spec)] if cleanpass else []))
 
 
@@ -46,10 +47,10 @@ def _load(cleanpass: bool):
         data = {}
         for side, v in zip(("left", "right"), unit.views):
             vdir = unit.folder / v
-            disp = read_channel(vdir / "disparity.exr", "D")
+            disp = read_channel(vdir / schema.DISPARITY, schema.DISPARITY_CHANNEL)
             if not np.isfinite(disp).all() or (disp < 0).any():
                 raise Skip(f"{v}/disparity.exr has non-finite or negative values")
-            data[side] = {"frames_finalpass": read_rgb(vdir / "rgb.png"), "disparity": disp}
+            data[side] = {"frames_finalpass": read_rgb(vdir / schema.RGB), "disparity": disp}
             if cleanpass:
                 data[side]["frames_cleanpass"] = read_rgb(vdir / barrier_free_rgb(vdir, unit.spec))
             if data[side]["frames_finalpass"].shape[:2] != disp.shape:

@@ -15,7 +15,9 @@ import tempfile
 import time
 from pathlib import Path
 
-SCENE_FILE = "scene.json"
+from datagen.scene_dir import schema
+
+SCENE_FILE = schema.SCENE_JSON
 RUNLOG_SYNC_SECONDS = 60.0
 
 
@@ -61,7 +63,7 @@ def publish_scene(stage: Path, url: str, index: int) -> None:
     """Upload staged OUT files for scene `index`: its directory (scene.json last), then the dataset README if URL
     does not have it yet (the run wrote classes.json before any scene)."""
     fs, root = _fs(url)
-    scene = Path(stage) / "scenes" / f"{index:06d}"
+    scene = Path(stage) / schema.SCENES / schema.scene_name(index)
     files = sorted(p for p in scene.rglob("*") if p.is_file())
     for path in sorted(files, key=lambda p: p.name == SCENE_FILE):   # stable: scene.json moves to the end
         target = f"{root}/scenes/{index:06d}/{path.relative_to(scene).as_posix()}"

@@ -7,6 +7,8 @@ import numpy as np
 import OpenEXR
 from PIL import Image
 
+from datagen.scene_dir import schema
+
 
 def write_exr(path: Path, channels: dict[str, np.ndarray]) -> None:
     """One float32 channel per name, ZIP-compressed scanlines."""
@@ -22,11 +24,11 @@ def read_exr(path: Path) -> dict[str, np.ndarray]:
 
 
 def write_depth(path: Path, depth: np.ndarray) -> None:
-    write_exr(path, {"Z": depth})
+    write_exr(path, {schema.DEPTH_CHANNEL: depth})
 
 
 def write_disparity(path: Path, disparity: np.ndarray) -> None:
-    write_exr(path, {"D": disparity})
+    write_exr(path, {schema.DISPARITY_CHANNEL: disparity})
 
 
 def write_rgb_exr(path: Path, rgb: np.ndarray) -> None:
@@ -34,7 +36,7 @@ def write_rgb_exr(path: Path, rgb: np.ndarray) -> None:
 
 
 def write_normals(path: Path, normal: np.ndarray) -> None:
-    write_exr(path, {"X": normal[..., 0], "Y": normal[..., 1], "Z": normal[..., 2]})
+    write_exr(path, dict(zip(schema.NORMAL_CHANNELS, (normal[..., 0], normal[..., 1], normal[..., 2]))))
 
 
 def write_png(path: Path, pixels: np.ndarray) -> None:

@@ -7,6 +7,7 @@ import shutil
 import uuid
 from pathlib import Path
 
+from datagen.scene_dir import schema
 from datagen.scene_dir import destination
 from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
 from datagen.scene_dir.crops import crop_view
@@ -16,12 +17,12 @@ from datagen.spec.sample import Sample, ViewSample
 
 
 def scene_dir(out: Path, index: int) -> Path:
-    return Path(out) / "scenes" / f"{index:06d}"
+    return Path(out) / schema.SCENES / schema.scene_name(index)
 
 
 def is_complete(out: Path, index: int) -> bool:
     # scene.json is written last inside the temp dir, and the dir is renamed whole: its presence means complete
-    return (scene_dir(out, index) / "scene.json").is_file()
+    return (scene_dir(out, index) / schema.SCENE_JSON).is_file()
 
 
 def _pid_running(pid: int) -> bool:
@@ -42,7 +43,7 @@ def remove_stale_temps(out: Path) -> int:
     """Delete temp dirs left by killed runs (never complete). A temp dir (.tmp-INDEX-PID-*) is kept while its
     writer holds its lock, or while its pid still runs here (the lock is taken a moment after the mkdir).
     Returns how many were removed."""
-    scenes = Path(out) / "scenes"
+    scenes = Path(out) / schema.SCENES
     removed = 0
     for p in scenes.glob(TMP_PREFIX + "*") if scenes.is_dir() else []:
         parts = p.name[len(TMP_PREFIX):].split("-")
@@ -58,16 +59,16 @@ def write_classes(out, classes: dict) -> None:
     """OUT/classes.json (OUT a path or a URL); a directory must not mix datasets with different class tables."""
     text = json.dumps(classes, indent=1) + "\n"
     if destination.is_url(out):
-        where, held = f"{out}/classes.json", destination.read_text(out, "classes.json")
+        where, held = f"{out}/classes.json", destination.read_text(out, schema.CLASSES_JSON)
     else:
-        path = Path(out) / "classes.json"
+        path = Path(out) / schema.CLASSES_JSON
         where, held = path, path.read_text() if path.exists() else None
     if held is not None:
         if json.loads(held) != classes:
             raise ValueError(f"{where}: holds a different class table; write this dataset to another --out")
         return
     if destination.is_url(out):
-        destination.put_text(out, "classes.json", text)
+        destination.put_text(out, schema.CLASSES_JSON, text)
     else:
         path.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, text)
@@ -84,34 +85,34 @@ def camera_json(camera) -> dict:
 
 def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool) -> None:
     vdir.mkdir()
-    (vdir / "camera.json").write_text(json.dumps(camera_json(view.camera), indent=1) + "\n")
-    write_png(vdir / "rgb.png", to_srgb8(view.rgb, exposure))
+    (vdir / schema.CAMERA_JSON).write_text(json.dumps(camera_json(view.camera), indent=1) + "\n")
+    write_png(vdir / schema.RGB, to_srgb8(view.rgb, exposure))
     if view.rgb_nobarrier is not None:
-        write_png(vdir / "rgb_nobarrier.png", to_srgb8(view.rgb_nobarrier, exposure))
+        write_png(vdir / schema.RGB_NOBARRIER, to_srgb8(view.rgb_nobarrier, exposure))
     if view.rgb_nopackaging is not None:
-        write_png(vdir / "rgb_nopackaging.png", to_srgb8(view.rgb_nopackaging, exposure))
+        write_png(vdir / schema.RGB_NOPACKAGING, to_srgb8(view.rgb_nopackaging, exposure))
     if linear_exr:
-        write_rgb_exr(vdir / "rgb.exr", view.rgb)
-    write_depth(vdir / "depth.exr", view.gt.depth)
+        write_rgb_exr(vdir / schema.RGB_EXR, view.rgb)
+    write_depth(vdir / schema.DEPTH, view.gt.depth)
     if view.gt.depth_first is not None:
-        write_depth(vdir / "depth_first.exr", view.gt.depth_first)
-        write_png(vdir / "barrier_mask.png", view.gt.barrier_mask)
+        write_depth(vdir / schema.DEPTH_FIRST, view.gt.depth_first)
+        write_png(vdir / schema.BARRIER_MASK, view.gt.barrier_mask)
     if view.gt.packaging is not None:
-        write_png(vdir / "packaging.png", view.gt.packaging)
+        write_png(vdir / schema.PACKAGING, view.gt.packaging)
     if view.gt.disparity is not None:
-        write_disparity(vdir / "disparity.exr", view.gt.disparity)
+        write_disparity(vdir / schema.DISPARITY, view.gt.disparity)
     if view.gt.depth_back is not None:
-        write_depth(vdir / "depth_back.exr", view.gt.depth_back)
-        write_depth(vdir / "object_depth.exr", view.gt.depth_back - view.gt.depth)
-    write_normals(vdir / "normal.exr", view.gt.normal)
-    write_png(vdir / "instance.png", view.gt.instance)
-    write_png(vdir / "semantic.png", view.gt.semantic)
-    write_png(vdir / "material.png", view.gt.material)
+        write_depth(vdir / schema.DEPTH_BACK, view.gt.depth_back)
+        write_depth(vdir / schema.OBJECT_DEPTH, view.gt.depth_back - view.gt.depth)
+    write_normals(vdir / schema.NORMAL, view.gt.normal)
+    write_png(vdir / schema.INSTANCE, view.gt.instance)
+    write_png(vdir / schema.SEMANTIC, view.gt.semantic)
+    write_png(vdir / schema.MATERIAL, view.gt.material)
     if view.sensor is not None:
-        write_depth(vdir / "depth_sensor.exr", view.sensor.depth)
+        write_depth(vdir / schema.DEPTH_SENSOR, view.sensor.depth)
         if view.sensor.ir_left is not None:
-            write_png(vdir / "ir_left.png", view.sensor.ir_left)
-            write_png(vdir / "ir_right.png", view.sensor.ir_right)
+            write_png(vdir / schema.IR_LEFT, view.sensor.ir_left)
+            write_png(vdir / schema.IR_RIGHT, view.sensor.ir_right)
 
 
 def _write_crops(root: Path, sample: Sample) -> None:
@@ -125,7 +126,7 @@ def _write_crops(root: Path, sample: Sample) -> None:
         pair = views[crop.view].camera.stereo_pair or (crop.view,)
         for name in pair:
             _write_view(cdir / name, crop_view(views[name], crop.box), sample.spec.render.exposure, False)
-        (cdir / "crop.json").write_text(json.dumps(crop.model_dump(mode="json"), indent=1) + "\n")
+        (cdir / schema.CROP_JSON).write_text(json.dumps(crop.model_dump(mode="json"), indent=1) + "\n")
 
 
 def write_scene(out: Path, sample: Sample) -> Path | None:
@@ -150,8 +151,8 @@ def _fill_and_rename(tmp: Path, final: Path, sample: Sample) -> Path | None:
         for view in sample.views:
             _write_view(tmp / view.camera.name, view, spec.render.exposure, spec.render.linear_exr)
         if spec.crops:
-            _write_crops(tmp / "crops", sample)
-        (tmp / "scene.json").write_text(spec.to_json())
+            _write_crops(tmp / schema.CROPS, sample)
+        (tmp / schema.SCENE_JSON).write_text(spec.to_json())
         try:
             os.rename(tmp, final)
         except OSError:

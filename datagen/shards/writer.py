@@ -20,6 +20,7 @@ from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
+from datagen.scene_dir import schema
 from datagen.exporters.base import split_scans
 from datagen.scene_dir.atomic import atomic_write_text
 from datagen.scene_dir.imageio import read_exr
@@ -86,11 +87,11 @@ def dataset_name(root: Path) -> str:
 
 def scene_samples(scene: Path, unit: str, split: str, with_exr: bool, prefix: str = "") -> list[ShardSample]:
     """The samples of one scene directory for a unit; stereo units of a scene without a pair give none."""
-    spec = json.loads((scene / "scene.json").read_text())
+    spec = json.loads((scene / schema.SCENE_JSON).read_text())
     name = f"{prefix}s{scene.name}"
-    meta = {"scene.json": (scene / "scene.json").read_bytes()}
+    meta = {"scene.json": (scene / schema.SCENE_JSON).read_bytes()}
     views = list(spec["views"])
-    pair = next((json.loads((scene / v / "camera.json").read_text()).get("stereo_pair") for v in views[:1]), None)
+    pair = next((json.loads((scene / v / schema.CAMERA_JSON).read_text()).get("stereo_pair") for v in views[:1]), None)
     if unit == "scene":
         members = dict(meta)
         for v in views:
@@ -107,8 +108,8 @@ def scene_samples(scene: Path, unit: str, split: str, with_exr: bool, prefix: st
         return [ShardSample(f"{name}_{pair[0]}_{pair[1]}", split, members)]
     samples = []
     for crop in spec.get("crops", []):
-        cdir = scene / "crops" / f"c{crop['container_id']:03d}"
-        members = {**meta, "crop.json": (cdir / "crop.json").read_bytes()}
+        cdir = scene / schema.CROPS / f"c{crop['container_id']:03d}"
+        members = {**meta, "crop.json": (cdir / schema.CROP_JSON).read_bytes()}
         for v in sorted(p.name for p in cdir.iterdir() if p.is_dir()):
             members.update(_prefixed(v, view_members(cdir / v, with_exr)))
         samples.append(ShardSample(f"{name}_c{crop['container_id']:03d}", split, members))
@@ -122,7 +123,7 @@ def iter_samples(roots, unit: str, fractions, seed: int, with_exr: bool) -> Iter
     roots = [Path(roots)] if isinstance(roots, (str, Path)) else [Path(r) for r in roots]
     for root in roots:
         scenes = complete_scenes(root)
-        base = root / "scenes" if (root / "scenes").is_dir() else root
+        base = root / schema.SCENES if (root / schema.SCENES).is_dir() else root
         for partial in sorted(p for p in base.glob("*") if p.is_dir() and p not in scenes):
             log.warning("skipping %s: not a complete scene directory (no scene.json)", partial)
         split_of = {name: split for split, names in split_scans([s.name for s in scenes], fractions, seed).items()
@@ -202,7 +203,7 @@ RUN_FILE = ".shard-run.json"
 def _claim(out: Path, roots: list[Path], options: dict) -> None:
     """Record what OUT's shards are made of (the scenes' scene.json hashes and the options); a run into an OUT
     made of anything else is refused, so finished shards found there can be kept as they are."""
-    scenes = {f"{dataset_name(r)}/{p.name}": hashlib.sha256((p / "scene.json").read_bytes()).hexdigest()
+    scenes = {f"{dataset_name(r)}/{p.name}": hashlib.sha256((p / schema.SCENE_JSON).read_bytes()).hexdigest()
               for r in roots for p in complete_scenes(r)}
     claim = json.dumps({"options": options, "scenes": scenes}, sort_keys=True)
     path = out / RUN_FILE
