@@ -1,13 +1,14 @@
 """Hand-built SceneSpecs with analytically known geometry."""
 import numpy as np
-from helpers import tiny_recipe
 
 from datagen.assets import load_catalog
 from datagen.geometry.cameras import intrinsics, look_at
 from datagen.geometry.transforms import rigid
-from datagen.materials.looks import diffuse
 from datagen.layouts.scene import sample_scene
+from datagen.materials.looks import diffuse
 from datagen.spec.models import CameraSpec, ObjectSpec, Primitive, matrix
+
+from helpers import tiny_recipe
 
 
 def camera(eye, target, width=40, height=30, fov=50.0, name="cam0", up=(0.0, 1.0, 0.0)):

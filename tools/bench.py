@@ -13,9 +13,9 @@ import time
 from pathlib import Path
 
 from datagen.assets import load_catalog
-from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe, parse_recipe
 from datagen.render import backend
+from datagen.run.local import run_local
 
 ROOT = Path(__file__).resolve().parent.parent
 FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")

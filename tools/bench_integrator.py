@@ -19,13 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from datagen.assets import load_catalog
-from datagen.physics.settle import settle
-from datagen.physics.settle import SceneRejected
+from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import SceneRejected, settle
 from datagen.recipe.models import load_recipe, parse_recipe
 from datagen.render import backend
 from datagen.render.objects import to_objects
 from datagen.render.scene_dict import build_scene_dict
-from datagen.layouts.scene import sample_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET = 0.01

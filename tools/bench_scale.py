@@ -17,13 +17,12 @@ import time
 from pathlib import Path
 
 from datagen.assets import load_catalog
-from datagen.run.local import default_workers, run_local
-from datagen.physics.settle import settle
-from datagen.physics.settle import SceneRejected
-from datagen.run.pipeline import Timer, render_spec
+from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import SceneRejected, settle
 from datagen.recipe.models import load_recipe
 from datagen.render import backend
-from datagen.layouts.scene import sample_scene
+from datagen.run.local import default_workers, run_local
+from datagen.run.pipeline import Timer, render_spec
 
 ROOT = Path(__file__).resolve().parent.parent
 RECIPE = ROOT / "scenes" / "tote.yaml"

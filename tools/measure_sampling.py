@@ -8,9 +8,10 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from bench_integrator import benchmark_scene, load_with, rel_mse, render
 
 from datagen.render import backend
+
+from bench_integrator import benchmark_scene, load_with, rel_mse, render
 
 
 def load(scene_dict, integrator="datagen_path", max_depth=16, sampler="independent"):

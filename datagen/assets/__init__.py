@@ -1,6 +1,6 @@
 """Assets: the catalog recipes draw from, and the import pipeline that fills the user's library."""
-from datagen.assets.catalog_item import PRIMITIVES, CatalogItem
 from datagen.assets.catalog import SCENERY_CLASSES, Catalog, load_catalog
+from datagen.assets.catalog_item import PRIMITIVES, CatalogItem
 from datagen.assets.errors import AssetError
 from datagen.assets.parts import Part
 from datagen.assets.primitives import primitive_part

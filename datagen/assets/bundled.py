@@ -11,9 +11,9 @@ import json
 from pathlib import Path
 
 from datagen.assets.catalog_item import PRIMITIVES, CatalogItem
-from datagen.assets.generators.items import DEFAULT_ITEMS, GENERATORS, VERSION, generate
 from datagen.assets.entry import ImportOptions
 from datagen.assets.errors import AssetError
+from datagen.assets.generators.items import DEFAULT_ITEMS, GENERATORS, VERSION, generate
 from datagen.assets.importer import import_file, import_source
 from datagen.assets.storage import cache_dir
 

@@ -1,9 +1,10 @@
-"""One entry of the catalog (a primitive, a bundled asset built on first use, or a library asset), and the primitive shapes."""
+"""One entry of the catalog (a primitive, a bundled asset built on first use, or a library asset), and the primitive
+shapes."""
 from __future__ import annotations
+
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
-
 
 PRIMITIVES = ("box", "sphere", "cylinder")
 

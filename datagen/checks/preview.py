@@ -8,8 +8,8 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 from datagen.scene_dir import schema
-from datagen.scene_dir.reader import complete_scenes, scene_json
 from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.scene_dir.reader import complete_scenes, scene_json
 
 # viridis anchors: dark purple (far) -> yellow (near)
 _VIRIDIS = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], dtype=np.float64)

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from datagen.scene_dir import schema
 from datagen.materials.spectra import SRGB_LUMINANCE
+from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import atomic_write_bytes, atomic_write_text
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, scene_json

@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from datagen.scene_dir import schema
 from datagen.geometry.cameras import backproject, invert_rigid, sample_depth
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
+from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes
 from datagen.spec.models import PhysicsRecord, SceneSpec

@@ -7,15 +7,14 @@ from pathlib import Path
 
 import click
 
-from datagen.cli.options import LIBRARY_OPTION
-from datagen.assets.meshread import MESH_SUFFIXES
-from datagen.assets import AssetError, library_dir
+from datagen.assets import AssetError, library_dir, load_catalog
+from datagen.assets.check import check_entry, check_library
 from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file, material_hint
 from datagen.assets.manifest import read_manifest
-from datagen.assets import load_catalog
+from datagen.assets.meshread import MESH_SUFFIXES
 from datagen.assets.storage import read_entry
-from datagen.assets.check import check_entry, check_library
+from datagen.cli.options import LIBRARY_OPTION
 
 log = logging.getLogger("datagen.assets")
 

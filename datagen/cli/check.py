@@ -6,11 +6,11 @@ from pathlib import Path
 
 import click
 
-from datagen.cli.options import LIBRARY_OPTION
 from datagen.assets import load_catalog
-from datagen.checks.verify import scene_dirs, verify_scene
-from datagen.checks.stats import write_stats
 from datagen.checks.preview import write_previews
+from datagen.checks.stats import write_stats
+from datagen.checks.verify import scene_dirs, verify_scene
+from datagen.cli.options import LIBRARY_OPTION
 
 
 @click.command()

@@ -7,13 +7,13 @@ import click
 
 from datagen.cli.options import parse_fractions, parse_size
 from datagen.exporters.base import ExportError
+from datagen.exporters.bop import export_bop
+from datagen.exporters.completion import export_completion
+from datagen.exporters.crestereo import export_crestereo
+from datagen.exporters.mono import export_mono
 from datagen.exporters.mvsnet import export_mvsnet
 from datagen.exporters.pointcloud import export_pointclouds
 from datagen.exporters.sceneflow import export_sceneflow
-from datagen.exporters.crestereo import export_crestereo
-from datagen.exporters.bop import export_bop
-from datagen.exporters.mono import export_mono
-from datagen.exporters.completion import export_completion
 
 
 @click.group()

@@ -8,11 +8,11 @@ import click
 from datagen import __version__
 from datagen.cli.assets import assets
 from datagen.cli.check import preview, stats, verify
-from datagen.cli.render import render, rerender
-from datagen.cli.shard import shard
 from datagen.cli.export import export
 from datagen.cli.materials import materials
+from datagen.cli.render import render, rerender
 from datagen.cli.report import report
+from datagen.cli.shard import shard
 
 
 @click.group()

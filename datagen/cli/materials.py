@@ -4,8 +4,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
-from datagen.recipe.families import family_names, load_family
+
 from datagen.cli.options import setup_backend
+from datagen.recipe.families import family_names, load_family
 from datagen.render.swatches import write_sheet
 
 

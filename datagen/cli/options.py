@@ -1,7 +1,11 @@
-"""Options and parsers the command groups share: sizes, output folders or URLs, fractions, byte sizes, the asset library, and the Mitsuba backend."""
+"""Options and parsers the command groups share: sizes, output folders or URLs, fractions, byte sizes, the asset
+library, and the Mitsuba backend."""
 from __future__ import annotations
+
 from pathlib import Path
+
 import click
+
 from datagen.render import backend
 
 

@@ -1,17 +1,20 @@
 """`datagen render` and `datagen rerender`: scenes of a recipe (or one scene.json) into OUT/scenes/."""
 from __future__ import annotations
+
 import sys
 import time
 from pathlib import Path
+
 import click
-from datagen.cli.options import LIBRARY_OPTION, parse_out, parse_resolution, setup_backend
+
 from datagen.assets import AssetError, load_catalog
-from datagen.run.ray_executor import RayOptions, ray_available
-from datagen.run.local import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
+from datagen.cli.options import LIBRARY_OPTION, parse_out, parse_resolution, setup_backend
 from datagen.layouts.scene import check_recipe
 from datagen.recipe.models import RecipeError, load_recipe
-from datagen.run.pipeline import render_spec
 from datagen.recipe.validation import format_errors
+from datagen.run.local import DatasetMismatch, default_workers, parse_shard, run_local, shard_indices
+from datagen.run.pipeline import render_spec
+from datagen.run.ray_executor import RayOptions, ray_available
 from datagen.scene_dir.writer import write_scene
 from datagen.spec.models import SceneSpec
 

@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 import click
+
 from datagen.run.report import format_summary, read_runs, summarise
 
 

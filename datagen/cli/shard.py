@@ -1,11 +1,12 @@
 """`datagen shard`: WebDataset tar shards of the complete scenes of one or more datasets."""
 from __future__ import annotations
+
 import time
 from pathlib import Path
+
 import click
 
-from datagen.cli.options import parse_bytes
-from datagen.cli.options import parse_fractions
+from datagen.cli.options import parse_bytes, parse_fractions
 from datagen.shards.writer import ShardError, shard_dataset
 
 

@@ -13,11 +13,20 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from datagen.scene_dir import schema
 from datagen.assets import load_catalog
-from datagen.exporters.base import (READ_ERRORS, ExportSummary, Skip, Unit, camera, read_channel, read_rgb,
-    require, run_export)
+from datagen.exporters.base import (
+    READ_ERRORS,
+    ExportSummary,
+    Skip,
+    Unit,
+    camera,
+    read_channel,
+    read_rgb,
+    require,
+    run_export,
+)
 from datagen.geometry.objects import object_geometry
+from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_png, write_png
 from datagen.spec.models import ObjectSpec
 

@@ -12,9 +12,17 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen.exporters.base import (
+    ExportError,
+    ExportSummary,
+    Skip,
+    Unit,
+    read_channel,
+    read_rgb,
+    run_export,
+    view_units,
+)
 from datagen.scene_dir import schema
-from datagen.exporters.base import ExportError
-from datagen.exporters.base import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
 from datagen.scene_dir.imageio import write_png
 
 PATTERNS = ("uniform", "lines")

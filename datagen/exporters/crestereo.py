@@ -12,9 +12,17 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from datagen.exporters.base import (
+    ExportSummary,
+    Skip,
+    Unit,
+    barrier_free_rgb,
+    read_channel,
+    read_rgb,
+    run_export,
+    stereo_plan,
+)
 from datagen.scene_dir import schema
-from datagen.exporters.base import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
-    run_export, stereo_plan)
 from datagen.scene_dir.imageio import write_png
 
 DISP_SCALE = 32            # CREStereo reads cv2.imread(IMREAD_UNCHANGED) / 32

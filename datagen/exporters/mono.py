@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.scene_dir import schema
 from datagen.exporters.base import ExportSummary, Skip, Unit, read_channel, read_rgb, run_export, view_units
+from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import write_png
 
 SPLITS = {"train": "train", "val": "val", "test": "test"}

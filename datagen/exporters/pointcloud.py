@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.scene_dir import schema
 from datagen.geometry.cameras import backproject
+from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, load_view, scene_json

@@ -15,11 +15,19 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen.scene_dir import schema
-from datagen.exporters.base import ExportError
+from datagen.exporters.base import (
+    ExportError,
+    ExportSummary,
+    Skip,
+    Unit,
+    barrier_free_rgb,
+    read_channel,
+    read_rgb,
+    run_export,
+    stereo_plan,
+)
 from datagen.exporters.pfm import pfm_bytes
-from datagen.exporters.base import (ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb,
-    run_export, stereo_plan)
+from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import write_png
 
 FORBIDDEN_IN_OUT = ("left", "frames_finalpass", "frames_cleanpass", "disparity", ".png")

@@ -3,8 +3,6 @@
 The domain's sampler (tote.py, shelf.py, tabletop.py) is looked up by the recipe's `layout` name (base.py)."""
 from __future__ import annotations
 
-
-
 from datagen import __version__
 from datagen.assets import Catalog
 from datagen.layouts.base import domain as layout_domain
@@ -12,8 +10,15 @@ from datagen.layouts.items import fixed_class_parts
 from datagen.layouts.lighting import sample_lights
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import Recipe
-from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, FloorSpec, NoiseSpec, RenderSpec, SceneSpec,
-    SensorSpec)
+from datagen.spec.models import (
+    MATERIAL_CLASSES,
+    ActiveStereoSpec,
+    FloorSpec,
+    NoiseSpec,
+    RenderSpec,
+    SceneSpec,
+    SensorSpec,
+)
 from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 

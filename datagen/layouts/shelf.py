@@ -11,15 +11,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from datagen.assets import Catalog
-from datagen.layouts.base import Layout, register
-from datagen.layouts.cameras import single_or_stereo
-from datagen.layouts.crops import shelf_crops
 from datagen.geometry.cameras import look_at, roll
 from datagen.geometry.sdf import read_sdf, shelf_cells
 from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid, rot_z
+from datagen.layouts.base import Layout, register
+from datagen.layouts.cameras import single_or_stereo
+from datagen.layouts.crops import shelf_crops
 from datagen.layouts.items import half_extents, item_material, item_shape, item_volume, pick
 from datagen.materials.looks import diffuse
-from datagen.recipe.models import RecipeError, BinsCfg, Recipe
+from datagen.recipe.models import BinsCfg, Recipe, RecipeError
 from datagen.spec.models import BarrierSpec, CameraSpec, ContainerSpec, MaterialSpec, ObjectSpec, Primitive, matrix
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped

@@ -8,12 +8,12 @@ import math
 import numpy as np
 
 from datagen.assets import Catalog
-from datagen.layouts.cameras import single_or_stereo
 from datagen.geometry.cameras import look_at
 from datagen.geometry.objects import primitive_geometry
 from datagen.geometry.packaging import package_mesh
 from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid
 from datagen.layouts.base import Layout, register
+from datagen.layouts.cameras import single_or_stereo
 from datagen.layouts.items import item_material, item_shape, pick, spawn_points
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import HardShellCfg, Recipe, SoftWrapCfg

@@ -1,12 +1,16 @@
-"""The tote domain: items dropped into a (randomly rotated) tote on the floor, or onto the floor, the camera or rig above looking down."""
+"""The tote domain: items dropped into a (randomly rotated) tote on the floor, or onto the floor, the camera or rig
+above looking down."""
 from __future__ import annotations
+
 import math
+
 import numpy as np
+
 from datagen.assets import Catalog
-from datagen.layouts.base import Layout, register
-from datagen.layouts.cameras import single_or_stereo
 from datagen.geometry.cameras import intrinsics, look_at
 from datagen.geometry.transforms import apply, quat_to_matrix, random_quaternion, rigid, rot_z
+from datagen.layouts.base import Layout, register
+from datagen.layouts.cameras import single_or_stereo
 from datagen.layouts.items import item_material, item_shape, spawn_points
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import CameraCfg, Recipe

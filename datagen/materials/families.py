@@ -1,12 +1,22 @@
-"""Drawing a material record from a family (recipes/families.py holds the families' models): colours, textures, bumps, variants."""
+"""Drawing a material record from a family (recipes/families.py holds the families' models): colours, textures,
+bumps, variants."""
 from __future__ import annotations
 
 from typing import Any
 
 import numpy as np
 
-from datagen.recipe.families import (CLASS_IDS, COLOUR_KEY, DIELECTRICS, EXT_IOR, NEUTRAL_METALS,
-    TEXTURELESS_ALBEDO, BumpCfg, FamilyCfg, TextureCfg)
+from datagen.recipe.families import (
+    CLASS_IDS,
+    COLOUR_KEY,
+    DIELECTRICS,
+    EXT_IOR,
+    NEUTRAL_METALS,
+    TEXTURELESS_ALBEDO,
+    BumpCfg,
+    FamilyCfg,
+    TextureCfg,
+)
 from datagen.spec.models import BumpSpec, MaterialSpec, TextureSpec
 
 

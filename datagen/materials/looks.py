@@ -1,4 +1,5 @@
-"""Built-in looks that are not sampled from a family: the "asset" family (a scan's own look), plain diffuse colours, and the fixed BSDFs of parts whose class is part of the asset."""
+"""Built-in looks that are not sampled from a family: the "asset" family (a scan's own look), plain diffuse colours,
+and the fixed BSDFs of parts whose class is part of the asset."""
 from __future__ import annotations
 
 from typing import Any

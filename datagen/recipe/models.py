@@ -18,9 +18,9 @@ from pydantic import (
     model_validator,
 )
 
-from datagen.recipe.resources import camera_responses, spectrum_kinds
 from datagen.recipe.distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
 from datagen.recipe.families import FamilyCfg, load_family
+from datagen.recipe.resources import camera_responses, spectrum_kinds
 from datagen.recipe.validation import format_errors
 
 HDRI_SUFFIXES = (".hdr", ".exr")

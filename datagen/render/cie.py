@@ -1,4 +1,5 @@
-"""The CIE 1931 colour matching functions on spectra.WAVELENGTHS, as Mitsuba itself evaluates them (so the RGB fallback and the spectral render agree)."""
+"""The CIE 1931 colour matching functions on spectra.WAVELENGTHS, as Mitsuba itself evaluates them (so the RGB
+fallback and the spectral render agree)."""
 from __future__ import annotations
 
 from functools import lru_cache

@@ -15,8 +15,8 @@ from datagen.materials.looks import part_class
 from datagen.materials.textures import srgb_to_linear
 from datagen.render.emitters import emission_dict, environment_dict, film_dict, panel_dict
 from datagen.render.integrator import register
-from datagen.render.objects import MESH
 from datagen.render.materials import to_mitsuba
+from datagen.render.objects import MESH
 from datagen.spec.models import CameraSpec, RenderSpec, SceneSpec
 
 

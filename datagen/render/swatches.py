@@ -16,8 +16,8 @@ from PIL import Image, ImageDraw
 from datagen.materials.families import sample_family
 from datagen.recipe.families import FamilyCfg
 from datagen.render.emitters import emission_dict, environment_dict
-from datagen.render.objects import to_objects
 from datagen.render.materials import to_mitsuba
+from datagen.render.objects import to_objects
 from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import to_srgb8
 from datagen.spec.models import EmissionSpec, EnvironmentSpec, MaterialSpec, TextureSpec

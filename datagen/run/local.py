@@ -20,14 +20,14 @@ from typing import Iterable, Iterator
 from tqdm import tqdm
 
 from datagen.assets import Catalog
-from datagen.run.ray_executor import RayOptions, in_ray
-from datagen.run.pipeline import Outcome
+from datagen.layouts.scene import dataset_classes
 from datagen.recipe.models import Recipe
 from datagen.render.backend import choose
 from datagen.run.config import RunConfig
+from datagen.run.pipeline import Outcome
+from datagen.run.ray_executor import RayOptions, in_ray
 from datagen.run.runlog import RunLog
 from datagen.run.worker import make_scene, start_worker, with_process, worker_scene
-from datagen.layouts.scene import dataset_classes
 from datagen.scene_dir import destination
 from datagen.scene_dir.destination import is_url
 from datagen.scene_dir.writer import is_complete, remove_stale_temps, write_classes

@@ -9,13 +9,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from datagen.assets import Catalog
+from datagen.layouts.scene import sample_scene
 from datagen.physics.settle import settle
 from datagen.recipe.models import Recipe
 from datagen.render import kernel_palette
 from datagen.render.groundtruth import cast
 from datagen.render.load import load, render_views
 from datagen.render.sensor_depth import sensor_depth
-from datagen.layouts.scene import sample_scene
 from datagen.scene_dir.writer import write_scene
 from datagen.spec.models import SceneSpec
 from datagen.spec.sample import Sample, ViewSample

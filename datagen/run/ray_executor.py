@@ -18,9 +18,9 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Iterator
 
-from datagen.run.pipeline import Outcome
-from datagen.run.config import RunConfig
 from datagen.render import backend
+from datagen.run.config import RunConfig
+from datagen.run.pipeline import Outcome
 from datagen.run.worker import worker_scene
 
 log = logging.getLogger("datagen.executors")

@@ -1,5 +1,8 @@
-"""One scene task as every executor runs it (here, in a pool worker, in a Ray task): the scene into OUT (staged and uploaded for a URL), stamped with the host, process and peak memory that made it; and the set-up of a spawned worker process."""
+"""One scene task as every executor runs it (here, in a pool worker, in a Ray task): the scene into OUT (staged and
+uploaded for a URL), stamped with the host, process and peak memory that made it; and the set-up of a spawned
+worker process."""
 from __future__ import annotations
+
 import functools
 import os
 import resource
@@ -9,10 +12,11 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
+
 from datagen.assets import Catalog, load_catalog
-from datagen.run.pipeline import Outcome, generate_scene
-from datagen.run.config import RunConfig
 from datagen.render import backend
+from datagen.run.config import RunConfig
+from datagen.run.pipeline import Outcome, generate_scene
 from datagen.scene_dir import destination
 from datagen.scene_dir.destination import is_url
 

@@ -1,4 +1,5 @@
-"""A scene's views cut to a container's window (the crops/ folder of a scene directory): every array, and K with its principal point moved."""
+"""A scene's views cut to a container's window (the crops/ folder of a scene directory): every array, and K with its
+principal point moved."""
 from __future__ import annotations
 
 from dataclasses import fields, replace

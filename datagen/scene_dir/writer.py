@@ -7,8 +7,7 @@ import shutil
 import uuid
 from pathlib import Path
 
-from datagen.scene_dir import schema
-from datagen.scene_dir import destination
+from datagen.scene_dir import destination, schema
 from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
 from datagen.scene_dir.crops import crop_view
 from datagen.scene_dir.imageio import to_srgb8, write_depth, write_disparity, write_normals, write_png, write_rgb_exr

@@ -20,8 +20,8 @@ from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
-from datagen.scene_dir import schema
 from datagen.exporters.base import split_scans
+from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import atomic_write_text
 from datagen.scene_dir.imageio import read_exr
 from datagen.scene_dir.reader import complete_scenes

@@ -1,6 +1,5 @@
 """Asset import: broken real-world inputs come out clean, in metres, z up, cached, and render as they should."""
 
-import asset_fixtures as fx
 import numpy as np
 from click.testing import CliRunner
 
@@ -8,6 +7,8 @@ from datagen.assets import load_catalog
 from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file
 from datagen.cli.main import main
+
+import asset_fixtures as fx
 
 FAST = ImportOptions(collision_quality="fast")
 
@@ -27,14 +28,14 @@ def test_unusable_files_are_refused_by_name_and_the_batch_goes_on(tmp_path):
 
 def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
     """Render the two-material plane from above: the left half is red, the right half green."""
-    from scenes_for_tests import analytic_spec, camera
-
     from datagen.geometry.transforms import rigid
     from datagen.materials.looks import asset_material
     from datagen.render.groundtruth import cast
     from datagen.render.load import load, render_rgb
     from datagen.scene_dir.imageio import to_srgb8
     from datagen.spec.models import ObjectSpec, matrix
+
+    from scenes_for_tests import analytic_spec, camera
 
     lib = tmp_path / "lib"
     e = import_file(fx.two_material_plane(tmp_path), FAST, lib).entry

@@ -12,14 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from helpers import ROOT
 
-from datagen.run import pipeline
 from datagen.cli.main import main
-from datagen.run.local import parse_shard, run_local, shard_indices
 from datagen.recipe.models import load_recipe
+from datagen.run import pipeline
+from datagen.run.local import parse_shard, run_local, shard_indices
 from datagen.scene_dir.imageio import read_png
 from datagen.scene_dir.writer import scene_dir
+
+from helpers import ROOT
 
 SMOKE = ROOT / "scenes" / "smoke.yaml"
 TINY = ["--recipe", str(SMOKE), "--spp", "2", "--resolution", "32x32", "--no-progress"]

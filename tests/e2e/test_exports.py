@@ -9,19 +9,20 @@ import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
-from helpers import ROOT, tiny_recipe
 
 from datagen.cli.main import main
-from datagen.run.local import run_local
+from datagen.exporters.base import ExportError
 from datagen.exporters.bop import export_bop, silhouette
 from datagen.exporters.completion import export_completion
 from datagen.exporters.crestereo import disparity_png, export_crestereo
 from datagen.exporters.mono import export_mono
-from datagen.exporters.base import ExportError
 from datagen.exporters.pfm import read_pfm
 from datagen.exporters.sceneflow import export_sceneflow
 from datagen.recipe.models import parse_recipe
+from datagen.run.local import run_local
 from datagen.scene_dir.imageio import read_exr, read_png
+
+from helpers import ROOT, tiny_recipe
 
 
 def small_recipe(name, resolution, **section):

@@ -4,17 +4,18 @@ import re
 import numpy as np
 import pytest
 import yaml
-from helpers import ROOT
 from PIL import Image
 
-from datagen.run.local import run_local
+from datagen.checks.verify import reprojection_errors
 from datagen.exporters.base import ExportError, split_scans
 from datagen.exporters.mvsnet import export_mvsnet
 from datagen.exporters.pfm import pfm_bytes, read_pfm
 from datagen.geometry.cameras import invert_rigid
 from datagen.recipe.models import parse_recipe
+from datagen.run.local import run_local
 from datagen.scene_dir.reader import complete_scenes, load_view, scene_json
-from datagen.checks.verify import reprojection_errors
+
+from helpers import ROOT
 
 
 def mvs_recipe(**render):

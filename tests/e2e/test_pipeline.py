@@ -8,14 +8,14 @@ import time
 
 import numpy as np
 import pytest
-from helpers import ROOT, tiny_recipe
 
-from datagen.run.local import run_local
-from datagen.physics.settle import settle
-from datagen.physics.settle import SceneRejected, max_penetration, outside_container
 from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import SceneRejected, max_penetration, outside_container, settle
+from datagen.run.local import run_local
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.writer import scene_dir
+
+from helpers import ROOT, tiny_recipe
 
 SEED = 11
 
@@ -148,9 +148,9 @@ def test_dataset_readme_states_the_conventions(batch):
 
 
 def test_hdri_environment_renders(backend, catalog, tmp_path):
-    from helpers import ASSETS_REAL
-
     from datagen.recipe.models import parse_recipe
+
+    from helpers import ASSETS_REAL
 
     hdri = ASSETS_REAL / "hdri" / "studio_small_03_1k.hdr"
     if not hdri.is_file():

@@ -6,17 +6,18 @@ import sys
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from helpers import ASSETS_REAL, GTCHECK, ROOT
 from PIL import Image
 
 from datagen.assets import load_catalog
 from datagen.cli.main import main
-from datagen.run.local import run_local
 from datagen.physics.settle import max_penetration
 from datagen.recipe.models import load_recipe
+from datagen.run.local import run_local
 from datagen.scene_dir.imageio import read_png
 from datagen.scene_dir.writer import scene_dir
 from datagen.spec.models import SceneSpec
+
+from helpers import ASSETS_REAL, GTCHECK, ROOT
 
 # one of each kind of trouble: NaN normal, off-centre origin, concave, 4096 px texture, open multi-material scan
 ROWS = ("ycb_tuna_fish_can", "ycb_sugar_box", "ycb_power_drill", "ycb_mustard_bottle", "ycbv_YcbBanana",

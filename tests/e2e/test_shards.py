@@ -9,13 +9,14 @@ import tarfile
 import numpy as np
 import pytest
 import yaml
-from helpers import ROOT
 
-from datagen.run.local import run_local
-from datagen.shards.reader import read_scenes, read_shards
 from datagen.recipe.models import parse_recipe
+from datagen.run.local import run_local
 from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.shards.reader import read_scenes, read_shards
 from datagen.shards.writer import ShardError, shard_dataset
+
+from helpers import ROOT
 
 
 def small(recipe: str, resolution):

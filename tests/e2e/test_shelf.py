@@ -6,21 +6,21 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from helpers import ASSETS_REAL, GTCHECK, ROOT
-from scenes_for_tests import analytic_spec, box
 
-from datagen.layouts.crops import opening_corners, project
-from datagen.run.local import run_local
 from datagen.geometry.cameras import backproject, intrinsics, look_at, sample_depth, stereo_right
-from datagen.physics.settle import settle
-from datagen.physics.settle import items_outside
-from datagen.run.pipeline import render_spec
-from datagen.recipe.models import RecipeError, load_recipe, parse_recipe
+from datagen.layouts.crops import opening_corners, project
 from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import items_outside, settle
+from datagen.recipe.models import RecipeError, load_recipe, parse_recipe
+from datagen.run.local import run_local
+from datagen.run.pipeline import render_spec
 from datagen.scene_dir.crops import crop_camera
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.writer import scene_dir
 from datagen.spec.models import CameraSpec, matrix
+
+from helpers import ASSETS_REAL, GTCHECK, ROOT
+from scenes_for_tests import analytic_spec, box
 
 KIVA = ASSETS_REAL / "containers" / "pybullet_kiva_shelf" / "model.sdf"
 

@@ -6,18 +6,19 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from helpers import GTCHECK, ROOT
 
-from datagen.run.local import run_local
 from datagen.geometry.barriers import barrier_part, packaging_local
 from datagen.geometry.objects import object_geometry
 from datagen.geometry.packaging import clearance
-from datagen.physics.settle import settle
-from datagen.run.pipeline import render_spec
-from datagen.recipe.models import parse_recipe
 from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import settle
+from datagen.recipe.models import parse_recipe
+from datagen.run.local import run_local
+from datagen.run.pipeline import render_spec
 from datagen.scene_dir.imageio import read_png
 from datagen.scene_dir.writer import scene_dir
+
+from helpers import GTCHECK, ROOT
 
 
 def tabletop_recipe(types=None, count=None):

@@ -8,17 +8,18 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from helpers import ROOT
-from scenes_for_tests import analytic_spec, box, camera, sphere
 
-from datagen.run.local import run_local
-from datagen.run.pipeline import render_spec
 from datagen.recipe.models import parse_recipe
 from datagen.render.groundtruth import cast
 from datagen.render.load import load
 from datagen.render.sensor_depth import add_noise
+from datagen.run.local import run_local
+from datagen.run.pipeline import render_spec
 from datagen.scene_dir.imageio import read_exr, read_png, write_depth, write_png
 from datagen.spec.models import ActiveStereoSpec, NoiseSpec, SensorSpec
+
+from helpers import ROOT
+from scenes_for_tests import analytic_spec, box, camera, sphere
 
 TOP = camera(eye=(0.02, 0.01, 0.6), target=(0.0, 0.0, 0.0), width=64, height=48)
 

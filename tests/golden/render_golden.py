@@ -16,9 +16,9 @@ from pathlib import Path
 import drjit
 
 from datagen.assets import load_catalog
-from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe
 from datagen.render import backend
+from datagen.run.local import run_local
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).resolve().parent / "outputs.json"

@@ -8,12 +8,13 @@ import sys
 
 import numpy as np
 import pytest
-from helpers import GTCHECK, tiny_recipe
 from PIL import Image
 
-from datagen.run.local import run_local
 from datagen.recipe.distributions import Constant
+from datagen.run.local import run_local
 from datagen.scene_dir.writer import scene_dir
+
+from helpers import GTCHECK, tiny_recipe
 
 
 def test_blister_bubble_is_its_own_hard_plastic_instance(backend, catalog, tmp_path):

@@ -3,12 +3,13 @@ import subprocess
 import sys
 
 import numpy as np
-from helpers import ROOT
-from scenes_for_tests import analytic_spec, box, camera, ray_sphere_z, sphere
 
 from datagen.geometry.cameras import pixel_rays
 from datagen.render.groundtruth import cast
 from datagen.render.load import load
+
+from helpers import ROOT
+from scenes_for_tests import analytic_spec, box, camera, ray_sphere_z, sphere
 
 
 def test_floor_depth_equals_camera_height(backend, catalog):

@@ -86,10 +86,10 @@ def test_light_behind_the_sheet_is_far_less_noisy(backend):
 
 
 def test_auto_picks_datagen_path_only_for_scenes_with_thin_sheets(backend, catalog):
-    from scenes_for_tests import analytic_spec, camera, sphere
-
     from datagen.render.scene_dict import build_scene_dict
     from datagen.spec.models import MaterialSpec
+
+    from scenes_for_tests import analytic_spec, camera, sphere
 
     cam = camera(eye=(0, 0, 0.6), target=(0, 0, 0))
     plain = analytic_spec([cam], objects=[sphere(1, (0, 0, 0.05), 0.05)])

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from helpers import ROOT
 
 RECIPES = sorted(p for p in (ROOT / "scenes").glob("*.yaml") if p.stem != "tote_scans")   # tote_scans needs a library
@@ -87,10 +88,10 @@ def test_tiling_is_drawn_into_the_pixels():
 
 @pytest.mark.parametrize("recipe_path", RECIPES, ids=[p.stem for p in RECIPES])
 def test_the_palette_holds_every_bsdf_a_recipe_draws(jit, catalog, recipe_path: Path):
+    from datagen.layouts.scene import sample_scene
     from datagen.recipe.models import load_recipe
     from datagen.render.kernel_palette import missing
     from datagen.render.scene_dict import build_scene_dict
-    from datagen.layouts.scene import sample_scene
 
     recipe = load_recipe(recipe_path).with_overrides(spp=1, resolution=(16, 16))
     drawn: list = []

@@ -3,16 +3,17 @@ illuminant SPDs have plausible colour temperatures; panels light the scene; the 
 an HDRI folder gives a different HDRI per scene."""
 import numpy as np
 import pytest
-from helpers import ASSETS_REAL, ROOT
-from scenes_for_tests import analytic_spec, camera
 
+from datagen.layouts.scene import sample_scene
 from datagen.materials import spectra
 from datagen.recipe.models import load_recipe
 from datagen.recipe.resources import illuminants
 from datagen.render.cie import cie_xyz
 from datagen.render.load import load, render_rgb
-from datagen.layouts.scene import sample_scene
 from datagen.spec.models import EmissionSpec, EnvironmentSpec, PanelLightSpec, SphereLightSpec
+
+from helpers import ASSETS_REAL, ROOT
+from scenes_for_tests import analytic_spec, camera
 
 DOWN = camera(eye=(0.0, 0.0, 0.6), target=(0.0, 0.0, 0.0), width=24, height=24, fov=40.0)
 LUMA = np.array([0.2126, 0.7152, 0.0722])     # linear sRGB -> Y

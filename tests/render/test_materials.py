@@ -5,9 +5,8 @@ import subprocess
 import sys
 
 import numpy as np
+
 from helpers import ROOT
-
-
 
 
 def test_textureless_render_has_no_texture_left(backend):

@@ -5,12 +5,13 @@ import sys
 
 import pytest
 import yaml
-from helpers import ASSETS_REAL, GTCHECK, ROOT
 
-from datagen.run.local import run_local
-from datagen.recipe.models import load_recipe
-from datagen.scene_dir.writer import scene_dir
 from datagen.checks.verify import verify_scene
+from datagen.recipe.models import load_recipe
+from datagen.run.local import run_local
+from datagen.scene_dir.writer import scene_dir
+
+from helpers import ASSETS_REAL, GTCHECK, ROOT
 
 RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
 

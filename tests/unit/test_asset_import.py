@@ -1,16 +1,19 @@
 """Importing meshes into the asset library: repair, units, textures, vertex colours, caching, checks, pools."""
 import json
 import time
-import asset_fixtures as fx
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
+
 from datagen.assets import AssetError, load_catalog
 from datagen.assets.check import check_library
 from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file
 from datagen.assets.storage import load_stored
 from datagen.cli.main import main
+
+import asset_fixtures as fx
 
 FAST = ImportOptions(collision_quality="fast")
 

@@ -1,14 +1,14 @@
 """Decomposed collision models: concave items hold what falls into them, and nothing sinks into anything."""
 import numpy as np
 import pytest
-from helpers import tiny_recipe
-from scenes_for_tests import analytic_spec, camera
 
 from datagen.geometry.transforms import rigid
 from datagen.materials.looks import diffuse
-from datagen.physics.settle import settle
-from datagen.physics.settle import SceneRejected, max_penetration
+from datagen.physics.settle import SceneRejected, max_penetration, settle
 from datagen.spec.models import ObjectSpec, Primitive, matrix
+
+from helpers import tiny_recipe
+from scenes_for_tests import analytic_spec, camera
 
 
 def _tote(instance_id):

@@ -1,6 +1,7 @@
 """Seeding streams, LLVM version parsing, quaternions, image files and sRGB encoding: no Mitsuba."""
 import numpy as np
 import pytest
+
 from datagen.geometry.transforms import matrix_to_quat, quat_to_matrix, random_quaternion
 from datagen.render import backend
 from datagen.scene_dir.imageio import read_exr, read_png, to_srgb8, write_depth, write_png

@@ -1,15 +1,25 @@
 """Material families, their sampling and the procedural textures and environments: no Mitsuba."""
 import json
+
 import numpy as np
 import pytest
 import yaml
-from helpers import tiny_recipe
+
+from datagen.layouts.scene import sample_scene
 from datagen.materials.families import sample_family
 from datagen.materials.textures import environment_image, fractal_noise, height_map, normal_map, texture_image
-from datagen.recipe.families import values_of
-from datagen.recipe.families import (CLASS_IDS, COLOUR_KEY, NEUTRAL_METALS, TEXTURE_KINDS, TEXTURELESS_ALBEDO,
-    family_names, load_family)
-from datagen.layouts.scene import sample_scene
+from datagen.recipe.families import (
+    CLASS_IDS,
+    COLOUR_KEY,
+    NEUTRAL_METALS,
+    TEXTURE_KINDS,
+    TEXTURELESS_ALBEDO,
+    family_names,
+    load_family,
+    values_of,
+)
+
+from helpers import tiny_recipe
 
 FAMILIES = ("diffuse", "specular", "transparent", "soft_plastic", "hard_plastic")
 

@@ -3,10 +3,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from helpers import ROOT
 
 from datagen.assets import AssetError, load_catalog
 from datagen.recipe.models import RecipeError, load_recipe
+
+from helpers import ROOT
 
 GOOD = yaml.safe_load((ROOT / "scenes" / "tote.yaml").read_text())
 

@@ -13,9 +13,18 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from datagen.assets.generators.labels import TEXTURE_SIZE, _GROUNDS, _Panel, _palette, _split_wrap, _srgb, _texture
-from datagen.assets.generators.meshes import (_angles, _arc, _centre, _chain, _lathe_layout, _lathe_part_pieces,
-    _part, _Piece, _ring_piece)
+from datagen.assets.generators.labels import _GROUNDS, TEXTURE_SIZE, _palette, _Panel, _split_wrap, _srgb, _texture
+from datagen.assets.generators.meshes import (
+    _angles,
+    _arc,
+    _centre,
+    _chain,
+    _lathe_layout,
+    _lathe_part_pieces,
+    _part,
+    _Piece,
+    _ring_piece,
+)
 from datagen.assets.parts import Part
 
 VERSION = "1"          # bump when any generator's output changes, so cached imports are rebuilt

@@ -1,9 +1,11 @@
-"""Printed-label textures of the procedural items (numpy only): panels, palettes, text, barcodes, wordmarks, and one painter per panel role."""
+"""Printed-label textures of the procedural items (numpy only): panels, palettes, text, barcodes, wordmarks, and one
+painter per panel role."""
 from __future__ import annotations
+
 from dataclasses import dataclass
 from typing import Callable
-import numpy as np
 
+import numpy as np
 
 TEXTURE_SIZE = 512
 @dataclass(frozen=True)

@@ -1,7 +1,11 @@
-"""Mesh pieces of the procedural items: UV charts, shared normals along smoothing groups, surfaces of revolution (a lathe with UVs), and parts assembled from pieces."""
+"""Mesh pieces of the procedural items: UV charts, shared normals along smoothing groups, surfaces of revolution (a
+lathe with UVs), and parts assembled from pieces."""
 from __future__ import annotations
+
 from dataclasses import dataclass, replace
+
 import numpy as np
+
 from datagen.assets.parts import Part
 
 
