@@ -1,9 +1,12 @@
 """Asset import: broken real-world inputs come out clean, in metres, z up, cached, and render as they should."""
 
+import json
+
 import numpy as np
 from click.testing import CliRunner
 
 from datagen.assets import load_catalog
+from datagen.assets.check import check_library
 from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file
 from datagen.cli.main import main
@@ -55,3 +58,19 @@ def test_each_material_texture_shows_on_its_own_faces(backend, tmp_path):
     right[:, :36] = False
     assert (rgb[left][:, 0] > rgb[left][:, 1] + 60).mean() > 0.95     # red texture on the red material's faces
     assert (rgb[right][:, 1] > rgb[right][:, 0] + 60).mean() > 0.95
+
+
+def test_check_finds_a_damaged_entry(tmp_path):
+    lib = tmp_path / "lib"
+    import_file(fx.stl_cylinder(tmp_path), ImportOptions(collision="hull"), lib)
+    assert check_library(lib) == {"can": []}
+    assert CliRunner().invoke(main, ["assets", "check", "--library", str(lib)]).exit_code == 0
+    entry = json.loads((lib / "can" / "asset.json").read_text())
+    entry["parts"][0]["triangles"] += 1
+    (lib / "can" / "asset.json").write_text(json.dumps(entry))
+    result = CliRunner().invoke(main, ["assets", "check", "--library", str(lib)])
+    assert result.exit_code == 1 and "parts[0].triangles" in result.output
+    (lib / "can" / "render.npz").write_bytes(b"broken")
+    assert "unreadable" in " ".join(check_library(lib)["can"])
+
+

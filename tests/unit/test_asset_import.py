@@ -1,17 +1,13 @@
 """Importing meshes into the asset library: repair, units, textures, vertex colours, caching, checks, pools."""
-import json
 import time
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from datagen.assets import AssetError, load_catalog
-from datagen.assets.check import check_library
 from datagen.assets.entry import ImportOptions
 from datagen.assets.importer import import_file
 from datagen.assets.storage import load_stored
-from datagen.cli.main import main
 
 import asset_fixtures as fx
 
@@ -120,20 +116,6 @@ def test_reimport_is_cached_and_deterministic(tmp_path):
         assert (tmp_path / "a" / "plane" / name).read_bytes() == (tmp_path / "b" / "plane" / name).read_bytes()
     changed = import_file(path, ImportOptions(collision_quality="fast", category="sign"), tmp_path / "a")
     assert changed.status == "imported" and changed.entry.category == "sign"
-
-
-def test_check_finds_a_damaged_entry(tmp_path):
-    lib = tmp_path / "lib"
-    import_file(fx.stl_cylinder(tmp_path), ImportOptions(collision="hull"), lib)
-    assert check_library(lib) == {"can": []}
-    assert CliRunner().invoke(main, ["assets", "check", "--library", str(lib)]).exit_code == 0
-    entry = json.loads((lib / "can" / "asset.json").read_text())
-    entry["parts"][0]["triangles"] += 1
-    (lib / "can" / "asset.json").write_text(json.dumps(entry))
-    result = CliRunner().invoke(main, ["assets", "check", "--library", str(lib)])
-    assert result.exit_code == 1 and "parts[0].triangles" in result.output
-    (lib / "can" / "render.npz").write_bytes(b"broken")
-    assert "unreadable" in " ".join(check_library(lib)["can"])
 
 
 def test_recipes_pick_library_assets_by_id_category_and_tag(tmp_path):

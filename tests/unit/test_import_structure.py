@@ -96,6 +96,12 @@ def _stage(module: str) -> str:
     return module.split(".")[1] if "." in module else ""
 
 
+def test_the_cycle_finder_finds_cycles():
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}, "e": set()}
+    assert _cycles(graph) == [["a", "b", "c"]]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
 def test_no_import_cycles():
     cycles = _cycles(_graph())
     assert not cycles, "import cycles: " + "; ".join(" <-> ".join(c) for c in cycles)
@@ -145,7 +151,7 @@ def test_every_sub_package_says_what_it_owns():
         assert doc and len(doc) > 80, f"{package.name}/__init__.py has no docstring saying what it owns"
 
 
-@pytest.mark.parametrize("module", ["datagen.scene_dir.writer", "datagen.scene_dir.reader", "datagen.spec.sample",
+@pytest.mark.parametrize("module", ["datagen.scene_dir", "datagen.scene_dir.writer", "datagen.scene_dir.reader", "datagen.spec.sample",
                                     "datagen.layouts.scene", "datagen.physics.settle", "datagen.checks.verify",
                                     "datagen.exporters.bop", "datagen.shards.writer"])
 def test_module_loads_without_mitsuba(module):
