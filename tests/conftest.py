@@ -1,15 +1,11 @@
+"""Fixtures every tier shares; shared helpers live in helpers.py (tests/ is on the path)."""
 import logging
 import os
 import tempfile
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-# optional test material (an independent checker, real scans): absent on a user's clone, where its tests skip
-SHARED = Path(os.environ.get("DATAGEN_TEST_MATERIAL", ROOT.parent / "shared"))
-ASSETS_REAL = SHARED / "assets-real"
-GTCHECK = SHARED / "tools" / "gtcheck.py"
+from helpers import ROOT
 
 
 def pytest_configure(config):
@@ -21,7 +17,7 @@ def pytest_configure(config):
 @pytest.fixture(scope="session")
 def backend():
     """The automatically chosen Mitsuba variant, activated once (llvm here when libllvm19 is installed)."""
-    from datagen import backend as b
+    from datagen.render import backend as b
 
     logging.getLogger("datagen").setLevel(logging.INFO)
     return b.activate()
@@ -32,11 +28,3 @@ def catalog():
     from datagen.assets import load_catalog
 
     return load_catalog()
-
-
-def tiny_recipe(**changes):
-    """A fast tote recipe (48x48, 4 spp) with optional top-level overrides, as a validated Recipe."""
-    from datagen.recipe import load_recipe
-
-    recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=4, resolution=(48, 48))
-    return recipe.model_copy(update=changes) if changes else recipe

@@ -18,12 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-from datagen import backend
 from datagen.assets import load_catalog
-from datagen.mitsuba_scene import build_scene_dict
-from datagen.physics import SceneRejected, settle
-from datagen.recipe import load_recipe, parse_recipe
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import SceneRejected, settle
+from datagen.recipe.models import load_recipe, parse_recipe
+from datagen.render import backend
+from datagen.render.objects import to_objects
+from datagen.render.scene_dict import build_scene_dict
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET = 0.01
@@ -59,7 +60,7 @@ def benchmark_scene(size: int):
 def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
     import mitsuba as mi
 
-    from datagen.integrator import register
+    from datagen.render.integrator import register
 
     register()
     d = dict(scene_dict)
@@ -67,7 +68,7 @@ def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
     for key, value in d.items():
         if key.startswith("sensor_") and isinstance(value, dict):
             d[key] = {**value, "sampler": {"type": sampler}}
-    return mi.load_dict(d, optimize=False)
+    return mi.load_dict(to_objects(d), optimize=False)
 
 
 def render(scene, spp: int, seed: int):

@@ -16,13 +16,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from datagen import backend
 from datagen.assets import load_catalog
-from datagen.executors import default_workers, run_local
-from datagen.pipeline import Timer, render_spec
-from datagen.physics import SceneRejected, settle
-from datagen.recipe import load_recipe
-from datagen.sampling import sample_scene
+from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import SceneRejected, settle
+from datagen.recipe.models import load_recipe
+from datagen.render import backend
+from datagen.run.local import default_workers, run_local
+from datagen.run.pipeline import Timer, render_spec
 
 ROOT = Path(__file__).resolve().parent.parent
 RECIPE = ROOT / "scenes" / "tote.yaml"
@@ -32,7 +32,7 @@ JIT_SCRIPT = """
 import json, sys
 sys.path.insert(0, sys.argv[1])
 from bench_scale import RECIPE, jit_figures
-from datagen import backend
+from datagen.render import backend
 from datagen.assets import load_catalog
 from datagen.recipe import load_recipe
 backend.activate(None)
@@ -41,9 +41,9 @@ print(json.dumps(jit_figures(load_recipe(RECIPE), load_catalog(), 4)))
 RSS_SCRIPT = """
 import resource, sys
 from pathlib import Path
-from datagen import backend
+from datagen.render import backend
 from datagen.assets import load_catalog
-from datagen.executors import run_local
+from datagen.run.local import run_local
 from datagen.recipe import load_recipe
 backend.activate(None)
 w, h = (int(v) for v in sys.argv[2].split("x"))
@@ -96,7 +96,7 @@ def jit_figures(recipe, catalog, scenes: int) -> dict:
     rendered the recipe."""
     import drjit as dr
 
-    from datagen import kernel_palette
+    from datagen.render import kernel_palette
 
     kernel_palette.hold(recipe, catalog)
     shares = []

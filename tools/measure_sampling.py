@@ -9,8 +9,9 @@ import argparse
 
 import numpy as np
 
+from datagen.render import backend
+
 from bench_integrator import benchmark_scene, load_with, rel_mse, render
-from datagen import backend
 
 
 def load(scene_dict, integrator="datagen_path", max_depth=16, sampler="independent"):

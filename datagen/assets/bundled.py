@@ -10,19 +10,21 @@ import hashlib
 import json
 from pathlib import Path
 
-from .catalog import PRIMITIVES, CatalogItem
-from .entry import ImportOptions
-from .errors import AssetError
-from .importer import import_file, import_source
-from ..resources import resolve
-from .storage import cache_dir
+from datagen.assets.catalog_item import PRIMITIVES, CatalogItem
+from datagen.assets.entry import ImportOptions
+from datagen.assets.errors import AssetError
+from datagen.assets.generators.items import DEFAULT_ITEMS, GENERATORS, VERSION, generate
+from datagen.assets.importer import import_file, import_source
+from datagen.assets.storage import cache_dir
 
 PYBULLET_LICENSE = "zlib (pybullet_data, Bullet Physics)"
 GENERATED_LICENSE = "CC0-1.0 (procedural, datagen)"
 
 
 def _pybullet_file(rel: str) -> Path:
-    return resolve(f"pybullet_data:{rel}")
+    import pybullet_data  # a path module: no physics engine starts
+
+    return Path(pybullet_data.getDataPath()) / rel
 
 
 def _options(asset_id: str, e: dict, where: str, **defaults) -> ImportOptions:
@@ -45,14 +47,12 @@ def _build_pybullet(asset_id: str, rel: str, options: ImportOptions) -> None:
 
 
 def _build_generated(asset_id: str, kind: str, params: dict, options: ImportOptions) -> None:
-    from . import generators
-
     seed = int(hashlib.sha256(asset_id.encode()).hexdigest()[:8], 16)   # stable per id, independent of order
-    description = json.dumps([kind, params, seed, getattr(generators, "VERSION", "1")], sort_keys=True)
+    description = json.dumps([kind, params, seed, VERSION], sort_keys=True)
     sha = hashlib.sha256(description.encode()).hexdigest()
 
     def read():
-        item = generators.generate(kind, params, seed)
+        item = generate(kind, params, seed)
         return list(item.parts), []
 
     import_source(read, f"generated:{kind}", sha, options, cache_dir() / "bundled" / asset_id, asset_id)
@@ -83,8 +83,6 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
             items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
                                           materialise=build)
         elif source == "generated":
-            from .generators import DEFAULT_ITEMS, GENERATORS
-
             if "item" in e:
                 if e["item"] not in DEFAULT_ITEMS:
                     raise AssetError(f"{where}: assets.{asset_id}.item: expected one of {sorted(DEFAULT_ITEMS)}")

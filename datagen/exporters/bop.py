@@ -13,9 +13,22 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from ..imageio import read_png, write_png
-from .scene_export import (ExportSummary, READ_ERRORS, Skip, Unit, camera, read_channel, read_rgb, require,
-                           run_export)
+from datagen.assets import load_catalog
+from datagen.exporters.base import (
+    READ_ERRORS,
+    ExportSummary,
+    Skip,
+    Unit,
+    camera,
+    read_channel,
+    read_rgb,
+    require,
+    run_export,
+)
+from datagen.geometry.objects import object_geometry
+from datagen.scene_dir import schema
+from datagen.scene_dir.imageio import read_png, write_png
+from datagen.spec.models import ObjectSpec
 
 DEPTH_SCALE = 0.1          # mm per depth-PNG unit: 0.1 mm steps, at most 6.5535 m
 SPLITS = {"train": "train_pbr", "val": "val_pbr", "test": "test_pbr"}
@@ -145,7 +158,7 @@ class _Bop:
         if not items:
             raise Skip("has no items (role 'item')")
         for v in spec["views"]:
-            require(scene / v, ["camera.json", "rgb.png", "depth.exr", "instance.png"], scene)
+            require(scene / v, [schema.CAMERA_JSON, schema.RGB, schema.DEPTH, schema.INSTANCE], scene)
         self.keys.update(model_key(o) for o in items)
         return [Unit(scene.name, scene, scene, tuple(spec["views"]), spec)]
 
@@ -160,8 +173,6 @@ class _Bop:
     def mesh(self, obj: dict) -> tuple:
         key = model_key(obj)
         if key not in self.meshes:
-            from ..geometry import object_geometry
-            from ..spec import ObjectSpec
 
             try:
                 parts = object_geometry(ObjectSpec.model_validate(obj), self.catalog).parts
@@ -180,8 +191,8 @@ class _Bop:
             vdir = unit.scene / v
             cam = camera(vdir)
             views.append({"K": np.asarray(cam["K"], float), "w2c": np.asarray(cam["world_to_camera"], float),
-                          "size": (int(cam["width"]), int(cam["height"])), "rgb": read_rgb(vdir / "rgb.png"),
-                          "depth": read_channel(vdir / "depth.exr", "Z"), "instance": read_png(vdir / "instance.png")})
+                          "size": (int(cam["width"]), int(cam["height"])), "rgb": read_rgb(vdir / schema.RGB),
+                          "depth": read_channel(vdir / schema.DEPTH, schema.DEPTH_CHANNEL), "instance": read_png(vdir / schema.INSTANCE)})
         return {"items": items, "meshes": [self.mesh(o) for o in items], "views": views}
 
     def write(self, out: Path, split: str, position: int, unit: Unit, data: dict, counts: dict) -> None:
@@ -235,8 +246,6 @@ def export_bop(root: Path, out: Path, *, catalog=None, obj_ids: Path | None = No
                progress=None) -> ExportSummary:
     """obj_ids: an obj_ids.json of an earlier export whose ids are to be kept (new shapes get new ids)."""
     if catalog is None:
-        from ..assets import load_catalog
-
         catalog = load_catalog()
     previous = json.loads(Path(obj_ids).read_text()) if obj_ids else {}
     bop = _Bop(catalog, {k: int(v) for k, v in previous.items()})

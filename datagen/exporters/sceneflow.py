@@ -15,10 +15,20 @@ from pathlib import Path
 
 import numpy as np
 
-from ..imageio import write_png
-from .mvsnet import ExportError
-from .pfm import pfm_bytes
-from .scene_export import ExportSummary, Skip, Unit, barrier_free_rgb, read_channel, read_rgb, run_export, stereo_plan
+from datagen.exporters.base import (
+    ExportError,
+    ExportSummary,
+    Skip,
+    Unit,
+    barrier_free_rgb,
+    read_channel,
+    read_rgb,
+    run_export,
+    stereo_plan,
+)
+from datagen.exporters.pfm import pfm_bytes
+from datagen.scene_dir import schema
+from datagen.scene_dir.imageio import write_png
 
 FORBIDDEN_IN_OUT = ("left", "frames_finalpass", "frames_cleanpass", "disparity", ".png")
 SPLITS = {"train": "TRAIN", "val": "TEST", "test": "TEST"}   # SceneFlow has no val: it validates on TEST
@@ -36,7 +46,7 @@ def check_out_path(out: Path) -> None:
 
 
 def _plan(crops: bool, cleanpass: bool):
-    return stereo_plan(crops, lambda vdir, spec: ["rgb.png", "disparity.exr"]
+    return stereo_plan(crops, lambda vdir, spec: [schema.RGB, schema.DISPARITY]
                        + ([barrier_free_rgb(vdir, spec)] if cleanpass else []))
 
 
@@ -45,10 +55,10 @@ def _load(cleanpass: bool):
         data = {}
         for side, v in zip(("left", "right"), unit.views):
             vdir = unit.folder / v
-            disp = read_channel(vdir / "disparity.exr", "D")
+            disp = read_channel(vdir / schema.DISPARITY, schema.DISPARITY_CHANNEL)
             if not np.isfinite(disp).all() or (disp < 0).any():
                 raise Skip(f"{v}/disparity.exr has non-finite or negative values")
-            data[side] = {"frames_finalpass": read_rgb(vdir / "rgb.png"), "disparity": disp}
+            data[side] = {"frames_finalpass": read_rgb(vdir / schema.RGB), "disparity": disp}
             if cleanpass:
                 data[side]["frames_cleanpass"] = read_rgb(vdir / barrier_free_rgb(vdir, unit.spec))
             if data[side]["frames_finalpass"].shape[:2] != disp.shape:

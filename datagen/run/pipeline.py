@@ -1,0 +1,138 @@
+"""One scene end to end: sample -> settle -> render -> ground truth -> write, with bounded retries."""
+from __future__ import annotations
+
+import logging
+import time
+import traceback
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from datagen.assets import Catalog
+from datagen.layouts.scene import sample_scene
+from datagen.physics.settle import settle
+from datagen.recipe.models import Recipe
+from datagen.recipe.resources import ResourceError
+from datagen.render import kernel_palette
+from datagen.render.groundtruth import cast
+from datagen.render.load import load, render_views
+from datagen.render.sensor_depth import sensor_depth
+from datagen.scene_dir.writer import write_scene
+from datagen.spec.models import SceneSpec
+from datagen.spec.sample import Sample, ViewSample
+
+log = logging.getLogger("datagen.pipeline")
+
+
+@dataclass
+class Timer:
+    seconds: dict[str, float] = field(default_factory=dict)
+    _nested: list[float] = field(default_factory=list, repr=False)   # per open stage: seconds of stages inside it
+
+    @contextmanager
+    def stage(self, name: str):
+        """Adds the wall time of the block to `seconds[name]`. A stage opened inside another (asset_load during
+        sample) is taken out of the outer one, so no second is counted twice and the shares of stages add up."""
+        t0 = time.perf_counter()
+        self._nested.append(0.0)
+        try:
+            yield
+        finally:
+            elapsed = time.perf_counter() - t0
+            self.seconds[name] = self.seconds.get(name, 0.0) + elapsed - self._nested.pop()
+            if self._nested:
+                self._nested[-1] += elapsed
+
+    def timing_assets(self, catalog: Catalog) -> "_AssetTiming":
+        """`catalog` with the time spent reading stored assets counted as the stage `asset_load`."""
+        return _AssetTiming(catalog, self)
+
+
+class _AssetTiming:
+    """A catalog stand-in: everything is the catalog's, except that `stored` runs as the timer's `asset_load`
+    stage. Assets are read wherever a stage first needs them, so this is the only cheap way to time the reads."""
+
+    def __init__(self, catalog: Catalog, timer: Timer):
+        self._catalog, self._timer = catalog, timer
+
+    def __getattr__(self, name):
+        return getattr(self._catalog, name)
+
+    def stored(self, asset_id: str):
+        with self._timer.stage("asset_load"):
+            return self._catalog.stored(asset_id)
+
+
+def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -> Sample:
+    """Render every view of a spec. The spec goes through its JSON first, so a batch render and a rerender of
+    the written scene.json start from bit-identical numbers."""
+    timer = timer or Timer()
+    spec = SceneSpec.from_json(spec.to_json())
+    with timer.stage("scene_build"):
+        loaded = load(spec, catalog)
+    with timer.stage("render"):
+        images = render_views(loaded)
+        # no ignored barrier (no hard plastic) in this scene: the paired render is the one already made
+        if loaded.nobarrier is not None:
+            paired = render_views(loaded, loaded.nobarrier)
+        else:
+            paired = [rgb.copy() if spec.render.paired or spec.barriers else None for rgb in images]
+        if loaded.bare is not None:
+            bare = render_views(loaded, loaded.bare)
+        else:
+            bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
+    views = []
+    for k, (camera, rgb, rgb_nobarrier, rgb_bare) in enumerate(zip(spec.cameras, images, paired, bare)):
+        with timer.stage("ground_truth"):
+            gt = cast(loaded, camera, depth_back=spec.render.depth_back)
+        sensor = None
+        if spec.sensor is not None:
+            with timer.stage("sensor_depth"):
+                sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
+        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare))
+    return Sample(spec, tuple(views))
+
+
+@dataclass
+class Outcome:
+    index: int
+    ok: bool
+    attempts: int
+    seconds: dict[str, float]
+    error: str | None = None
+    skipped: bool = False             # ok, but another worker had already written the scene
+    host: str | None = None           # host name of the machine that ran it (set by the executor)
+    worker: int | None = None         # pid of the process that ran it (set by the executor)
+    peak_rss_mb: float | None = None  # that process's peak resident memory so far (set by the executor)
+
+    @property
+    def status(self) -> str:
+        """ok / failed / skipped, as the run log and `datagen report` name it."""
+        return "failed" if not self.ok else "skipped" if self.skipped else "ok"
+
+
+def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out: Path,
+                   recipe_hash: str | None = None) -> Outcome:
+    """Make scene `index` into `out`; each failed attempt retries with a derived sub-seed, then it is recorded."""
+    timer = Timer()
+    catalog = timer.timing_assets(catalog)
+    errors = []
+    for attempt in range(recipe.max_attempts):
+        try:
+            with timer.stage("sample"):
+                spec = sample_scene(recipe, catalog, seed, index, attempt, recipe_hash)
+            with timer.stage("physics"):
+                spec = settle(spec, recipe.physics, catalog)
+            with timer.stage("scene_build"):   # once per worker: every scene of the recipe then shares a kernel
+                kernel_palette.hold(recipe, catalog)
+            sample = render_spec(spec, catalog, timer)
+            with timer.stage("write"):
+                written = write_scene(out, sample)
+            return Outcome(index, True, attempt + 1, timer.seconds, skipped=written is None)
+        except ResourceError as e:   # a missing file stays missing: another draw cannot help
+            errors.append(f"attempt {attempt}: {type(e).__name__}: {e}")
+            return Outcome(index, False, attempt + 1, timer.seconds, error="; ".join(errors))
+        except Exception as e:  # noqa: BLE001 - a failing scene never stops the run; the log keeps why
+            errors.append(f"attempt {attempt}: {type(e).__name__}: {e}")
+            log.debug("scene %d attempt %d failed:\n%s", index, attempt, traceback.format_exc())
+    return Outcome(index, False, recipe.max_attempts, timer.seconds, error="; ".join(errors))
