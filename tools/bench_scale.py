@@ -34,7 +34,7 @@ sys.path.insert(0, sys.argv[1])
 from bench_scale import RECIPE, jit_figures
 from datagen.render import backend
 from datagen.assets import load_catalog
-from datagen.recipe import load_recipe
+from datagen.recipe.models import load_recipe
 backend.activate(None)
 print(json.dumps(jit_figures(load_recipe(RECIPE), load_catalog(), 4)))
 """
@@ -44,7 +44,7 @@ from pathlib import Path
 from datagen.render import backend
 from datagen.assets import load_catalog
 from datagen.run.local import run_local
-from datagen.recipe import load_recipe
+from datagen.recipe.models import load_recipe
 backend.activate(None)
 w, h = (int(v) for v in sys.argv[2].split("x"))
 recipe = load_recipe(sys.argv[1]).with_overrides(spp=64, resolution=(w, h))
