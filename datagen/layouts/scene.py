@@ -3,6 +3,8 @@
 The domain's sampler (tote.py, shelf.py, tabletop.py) is looked up by the recipe's `layout` name (base.py)."""
 from __future__ import annotations
 
+import importlib.metadata
+
 from datagen import __version__
 from datagen.assets import Catalog
 from datagen.layouts.base import domain as layout_domain
@@ -10,16 +12,24 @@ from datagen.layouts.items import fixed_class_parts
 from datagen.layouts.lighting import sample_lights
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import Recipe
-from datagen.spec.models import (
-    MATERIAL_CLASSES,
-    ActiveStereoSpec,
-    FloorSpec,
-    NoiseSpec,
-    RenderSpec,
-    SceneSpec,
-    SensorSpec,
-)
+from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, CameraNoiseSpec, FloorSpec, NoiseSpec,
+                                 RenderSpec, SceneSpec, SensorSpec)
 from datagen.spec.seeding import render_seed, sensor_seed, stream
+
+
+def _denoiser_version() -> str:
+    """The installed OIDN binding's version, recorded in scene.json (pyoidn's 2.5.1.0 is OIDN 2.5.1)."""
+    return importlib.metadata.version("pyoidn")
+
+
+def _camera_noise(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -> CameraNoiseSpec | None:
+    cfg = recipe.camera.sensor_noise
+    if cfg is None:
+        return None
+    rng = stream(dataset_seed, index, "camera_noise", attempt)
+    return CameraNoiseSpec(full_well=float(cfg.full_well.sample(rng)), read_noise=float(cfg.read_noise.sample(rng)),
+                           vignetting=float(cfg.vignetting.sample(rng)), bayer=cfg.bayer,
+                           seed=int(rng.integers(0, 2**31 - 1)))
 
 
 def _sensor(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -> SensorSpec | None:
@@ -56,12 +66,16 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
                           camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
                           integrator=recipe.render.integrator, sampler=recipe.render.sampler,
-                          paired=domain.paired, packaging_mask=domain.packaging_mask),
+                          paired=domain.paired, packaging_mask=domain.packaging_mask,
+                          denoise=recipe.render.denoise, keep_noisy=recipe.render.keep_noisy,
+                          guide_spp=recipe.render.guide_spp,
+                          denoiser_version=_denoiser_version() if recipe.render.denoise == "oidn" else None),
         floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),
         crops=tuple(crops),
         lights=sample_lights(recipe.lighting, lighting), cameras=cameras,
         classes=dataset_classes(catalog),
         sensor=_sensor(recipe, dataset_seed, index, attempt),
+        camera_noise=_camera_noise(recipe, dataset_seed, index, attempt),
     )
 
 

@@ -54,6 +54,12 @@ class RenderCfg(Frozen):
         "auto", description="auto: datagen_path (light through thin sheets) when the scene has any, else path")
     sampler: Literal["independent", "stratified", "multijitter", "ldsampler"] = Field(
         "multijitter", description="measured best at equal time (README, Integrator)")
+    denoise: Literal["oidn", "none"] = Field(
+        "oidn", description="oidn: Intel Open Image Denoise with albedo and normal guides, films with a box pixel "
+                            "filter (a wider one correlates the noise of neighbouring pixels, which the denoiser "
+                            "then keeps as texture); none: the raw path-traced image, Mitsuba's gaussian filter")
+    keep_noisy: bool = Field(False, description="denoising: also write the raw images (rgb_noisy.png, ...)")
+    guide_spp: int = Field(8, gt=0, description="denoising: samples per pixel of the albedo / normal guide pass")
 
     @field_validator("camera_response")
     @classmethod
@@ -82,6 +88,20 @@ class StereoCfg(Frozen):
     baseline: D(lo=0, strict_lo=True) = Constant(value=0.075)     # m
 
 
+class CameraNoiseCfg(Frozen):
+    """The colour camera's noise on the clean image (datagen/render/camera_noise.py). Defaults: an industrial
+    global-shutter colour camera of the IMX264 / IMX250 kind (about 10 ke- full well, 2-3 e- read noise)."""
+
+    full_well: D(lo=0, strict_lo=True) = Uniform(uniform=(6000.0, 12000.0))     # electrons at white
+    read_noise: D(lo=0) = Uniform(uniform=(2.0, 6.0))                          # electrons
+    vignetting: D(lo=0, hi=1) = Uniform(uniform=(0.0, 0.3))                    # share of cos^4 falloff
+    bayer: bool = Field(True, description="RGGB mosaic, then OpenCV's demosaic")
+
+
+def _noise_or_none(value):
+    return None if value == "none" else value
+
+
 class CameraCfg(Frozen):
     resolution: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (256, 256)
     fov_deg: float = Field(55.0, gt=0, lt=180, description="horizontal field of view")
@@ -90,6 +110,8 @@ class CameraCfg(Frozen):
     target_jitter: D(size=3) = Constant(value=(0.0, 0.0, 0.0))
     rig: RigCfg | None = Field(None, description="a multi-view rig (views view0..); replaces the single cam0")
     stereo: StereoCfg | None = Field(None, description="a stereo pair (views left, right) instead of cam0")
+    sensor_noise: Annotated[CameraNoiseCfg | None, BeforeValidator(_noise_or_none)] = Field(
+        CameraNoiseCfg(), description="the colour camera's shot and read noise on the clean image; none: off")
 
     @model_validator(mode="after")
     def _one_kind(self):

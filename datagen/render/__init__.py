@@ -1,5 +1,6 @@
 """The only package that imports mitsuba / drjit: backend choice (backend.py), the scene dict of a spec
 (scene_dict.py) and its BSDFs, emitters and films (materials.py, emitters.py, cie.py), datagen's BSDF plugins
 (bsdfs.py) and integrator (integrator.py), the kernel palette (kernel_palette.py), loading and path tracing
-(load.py), ground-truth ray casts (groundtruth.py), simulated sensor depth (sensor_depth.py) and material
-swatches (swatches.py). Imports the data packages below it; nothing outside `run`, `checks` and `cli` imports it."""
+(load.py), the denoiser's guides and OIDN denoising (guides.py, denoise.py), the colour camera's noise
+(camera_noise.py, numpy only), ground-truth ray casts (groundtruth.py), simulated sensor depth (sensor_depth.py)
+and material swatches (swatches.py). Imports the data packages below it; nothing outside `run`, `checks` and `cli` imports it."""

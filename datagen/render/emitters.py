@@ -56,13 +56,20 @@ def panel_dict(panel: PanelLightSpec) -> dict:
             "emitter": {"type": "area", "radiance": emission_dict(panel.emission)}}
 
 
+def pixel_filter(render: RenderSpec) -> dict:
+    """A box filter for images the denoiser gets: each sample lands in one pixel, so neighbours' noise stays
+    independent (Mitsuba's default gaussian spreads a sample over 4x4 pixels and OIDN keeps the blobs as detail).
+    Mitsuba's default otherwise."""
+    return {"rfilter": {"type": "box"}} if render.denoise == "oidn" else {}
+
+
 def film_dict(render: RenderSpec, width: int, height: int) -> dict:
     """hdrfilm (CIE -> sRGB), or a specfilm with the sensor's red, green and blue sensitivities."""
     if render.camera_response == "cie" or not is_spectral():
-        return {"type": "hdrfilm", "width": width, "height": height, "pixel_format": "rgb"}
+        return {"type": "hdrfilm", "width": width, "height": height, "pixel_format": "rgb", **pixel_filter(render)}
     bands = spectra.camera_bands(render.camera_response)
     # specfilm develops its bands in name order
-    film = {"type": "specfilm", "width": width, "height": height}
+    film = {"type": "specfilm", "width": width, "height": height, **pixel_filter(render)}
     for k, channel in enumerate(("red", "green", "blue")):
         film[f"band{k + 1}_{channel}"] = spectra.mitsuba_spectrum(np.maximum(bands[channel], 0.0))
     return film

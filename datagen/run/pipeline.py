@@ -13,7 +13,8 @@ from datagen.layouts.scene import sample_scene
 from datagen.physics.settle import settle
 from datagen.recipe.models import Recipe
 from datagen.recipe.resources import ResourceError
-from datagen.render import kernel_palette
+from datagen.render import camera_noise, kernel_palette
+from datagen.render.denoise import denoise_views
 from datagen.render.groundtruth import cast
 from datagen.render.load import load, render_views
 from datagen.render.sensor_depth import sensor_depth
@@ -81,6 +82,14 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
             bare = render_views(loaded, loaded.bare)
         else:
             bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
+    noisy = [{} for _ in spec.cameras]
+    if spec.render.denoise == "oidn":
+        with timer.stage("denoise"):
+            images, paired, bare = _denoised(spec, loaded, images, paired, bare, noisy)
+    if spec.camera_noise is not None:
+        with timer.stage("camera_noise"):
+            images, paired, bare = ([None if rgb is None else _camera(spec, k, rgb) for k, rgb in enumerate(views)]
+                                    for views in (images, paired, bare))
     views = []
     for k, (camera, rgb, rgb_nobarrier, rgb_bare) in enumerate(zip(spec.cameras, images, paired, bare)):
         with timer.stage("ground_truth"):
@@ -89,8 +98,35 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         if spec.sensor is not None:
             with timer.stage("sensor_depth"):
                 sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
-        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare))
+        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare, noisy[k]))
     return Sample(spec, tuple(views))
+
+
+def _camera(spec: SceneSpec, k: int, rgb):
+    """View k as the camera records it; every image of one view draws the same noise (pairs stay paired)."""
+    return camera_noise.apply(rgb, spec.render.exposure, spec.cameras[k], spec.camera_noise,
+                              spec.camera_noise.seed + k)
+
+
+def _denoised(spec: SceneSpec, loaded, images, paired, bare, noisy: list[dict]):
+    """The three colour passes denoised, each with the guides of the scene it rendered (a copied pass, made
+    when the scene has no such barrier, is a copy of the denoised one); the raw images go into `noisy`."""
+    passes = {"rgb": (images, loaded.scene), "rgb_nobarrier": (paired, loaded.nobarrier),
+              "rgb_nopackaging": (bare, loaded.bare)}
+    done = {}
+    for name, (views, scene) in passes.items():
+        if views[0] is None:
+            done[name] = views
+            continue
+        if scene is None:      # the pass copies another: rgb_nobarrier of rgb, rgb_nopackaging of rgb_nobarrier
+            source = done["rgb" if name == "rgb_nobarrier" else "rgb_nobarrier"]
+            done[name] = [v.copy() for v in source]
+        else:
+            done[name] = denoise_views(spec, scene, views)
+        if spec.render.keep_noisy:
+            for k, raw in enumerate(views):
+                noisy[k][name] = raw
+    return done["rgb"], done["rgb_nobarrier"], done["rgb_nopackaging"]
 
 
 @dataclass

@@ -18,6 +18,7 @@ CROP_JSON = "crop.json"
 RGB = "rgb.png"                          # sRGB 8-bit, with barriers
 RGB_NOBARRIER = "rgb_nobarrier.png"      # same camera and seed, ignored barriers removed
 RGB_NOPACKAGING = "rgb_nopackaging.png"  # same camera and seed, every barrier removed (hard plastic too)
+NOISY_SUFFIX = "_noisy.png"             # render.keep_noisy: rgb_noisy.png, ... (the images before denoising)
 RGB_EXR = "rgb.exr"                      # linear float RGB, on request
 DEPTH = "depth.exr"                      # float32 planar z (m), ground-truth policy
 DEPTH_FIRST = "depth_first.exr"          # z of the first surface of any kind (scenes with barriers)
@@ -37,6 +38,11 @@ IR_RIGHT = "ir_right.png"
 DEPTH_CHANNEL = "Z"                      # the one channel of every depth EXR
 DISPARITY_CHANNEL = "D"
 NORMAL_CHANNELS = ("X", "Y", "Z")
+
+
+def noisy(stem: str) -> str:
+    """The raw (not denoised) image beside a denoised one: "rgb" -> rgb_noisy.png."""
+    return f"{stem}{NOISY_SUFFIX}"
 
 
 def scene_name(index: int) -> str:

@@ -91,6 +91,8 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
         write_png(vdir / schema.RGB_NOBARRIER, to_srgb8(view.rgb_nobarrier, exposure))
     if view.rgb_nopackaging is not None:
         write_png(vdir / schema.RGB_NOPACKAGING, to_srgb8(view.rgb_nopackaging, exposure))
+    for stem, raw in view.noisy.items():     # render.keep_noisy: the images before denoising
+        write_png(vdir / schema.noisy(stem), to_srgb8(raw, exposure))
     if linear_exr:
         write_rgb_exr(vdir / schema.RGB_EXR, view.rgb)
     write_depth(vdir / schema.DEPTH, view.gt.depth)

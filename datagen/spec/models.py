@@ -201,6 +201,10 @@ class RenderSpec(Spec):
     paired: bool = False            # write rgb_nobarrier / depth_first / barrier_mask even with no barrier
                                     # (shelf, tabletop: every sample of the dataset has the same files)
     packaging_mask: bool = False    # write packaging.png (tabletop)
+    denoise: str = "none"           # oidn (render/denoise.py; films use a box pixel filter) or none
+    denoiser_version: str | None = None   # the OIDN version that denoised (pyoidn's)
+    guide_spp: int = 8              # samples per pixel of the denoiser's albedo / normal pass
+    keep_noisy: bool = False        # also write the raw images beside the denoised ones
 
 
 class ActiveStereoSpec(Spec):
@@ -222,6 +226,16 @@ class NoiseSpec(Spec):
     edge_dropout: float         # probability of dropping a pixel within edge_px of a depth edge
     edge_px: int
     dropout: float              # probability of dropping any pixel
+
+
+class CameraNoiseSpec(Spec):
+    """The colour camera's noise, drawn per scene (datagen/render/camera_noise.py has the model)."""
+
+    full_well: float            # electrons at white (exposure * linear = 1)
+    read_noise: float           # electrons, Gaussian
+    vignetting: float           # 0 none .. 1 full cos^4 falloff
+    bayer: bool                 # RGGB mosaic, then OpenCV's demosaic
+    seed: int
 
 
 class SensorSpec(Spec):
@@ -258,6 +272,7 @@ class SceneSpec(Spec):
     classes: dict[str, dict[str, str]]      # {"semantic": {id: name}, "material": {id: name}}
     physics: PhysicsRecord | None = None
     sensor: SensorSpec | None = None        # sensor-like depth (depth_sensor.exr), off unless the recipe asks
+    camera_noise: CameraNoiseSpec | None = None   # the colour camera's shot / read noise on rgb*.png
 
     @model_validator(mode="after")
     def _consistent(self):

@@ -1,7 +1,7 @@
 """A rendered scene as plain arrays plus its spec: what writers take (they never see renderer state)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -16,6 +16,8 @@ class ViewSample:
     sensor: SensorDepth | None = None   # sensor-like depth, when the spec asks for it
     rgb_nobarrier: np.ndarray | None = None   # same camera and seed, ignored barriers (bands, film) removed
     rgb_nopackaging: np.ndarray | None = None # same camera and seed, all packaging removed, hard plastic too
+    noisy: dict[str, np.ndarray] = field(default_factory=dict)  # denoised scenes with render.keep_noisy: the
+                                                                # raw image of each of rgb / rgb_nobarrier / ...
 
 
 @dataclass(frozen=True)

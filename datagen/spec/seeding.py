@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-STREAMS = ("layout", "physics", "materials", "lighting", "cameras", "render")
+# appended only: a stream's index is in its spawn key, so a new name leaves every earlier stream as it was
+STREAMS = ("layout", "physics", "materials", "lighting", "cameras", "render", "camera_noise")
 
 
 def scene_sequence(dataset_seed: int, scene_index: int) -> np.random.SeedSequence:

@@ -119,7 +119,11 @@ def test_rendered_stereo_pair_matches_ground_truth_disparity(backend, catalog):
     while material.texture is None:
         material = sample_family(load_family("diffuse"), rng, variant="matte")
     wall = box(1, (0, 0.3, 0.5), (3, 0.1, 2)).model_copy(update={"material": material})
-    sample = render_spec(analytic_spec(cams, [wall], spp=16, light=True), catalog)
+    spec = analytic_spec(cams, [wall], spp=16, light=True)
+    # the raw gaussian-filtered render: SGBM's sub-pixel fit locks onto integers on sharper (box-filtered) images,
+    # +0.275 px on this wall raw or denoised alike (test_denoise.py checks that denoising moves no disparity)
+    spec = spec.model_copy(update={"render": spec.render.model_copy(update={"denoise": "none"}), "camera_noise": None})
+    sample = render_spec(spec, catalog)
     left, right = (np.ascontiguousarray(to_srgb8(v.rgb, 1.0)[..., ::-1]) for v in sample.views)
     sgbm = cv2.StereoSGBM_create(minDisparity=0, numDisparities=32, blockSize=5, P1=600, P2=2400,
                                  mode=cv2.STEREO_SGBM_MODE_SGBM_3WAY)

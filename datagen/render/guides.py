@@ -1,0 +1,94 @@
+"""Denoiser guides: the albedo and shading normal of the first surface a camera ray meets that is not purely
+specular, seen through glass and thin sheets (the denoiser's advice for delta surfaces), in a cheap pass of
+their own.
+
+`datagen_guides` follows each camera ray through delta surfaces (smooth glass, thin sheets, mirrors), choosing
+reflection or transmission as their BSDF samples it and tinting by its weight, and records at the first
+surface with a diffuse or glossy lobe its diffuse reflectance (linear sRGB) and its world-space shading normal.
+Rays that leave the scene record 0 for both (the denoiser reads a zero normal as "no surface"). It casts no
+shadow rays, so at a few samples per pixel it costs a small share of the colour pass. The pass renders through
+hdrfilm sensors made for it: Mitsuba's specfilm (a camera response) cannot carry a Python integrator's AOVs.
+"""
+from __future__ import annotations
+
+# module-level names: @dr.syntax rewrites the methods below and resolves names in this module's globals
+import drjit as dr
+import mitsuba as mi
+import numpy as np
+
+NAME = "datagen_guides"
+AOVS = ("albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z")
+# linear sRGB of the equal-energy spectrum is XYZ_to_sRGB . (1, 1, 1) = (1.2048, 0.9484, 0.9087): its inverse
+EQUAL_ENERGY_BALANCE = (1 / 1.2048, 1 / 0.9484, 1 / 0.9087)
+MAX_DELTA_BOUNCES = 8   # glass items are two interfaces, sheets one: 8 sees through a few of each
+
+
+def _make_class():
+    class GuideIntegrator(mi.SamplingIntegrator):
+        def __init__(self, props):
+            super().__init__(props)
+
+        @dr.syntax
+        def sample(self, scene, sampler, ray, medium=None, active=True):
+            ctx = mi.BSDFContext()
+            ray = mi.Ray3f(ray)
+            tint = mi.Spectrum(1.0)
+            albedo = mi.Color3f(0.0)
+            normal = mi.Vector3f(0.0)
+            bounces = mi.UInt32(0)
+            active = mi.Bool(active)
+            while active:
+                si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=(bounces == 0), active=active)
+                hit = active & si.is_valid()
+                bsdf = si.bsdf(ray)
+                bs, weight = bsdf.sample(ctx, si, sampler.next_1d(hit), sampler.next_2d(hit), hit)
+                delta = ~mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
+                record = hit & (~delta | (bounces + 1 >= MAX_DELTA_BOUNCES))
+                if record:
+                    # a BSDF sample's weight (f cos / pdf) estimates the surface's directional albedo, diffuse
+                    # and glossy lobes alike: exact for a diffuse texture, averaged over samples for the rest
+                    reflectance = mi.unpolarized_spectrum(tint * weight)
+                    if dr.hint(mi.is_spectral, mode="scalar"):
+                        # one-sample colour of the spectrum (weight 1 / pdf of the sensor's wavelengths), white-
+                        # balanced so that a constant reflectance of 1 reads (1, 1, 1)
+                        pdf = mi.pdf_rgb_spectrum(ray.wavelengths)
+                        weighted = reflectance * dr.select(pdf > 0, dr.rcp(pdf), 0.0)
+                        albedo = mi.spectrum_to_srgb(weighted, ray.wavelengths, record) * mi.Color3f(*EQUAL_ENERGY_BALANCE)
+                    else:
+                        albedo = mi.Color3f(reflectance)
+                    normal = mi.Vector3f(si.sh_frame.n)
+                tint *= weight
+                ray = si.spawn_ray(si.to_world(bs.wo))
+                bounces += 1
+                active = hit & ~record & (dr.max(mi.unpolarized_spectrum(tint)) > 0)
+            albedo = dr.clip(albedo, 0.0, 1.0)
+            return mi.Spectrum(0.0), mi.Bool(True), [albedo.x, albedo.y, albedo.z, normal.x, normal.y, normal.z]
+
+        def aov_names(self):
+            return list(AOVS)
+
+        def to_string(self):
+            return "GuideIntegrator[]"
+
+    return GuideIntegrator
+
+
+_registered: set[str] = set()   # variants this process has registered the plugin for
+
+
+def register() -> str:
+    """Register `datagen_guides` for the active variant (once per variant); returns its name."""
+    variant = mi.variant()
+    if variant not in _registered:
+        cls = _make_class()
+        mi.register_integrator(NAME, lambda props: cls(props))
+        _registered.add(variant)
+    return NAME
+
+
+def render_guides(scene, sensor, spp: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(albedo, normal) of one sensor's film, H x W x 3 float32 each; `sensor` must have an hdrfilm."""
+    integrator = mi.load_dict({"type": register()})
+    image = np.array(mi.render(scene, sensor=sensor, integrator=integrator, spp=spp, seed=seed), dtype=np.float32)
+    # hdrfilm's rgb channels (the integrator's zero radiance) come first, then the AOVs in order
+    return np.ascontiguousarray(image[..., 3:6]), np.ascontiguousarray(image[..., 6:9])
