@@ -16,6 +16,8 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
+from datagen.render.integrator import register_once
+
 NAME = "datagen_guides"
 AOVS = ("albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z")
 # linear sRGB of the equal-energy spectrum is XYZ_to_sRGB . (1, 1, 1) = (1.2048, 0.9484, 0.9087): its inverse
@@ -73,17 +75,9 @@ def _make_class():
     return GuideIntegrator
 
 
-_registered: set[str] = set()   # variants this process has registered the plugin for
-
-
 def register() -> str:
     """Register `datagen_guides` for the active variant (once per variant); returns its name."""
-    variant = mi.variant()
-    if variant not in _registered:
-        cls = _make_class()
-        mi.register_integrator(NAME, lambda props: cls(props))
-        _registered.add(variant)
-    return NAME
+    return register_once(NAME, _make_class)
 
 
 def render_guides(scene, sensor, spp: int, seed: int) -> tuple[np.ndarray, np.ndarray]:

@@ -127,14 +127,20 @@ def _make_class():
     return ThinBarrierPathIntegrator
 
 
+def register_once(name: str, make_class) -> str:
+    """Register the integrator class `make_class()` builds as `name` for the active variant, once per process and
+    variant (the class is built only then: its Mitsuba base exists once a variant is active); returns `name`."""
+    key = (name, mi.variant())
+    if key not in _registered:
+        cls = make_class()
+        mi.register_integrator(name, lambda props: cls(props))
+        _registered.add(key)
+    return name
+
+
 def register() -> str:
     """Register `datagen_path` with Mitsuba for the active variant (once per variant); returns its name."""
-    variant = mi.variant()
-    if variant not in _registered:
-        cls = _make_class()
-        mi.register_integrator(NAME, lambda props: cls(props))
-        _registered.add(variant)
-    return NAME
+    return register_once(NAME, _make_class)
 
 
-_registered: set[str] = set()   # variants this process has registered the plugin for
+_registered: set[tuple[str, str]] = set()   # (integrator, variant) pairs this process has registered
