@@ -66,7 +66,8 @@ def apply(linear: np.ndarray, exposure: float, camera: CameraSpec, noise: Camera
         x = x * vignetting(camera, noise.vignetting)[..., None]
     signal = _bayer(x) if noise.bayer else x
     electrons = np.minimum(signal * noise.full_well, noise.full_well)
-    raw = _shot(electrons, rng.standard_normal(electrons.shape)) + noise.read_noise * rng.standard_normal(electrons.shape)
+    shot = _shot(electrons, rng.standard_normal(electrons.shape))      # drawn first, then the read noise
+    raw = shot + noise.read_noise * rng.standard_normal(electrons.shape)
     y = np.clip(raw / noise.full_well, 0.0, 1.0)
     if noise.bayer:
         y = _demosaic(y)

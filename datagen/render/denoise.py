@@ -46,7 +46,8 @@ def denoise(color: np.ndarray, albedo: np.ndarray, normal: np.ndarray) -> np.nda
     pad = min(PAD, color.shape[0] - 1, color.shape[1] - 1)
 
     def padded(image):
-        return np.ascontiguousarray(np.pad(image, ((pad, pad), (pad, pad), (0, 0)), mode="reflect"), dtype=np.float32)
+        mirrored = np.pad(image, ((pad, pad), (pad, pad), (0, 0)), mode="reflect")
+        return np.ascontiguousarray(mirrored, dtype=np.float32)
 
     clean = pyoidn.denoise(padded(color), padded(albedo), padded(normal), hdr=True, quality=QUALITY)
     return np.maximum(clean[pad:pad + color.shape[0], pad:pad + color.shape[1]], 0.0)

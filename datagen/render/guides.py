@@ -55,7 +55,8 @@ def _make_class():
                         # balanced so that a constant reflectance of 1 reads (1, 1, 1)
                         pdf = mi.pdf_rgb_spectrum(ray.wavelengths)
                         weighted = reflectance * dr.select(pdf > 0, dr.rcp(pdf), 0.0)
-                        albedo = mi.spectrum_to_srgb(weighted, ray.wavelengths, record) * mi.Color3f(*EQUAL_ENERGY_BALANCE)
+                        balance = mi.Color3f(*EQUAL_ENERGY_BALANCE)
+                        albedo = mi.spectrum_to_srgb(weighted, ray.wavelengths, record) * balance
                     else:
                         albedo = mi.Color3f(reflectance)
                     normal = mi.Vector3f(si.sh_frame.n)

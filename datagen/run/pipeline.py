@@ -88,8 +88,7 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
             images, paired, bare = _denoised(spec, loaded, images, paired, bare, noisy)
     if spec.camera_noise is not None:
         with timer.stage("camera_noise"):
-            images, paired, bare = ([None if rgb is None else _camera(spec, k, rgb) for k, rgb in enumerate(views)]
-                                    for views in (images, paired, bare))
+            images, paired, bare = (_camera_views(spec, views) for views in (images, paired, bare))
     views = []
     for k, (camera, rgb, rgb_nobarrier, rgb_bare) in enumerate(zip(spec.cameras, images, paired, bare)):
         with timer.stage("ground_truth"):
@@ -102,10 +101,12 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
     return Sample(spec, tuple(views))
 
 
-def _camera(spec: SceneSpec, k: int, rgb):
-    """View k as the camera records it; every image of one view draws the same noise (pairs stay paired)."""
-    return camera_noise.apply(rgb, spec.render.exposure, spec.cameras[k], spec.camera_noise,
-                              spec.camera_noise.seed + k)
+def _camera_views(spec: SceneSpec, views: list):
+    """Each view's image as the camera records it (None stays None); every image of view k draws the same
+    noise, seed + k, so pairs with and without barriers stay paired."""
+    noise = spec.camera_noise
+    return [None if rgb is None else camera_noise.apply(rgb, spec.render.exposure, camera, noise, noise.seed + k)
+            for k, (camera, rgb) in enumerate(zip(spec.cameras, views))]
 
 
 def _denoised(spec: SceneSpec, loaded, images, paired, bare, noisy: list[dict]):
