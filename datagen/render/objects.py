@@ -17,6 +17,10 @@ import numpy as np
 
 MESH = "mesh"
 MESH_BUFFERS = ("vertex_positions", "vertex_normals", "faces", "vertex_texcoords")
+# Dr.Jit reads a numpy buffer in place and compiles a packet gather (two uv floats at once) only when its address
+# is a multiple of the vector width (32 bytes on AVX2), else separate gathers: the same mesh would get other
+# kernel code depending on where malloc put its array, and a later scene would recompile the path tracer
+BUFFER_ALIGNMENT = 64
 
 
 def transform(steps: list) -> "mi.ScalarTransform4f":
@@ -57,11 +61,20 @@ def mesh(node: dict):
     # the buffers' own types: flat JIT arrays on llvm/cuda, dr.scalar.ArrayX* on scalar variants
     for key in MESH_BUFFERS:
         if key in node:
-            params[key] = type(params[key])(node[key].ravel())
+            params[key] = type(params[key])(aligned(node[key].ravel()))
     params.update()
     if "vertex_color" in node:
         result.add_attribute("vertex_color", 3, node["vertex_color"].ravel().tolist())
     return result
+
+
+def aligned(array: np.ndarray) -> np.ndarray:
+    """A contiguous copy of a 1-D array whose data starts on a BUFFER_ALIGNMENT-byte boundary."""
+    raw = np.empty(array.nbytes + BUFFER_ALIGNMENT, dtype=np.uint8)
+    start = -raw.ctypes.data % BUFFER_ALIGNMENT
+    out = raw[start:start + array.nbytes].view(array.dtype)
+    out[:] = array
+    return out
 
 
 def to_objects(node, key: str | None = None):
