@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from datagen.geometry.cameras import backproject, invert_rigid, sample_depth
+from datagen.checks.covisible import Covisible, covisible
+from datagen.geometry.cameras import invert_rigid
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
@@ -54,6 +55,13 @@ class _Scene:
         self.findings: list[Finding] = []
         self.spec: SceneSpec | None = None
         self.views: dict[str, dict] = {}
+        self._pairs: dict[tuple[str, str], Covisible] = {}
+
+    def pairs(self, vi: str, vj: str) -> Covisible:
+        """View vi's pixels in view vj (covisible.py), made once per ordered pair of views."""
+        if (vi, vj) not in self._pairs:
+            self._pairs[(vi, vj)] = covisible(self.views[vi], self.views[vj])
+        return self._pairs[(vi, vj)]
 
     def fail(self, view, check, message):
         self.findings.append(Finding(self.name, view, check, message))
@@ -197,34 +205,15 @@ def check_ids(scene: _Scene) -> None:
                 scene.fail(v, "ids", f"instance {iid}: material classes disagree with scene.json ({obj.material_class})")
 
 
-def _backproject(d, max_points: int):
-    points, v, u = backproject(d["depth"], d["K"], d["w2c"], max_points)
-    c2w = invert_rigid(d["w2c"])
-    n_world = d["normal"][v, u].astype(np.float64) @ c2w[:3, :3].T if d["normal"] is not None else None
-    ids = d["instance"][v, u] if d["instance"] is not None else np.zeros(len(v), dtype=np.uint16)
-    return points, n_world, ids
-
-
-def reprojection_errors(di, dj, max_points: int = 40000, with_ids: bool = False):
-    """|dz| of view i's surface points in view j where j sees the same surface: inside, nearest pixel within
-    2 % in depth and facing the same way (so two faces of a thin wall are never taken for one surface); with
-    with_ids also the instance id of each point."""
-    points, normals, ids = _backproject(di, max_points)      # a fixed sample keeps large views fast
-    cam = points @ dj["w2c"][:3, :3].T + dj["w2c"][:3, 3]
-    K = dj["K"]
-    z = cam[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x, y = K[0, 0] * cam[:, 0] / z + K[0, 2], K[1, 1] * cam[:, 1] / z + K[1, 2]
-    h, w = dj["depth"].shape
-    inside = (z > 0) & (x >= 0) & (x < w - 1) & (y >= 0) & (y < h - 1)
-    x, y, z = x[inside], y[inside], z[inside]
-    zj, smooth = sample_depth(dj["depth"], x, y)
-    same = smooth & (np.abs(zj - z) < 0.02 * z)
-    if normals is not None and dj["normal"] is not None:
-        nj = dj["normal"][np.round(y).astype(int), np.round(x).astype(int)].astype(np.float64) @ invert_rigid(dj["w2c"])[:3, :3].T
-        same &= (normals[inside] * nj).sum(1) > 0.5
-    errors = np.abs(zj - z)[same]
-    return (errors, ids[inside][same]) if with_ids else errors
+def reprojection_errors(di, dj, max_points: int = 40000, with_ids: bool = False, pairs: Covisible | None = None):
+    """|dz| of view i's surface points in view j where j sees the same surface (covisible.py); with with_ids also
+    the instance id of each point. `pairs`: the correspondences, when already made."""
+    pairs = covisible(di, dj, max_points) if pairs is None else pairs
+    errors = np.abs(pairs.zj - pairs.z)[pairs.same]
+    if not with_ids:
+        return errors
+    ids = di["instance"][pairs.v, pairs.u] if di["instance"] is not None else np.zeros(len(pairs.v), np.uint16)
+    return errors, ids[pairs.same]
 
 
 def check_multiview(scene: _Scene) -> None:
@@ -235,7 +224,7 @@ def check_multiview(scene: _Scene) -> None:
         for vj, dj in views:
             if vi == vj:
                 continue
-            errors, ids = reprojection_errors(di, dj, with_ids=True)
+            errors, ids = reprojection_errors(di, dj, with_ids=True, pairs=scene.pairs(vi, vj))
             if len(errors) >= 200 and np.median(errors) > MV_MEDIAN_MAX:
                 scene.fail(vi, "multiview", f"into {vj}: median reprojection |dz| {np.median(errors):.4f} m over "
                                             f"{len(errors)} co-visible pixels (> {MV_MEDIAN_MAX} m)")
