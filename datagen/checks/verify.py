@@ -3,8 +3,9 @@
 Each check returns findings (scene, view, check, message); no findings means the scene passed. The checks:
 files and dtypes, camera.json vs scene.json, depth (finite, >= 0, in range), normals, depth_back and
 object_depth, depth vs depth_first vs barrier_mask, ids in the masks vs scene.json, stereo disparity and
-left/right consistency, cross-view reprojection, with/without-barrier RGB outside the barrier, and objects at
-rest (re-simulated from the recorded poses) inside their container when the scene required it.
+left/right consistency, cross-view reprojection, instance ids across views, with/without-barrier RGB outside the
+barrier, and objects at rest (re-simulated from the recorded poses) inside their container when the scene required
+it.
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from datagen.checks.covisible import Covisible, covisible
+from datagen.checks.crossview import crossview_problems, id_agreement
 from datagen.geometry.cameras import invert_rigid
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
 from datagen.scene_dir import schema
@@ -58,7 +60,7 @@ class _Scene:
         self._pairs: dict[tuple[str, str], Covisible] = {}
 
     def pairs(self, vi: str, vj: str) -> Covisible:
-        """View vi's pixels in view vj (covisible.py), made once per ordered pair of views."""
+        """View vi's pixels in view vj (covisible.py), made once for the depth and the id checks across views."""
         if (vi, vj) not in self._pairs:
             self._pairs[(vi, vj)] = covisible(self.views[vi], self.views[vj])
         return self._pairs[(vi, vj)]
@@ -238,6 +240,17 @@ def check_multiview(scene: _Scene) -> None:
                     break
 
 
+def check_crossview(scene: _Scene) -> None:
+    """Every ordered pair of views (stereo pairs, multi-view sets): instance ids agree where both see a surface."""
+    views = [(v, d) for v, d in scene.views.items() if d["depth"] is not None and d["instance"] is not None]
+    for vi, di in views:
+        for vj, dj in views:
+            if vi != vj:
+                agreement = id_agreement(scene.pairs(vi, vj), di["instance"], dj["instance"], dj["depth"])
+                for message in crossview_problems(vj, agreement):
+                    scene.fail(vi, "crossview", message)
+
+
 def check_stereo(scene: _Scene) -> None:
     for v, d in scene.views.items():
         cam = d["camera"]
@@ -316,7 +329,7 @@ def verify_scene(path: Path, catalog=None) -> list[Finding]:
     if not (scene.path / schema.SCENE_JSON).is_file():
         return [Finding(scene.name, None, "files", "scene.json is missing")]
     if _load(scene):
-        for check in (check_depth, check_ids, check_multiview, check_stereo, check_barrier_pair):
+        for check in (check_depth, check_ids, check_multiview, check_crossview, check_stereo, check_barrier_pair):
             check(scene)
         if catalog is not None:
             try:
