@@ -4,8 +4,8 @@ Each check returns findings (scene, view, check, message); no findings means the
 files and dtypes, camera.json vs scene.json, depth (finite, >= 0, in range), normals, depth_back and
 object_depth, depth vs depth_first vs barrier_mask, ids in the masks vs scene.json, stereo disparity and
 left/right consistency, cross-view reprojection, instance ids across views, with/without-barrier RGB outside the
-barrier, and objects at rest (re-simulated from the recorded poses) inside their container when the scene required
-it.
+barrier, a sample of pixels re-cast against the scene rebuilt from scene.json, and objects at rest (re-simulated
+from the recorded poses) inside their container when the scene required it.
 """
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ from pydantic import ValidationError
 
 from datagen.checks.covisible import Covisible, covisible
 from datagen.checks.crossview import crossview_problems, id_agreement
+from datagen.checks.recast import recast_problems, sample_pixels
 from datagen.geometry.cameras import invert_rigid
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
 from datagen.scene_dir import schema
@@ -251,6 +252,24 @@ def check_crossview(scene: _Scene) -> None:
                     scene.fail(vi, "crossview", message)
 
 
+def check_recast(scene: _Scene, recaster) -> None:
+    """A seeded sample of every view's pixels cast again against the scene rebuilt from scene.json (recast.py);
+    `recaster`: spec -> (view index, rows, cols) -> cast values, from render/recast.py via the caller."""
+    spec = scene.spec
+    try:
+        cast_view = recaster(spec)
+    except Exception as e:   # noqa: BLE001 - e.g. an asset missing from this machine's library
+        scene.fail(None, "recast", f"cannot rebuild the scene: {type(e).__name__}: {e}")
+        return
+    for k, camera in enumerate(spec.cameras):
+        written = scene.views.get(camera.name)
+        if written is None:
+            continue
+        rows, cols = sample_pixels(written["instance"], camera.height, camera.width, spec.scene_index, k)
+        for message in recast_problems(written, cast_view(k, rows, cols), rows, cols):
+            scene.fail(camera.name, "recast", message)
+
+
 def check_stereo(scene: _Scene) -> None:
     for v, d in scene.views.items():
         cam = d["camera"]
@@ -324,13 +343,17 @@ def check_physics(scene: _Scene, catalog) -> None:
             scene.fail(None, "physics", f"items {outside} are outside their tote or compartment")
 
 
-def verify_scene(path: Path, catalog=None) -> list[Finding]:
+def verify_scene(path: Path, catalog=None, recaster=None) -> list[Finding]:
+    """Every check of one scene folder; physics with a `catalog`, the re-cast check with a `recaster`
+    (render.recast.scene_recaster(catalog), with a Mitsuba variant active)."""
     scene = _Scene(Path(path))
     if not (scene.path / schema.SCENE_JSON).is_file():
         return [Finding(scene.name, None, "files", "scene.json is missing")]
     if _load(scene):
         for check in (check_depth, check_ids, check_multiview, check_crossview, check_stereo, check_barrier_pair):
             check(scene)
+        if recaster is not None:
+            check_recast(scene, recaster)
         if catalog is not None:
             try:
                 check_physics(scene, catalog)

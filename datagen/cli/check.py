@@ -10,23 +10,32 @@ from datagen.assets import load_catalog
 from datagen.checks.preview import write_previews
 from datagen.checks.stats import write_stats
 from datagen.checks.verify import scene_dirs, verify_scene
-from datagen.cli.options import LIBRARY_OPTION
+from datagen.cli.options import LIBRARY_OPTION, setup_backend
+from datagen.render.recast import scene_recaster
 
 
 @click.command()
 @click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--no-physics", is_flag=True, help="skip re-simulating the recorded poses (needs the scenes' assets)")
+@click.option("--no-recast", is_flag=True,
+              help="skip re-casting a sample of pixels against the scene rebuilt from scene.json (needs Mitsuba "
+                   "and the scenes' assets)")
+@click.option("--variant", default=None, help="Mitsuba variant for the re-cast (default: cuda, else llvm, else scalar)")
 @LIBRARY_OPTION
-def verify(directory, no_physics, library):
+def verify(directory, no_physics, no_recast, variant, library):
     """Check every scene of DIRECTORY; print each failure; exit 1 if any scene fails."""
 
     scenes = scene_dirs(directory)
     if not scenes:
         raise click.ClickException(f"{directory}: no scene directories (scenes/NNNNNN/)")
-    catalog = None if no_physics else load_catalog(library)
+    catalog = None if no_physics and no_recast else load_catalog(library)
+    recaster = None
+    if not no_recast:
+        setup_backend(variant)
+        recaster = scene_recaster(catalog)
     failed, t0 = 0, time.perf_counter()
     for scene in scenes:
-        findings = verify_scene(scene, catalog)
+        findings = verify_scene(scene, None if no_physics else catalog, recaster)
         failed += bool(findings)
         for finding in findings:
             click.echo(str(finding))

@@ -2,5 +2,7 @@
 (scene_dict.py) and its BSDFs, emitters and films (materials.py, emitters.py, cie.py), datagen's BSDF plugins
 (bsdfs.py) and integrator (integrator.py), the kernel palette (kernel_palette.py), loading and path tracing
 (load.py), the denoiser's guides and OIDN denoising (guides.py, denoise.py), the colour camera's noise
-(camera_noise.py, numpy only), ground-truth ray casts (groundtruth.py), simulated sensor depth (sensor_depth.py)
-and material swatches (swatches.py). Imports the data packages below it; nothing outside `run`, `checks` and `cli` imports it."""
+(camera_noise.py, numpy only), ground-truth ray casts (groundtruth.py) and their re-cast of a written scene for
+`datagen verify` (recast.py), simulated sensor depth (sensor_depth.py) and material swatches (swatches.py).
+Imports the data packages below it; nothing outside `run` and `cli` imports it (`checks` gets the re-cast from
+its caller)."""

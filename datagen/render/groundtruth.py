@@ -165,6 +165,32 @@ def first_surface(loaded: LoadedScene, origin, directions, forward, depth: np.nd
     return np.where(mask, z, depth), mask, packaging
 
 
+def _truth_surface(loaded: LoadedScene, origin, directions, forward):
+    """The `depth` surface of each ray, from the scene less its ignored barriers: (hits, label table, valid,
+    planar depth with 0 where nothing is hit, (instance, semantic, material) per ray)."""
+    scene = loaded.truth_scene
+    hits = intersect(scene, origin, directions)
+    table = label_table(loaded, scene)
+    labels = table[np.where(hits.valid, hits.shape, len(table) - 1)]
+    z = (hits.points - origin) @ forward
+    valid = hits.valid & (z > 0)
+    return hits, table, valid, np.where(valid, z, 0.0), labels
+
+
+def cast_pixels(loaded: LoadedScene, camera: CameraSpec, rows: np.ndarray, cols: np.ndarray) -> dict[str, np.ndarray]:
+    """`depth`, `instance`, `semantic` and `material` of a view's chosen pixels (flat), cast exactly as `cast` casts
+    them: the rays are taken from the whole view's grid, since a matrix product over fewer rows may round a
+    direction differently, and a grazing ray could then hit another surface."""
+    K = np.asarray(camera.K)
+    w2c = np.asarray(camera.world_to_camera)
+    origin, directions = pixel_rays(K, w2c, camera.width, camera.height)
+    picked = directions[np.asarray(rows) * camera.width + np.asarray(cols)]
+    _, _, valid, depth, labels = _truth_surface(loaded, origin, picked, w2c[2, :3])
+    return {"depth": depth.astype(np.float32), "instance": np.where(valid, labels[:, 0], 0).astype(np.uint16),
+            "semantic": np.where(valid, labels[:, 1], 0).astype(np.uint16),
+            "material": np.where(valid, labels[:, 2], 0).astype(np.uint8)}
+
+
 def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> GroundTruth:
     """Ground truth of one view: `depth` and the labels from the scene less its ignored barriers (docs/scene-format.md's
     policy), depth_first and barrier_mask from the full scene, disparity for stereo views."""
@@ -172,17 +198,8 @@ def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> G
     K = np.asarray(camera.K)
     w2c = np.asarray(camera.world_to_camera)
     origin, directions = pixel_rays(K, w2c, W, H)
-    scene = loaded.truth_scene
-    hits = intersect(scene, origin, directions)
-
-    table = label_table(loaded, scene)
-    rows = np.where(hits.valid, hits.shape, len(table) - 1)
-    labels = table[rows]
-
     forward = w2c[2, :3]
-    z = (hits.points - origin) @ forward
-    valid = hits.valid & (z > 0)
-    depth = np.where(valid, z, 0.0)
+    hits, table, valid, depth, labels = _truth_surface(loaded, origin, directions, forward)
     n_cam = hits.normals @ w2c[:3, :3].T
     n_cam /= np.maximum(np.linalg.norm(n_cam, axis=1, keepdims=True), 1e-12)
     p_cam = (hits.points - origin) @ w2c[:3, :3].T
@@ -193,7 +210,7 @@ def cast(loaded: LoadedScene, camera: CameraSpec, depth_back: bool = False) -> G
         instance_of = table[:, 0].copy()     # shape index -> instance; the last row (index -1) is "no hit"
         instance_of[-1] = -1
         back = exit_depth(loaded, instance_of, origin, directions, hits, forward)
-        back = np.where(valid, np.maximum(back, z), 0.0).astype(np.float32).reshape(H, W)
+        back = np.where(valid, np.maximum(back, depth), 0.0).astype(np.float32).reshape(H, W)
     first = mask = packaging = None
     if loaded.spec.barriers or loaded.spec.render.paired:
         first, mask, packaging = first_surface(loaded, origin, directions, forward, depth)

@@ -14,6 +14,7 @@ from datagen.checks.verify import verify_scene
 from datagen.cli.main import main
 from datagen.recipe.models import load_recipe
 from datagen.recipe.resources import resolve
+from datagen.render.recast import scene_recaster
 from datagen.run.local import run_local
 from datagen.scene_dir.writer import scene_dir
 
@@ -63,7 +64,8 @@ def rendered(backend, catalog, scans_catalog, tmp_path_factory):
 @pytest.mark.smoke
 @pytest.mark.parametrize("path", RECIPES, ids=[p.stem for p in RECIPES])
 def test_recipe_renders_and_passes_verify(path, rendered):
-    findings = verify_scene(*rendered(path))
+    scene, drawn_from = rendered(path)
+    findings = verify_scene(scene, drawn_from, scene_recaster(drawn_from))   # what `datagen verify` runs
     assert not findings, "\n".join(map(str, findings))
 
 

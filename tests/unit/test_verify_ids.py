@@ -1,9 +1,10 @@
 """verify's id checks without a renderer: cross-view id agreement on two cameras over an analytic floor split into
-two instances."""
+two instances, and the re-cast check's pixel sample and comparison against made-up cast values."""
 import numpy as np
 
 from datagen.checks.covisible import covisible
 from datagen.checks.crossview import CROSSVIEW_AGREE, crossview_problems, id_agreement
+from datagen.checks.recast import RECAST_MIN_PIXELS, RECAST_PER_ID, recast_problems, sample_pixels
 from datagen.geometry.cameras import intrinsics, look_at, pixel_rays
 
 W, H = 64, 48
@@ -59,3 +60,31 @@ def test_two_small_instances_swapped_are_caught_where_the_pooled_share_is_not():
                      crossview_problems("left", agreement(right, swapped))):
         assert len(problems) == 1 and "agree on" not in problems[0], "the pooled share stays above the bar"
         assert "has the same id there on 0.0 % of its" in problems[0]
+
+
+def test_the_pixel_sample_is_seeded_and_holds_every_id():
+    instance = np.zeros((H, W), dtype=np.uint16)
+    instance[5, 7] = 9                                    # one pixel of a tiny item
+    instance[10:12, 10:12] = 4
+    rows, cols = sample_pixels(instance, H, W, scene_index=3, view_index=1)
+    again = sample_pixels(instance, H, W, scene_index=3, view_index=1)
+    assert np.array_equal(rows, again[0]) and np.array_equal(cols, again[1])
+    assert not np.array_equal(rows, sample_pixels(instance, H, W, 3, 2)[0]), "each view draws its own pixels"
+    assert RECAST_MIN_PIXELS <= len(rows) <= RECAST_MIN_PIXELS + 3 * RECAST_PER_ID
+    assert len(set(zip(rows.tolist(), cols.tolist()))) == len(rows)
+    assert (instance[rows, cols] == 9).sum() == 1 and (instance[rows, cols] == 4).sum() == 4
+
+
+def test_recast_names_what_differs():
+    written = {"depth": np.full((H, W), 0.5, np.float32), "instance": np.ones((H, W), np.uint16),
+               "semantic": np.full((H, W), 4, np.uint16), "material": np.ones((H, W), np.uint8)}
+    rows, cols = sample_pixels(written["instance"], H, W, 0, 0)
+    cast = {key: written[key][rows, cols].copy() for key in written}
+    assert recast_problems(written, cast, rows, cols) == []
+    cast["depth"][:3] += 5e-6                           # float rounding of another variant: allowed
+    assert recast_problems(written, cast, rows, cols) == []
+    cast["depth"][:3] += 0.01
+    cast["semantic"][5] = 7
+    problems = recast_problems(written, cast, rows, cols)
+    assert problems[0].startswith(f"depth differs at 3 of {len(rows)} re-cast pixels")
+    assert problems[1].startswith(f"semantic differs at 1 of {len(rows)} re-cast pixels") and "4 in the file, 7 re-cast" in problems[1]
