@@ -1,5 +1,5 @@
 """Ground-truth extras (depth_back, sensor-like depth, point clouds, stats) and `datagen verify`, which passes on
-fresh data and names the failure on deliberately corrupted copies."""
+fresh data (single view, six views, a stereo shelf) and names the failure on deliberately corrupted copies."""
 import json
 import shutil
 import subprocess
@@ -39,7 +39,8 @@ def datasets(backend, catalog, tmp_path_factory):
     root = tmp_path_factory.mktemp("verify")
     tote = recipe("tote", render={"depth_back": True}, sensor_depth={"noise": {}})
     mvs = recipe("tote_mvs")
-    for name, r in (("tote", tote), ("mvs", mvs)):
+    shelf = recipe("shelf", camera={"resolution": [64, 48]})     # a stereo pair; two static shelf parts
+    for name, r in (("tote", tote), ("mvs", mvs), ("shelf", shelf)):
         outcomes = run_local(r, catalog, 0, [0, 1], root / name, {}, progress=False)
         assert all(o.ok for o in outcomes), [o.error for o in outcomes]
     return root
@@ -132,7 +133,7 @@ def test_noise_model_follows_its_parameters():
 
 
 def test_verify_passes_on_fresh_data_of_every_kind(datasets):
-    for name in ("tote", "mvs"):
+    for name in ("tote", "mvs", "shelf"):
         done = verify(datasets / name)
         assert done.returncode == 0, done.stdout + done.stderr
         assert "2 scene(s) verified, 0 failed" in done.stdout
@@ -153,6 +154,47 @@ def test_verify_catches_swapped_masks(datasets, tmp_path):
     write_png(scene / "cam0" / "semantic.png", inst)
     done = verify(tmp_path / "tote", "--no-physics")
     assert done.returncode == 1 and "FAIL 000000/cam0 ids:" in done.stdout, done.stdout
+
+
+def test_verify_catches_two_shelf_parts_swapped_in_one_view(datasets, tmp_path):
+    """The shelf's two static parts share class and material: swapping their ids in one view keeps every per-view
+    rule, and only the checks against the other view and against the geometry see it."""
+    scene = copy(datasets, "shelf", tmp_path)
+    spec = json.loads((scene / "scene.json").read_text())
+    parts = [o["instance_id"] for o in spec["objects"] if o["category"] == "shelf"]
+    inst = read_png(scene / "left" / "instance.png")
+    a, b = sorted(parts, key=lambda i: -(inst == i).sum())[:2]
+    assert (inst == a).sum() > 300 and (inst == b).sum() > 300
+    write_png(scene / "left" / "instance.png", np.where(inst == a, b, np.where(inst == b, a, inst)).astype(np.uint16))
+    done = verify(tmp_path / "shelf", "--no-physics")
+    assert done.returncode == 1, done.stdout
+    assert "FAIL 000000/left crossview: into right:" in done.stdout, done.stdout
+    assert "FAIL 000000/right crossview: into left:" in done.stdout, done.stdout
+    assert "FAIL 000000/left recast: instance differs at" in done.stdout, done.stdout
+    assert " ids:" not in done.stdout and "000000/right recast" not in done.stdout, done.stdout
+    assert "2 scene(s) verified, 1 failed" in done.stdout
+
+
+def test_verify_recast_catches_a_depth_patch_and_a_wrong_class(datasets, tmp_path):
+    """A single view (no other view to compare with): a 16 x 16 patch of depth 2 cm nearer, and one item's pixels
+    given another valid class id in semantic.png, differ from the scene re-cast from scene.json."""
+    scene = copy(datasets, "tote", tmp_path)
+    depth = read_exr(scene / "cam0" / "depth.exr")["Z"]
+    depth[40:56, 40:56] = np.where(depth[40:56, 40:56] > 0, depth[40:56, 40:56] - 0.02, 0)
+    write_depth(scene / "cam0" / "depth.exr", depth)
+    other = tmp_path / "tote" / "scenes" / "000001"
+    spec = json.loads((other / "scene.json").read_text())
+    item = next(o for o in spec["objects"] if o["role"] == "item")
+    sem = read_png(other / "cam0" / "semantic.png")
+    inst = read_png(other / "cam0" / "instance.png")
+    assert (inst == item["instance_id"]).sum() > 20
+    wrong = 2 if item["semantic_id"] != 2 else 3      # the tote's class (or the light's): a valid id, the wrong one
+    write_png(other / "cam0" / "semantic.png", np.where(inst == item["instance_id"], wrong, sem).astype(np.uint16))
+    done = verify(tmp_path / "tote", "--no-physics")
+    assert done.returncode == 1
+    assert "FAIL 000000/cam0 recast: depth differs at" in done.stdout, done.stdout
+    assert "FAIL 000001/cam0 recast: semantic differs at" in done.stdout, done.stdout
+    assert "2 scene(s) verified, 2 failed" in done.stdout
 
 
 def test_verify_catches_a_misaligned_view(datasets, tmp_path):
