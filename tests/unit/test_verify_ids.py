@@ -87,4 +87,5 @@ def test_recast_names_what_differs():
     cast["semantic"][5] = 7
     problems = recast_problems(written, cast, rows, cols)
     assert problems[0].startswith(f"depth differs at 3 of {len(rows)} re-cast pixels")
-    assert problems[1].startswith(f"semantic differs at 1 of {len(rows)} re-cast pixels") and "4 in the file, 7 re-cast" in problems[1]
+    assert problems[1].startswith(f"semantic differs at 1 of {len(rows)} re-cast pixels")
+    assert "4 in the file, 7 re-cast" in problems[1]
