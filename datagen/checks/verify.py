@@ -3,8 +3,9 @@
 Each check returns findings (scene, view, check, message); no findings means the scene passed. The checks:
 files and dtypes, camera.json vs scene.json, depth (finite, >= 0, in range), normals, depth_back and
 object_depth, depth vs depth_first vs barrier_mask, ids in the masks vs scene.json, stereo disparity and
-left/right consistency, cross-view reprojection, with/without-barrier RGB outside the barrier, and objects at
-rest (re-simulated from the recorded poses) inside their container when the scene required it.
+left/right consistency, cross-view reprojection, instance ids across views, with/without-barrier RGB outside the
+barrier, a sample of pixels re-cast against the scene rebuilt from scene.json, and objects at rest (re-simulated
+from the recorded poses) inside their container when the scene required it.
 """
 from __future__ import annotations
 
@@ -15,7 +16,10 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from datagen.geometry.cameras import backproject, invert_rigid, sample_depth
+from datagen.checks.covisible import Covisible, covisible
+from datagen.checks.crossview import crossview_problems, id_agreement
+from datagen.checks.recast import recast_problems, sample_pixels
+from datagen.geometry.cameras import invert_rigid
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
@@ -54,6 +58,13 @@ class _Scene:
         self.findings: list[Finding] = []
         self.spec: SceneSpec | None = None
         self.views: dict[str, dict] = {}
+        self._pairs: dict[tuple[str, str], Covisible] = {}
+
+    def pairs(self, vi: str, vj: str) -> Covisible:
+        """View vi's pixels in view vj (covisible.py), made once for the depth and the id checks across views."""
+        if (vi, vj) not in self._pairs:
+            self._pairs[(vi, vj)] = covisible(self.views[vi], self.views[vj])
+        return self._pairs[(vi, vj)]
 
     def fail(self, view, check, message):
         self.findings.append(Finding(self.name, view, check, message))
@@ -197,34 +208,15 @@ def check_ids(scene: _Scene) -> None:
                 scene.fail(v, "ids", f"instance {iid}: material classes disagree with scene.json ({obj.material_class})")
 
 
-def _backproject(d, max_points: int):
-    points, v, u = backproject(d["depth"], d["K"], d["w2c"], max_points)
-    c2w = invert_rigid(d["w2c"])
-    n_world = d["normal"][v, u].astype(np.float64) @ c2w[:3, :3].T if d["normal"] is not None else None
-    ids = d["instance"][v, u] if d["instance"] is not None else np.zeros(len(v), dtype=np.uint16)
-    return points, n_world, ids
-
-
-def reprojection_errors(di, dj, max_points: int = 40000, with_ids: bool = False):
-    """|dz| of view i's surface points in view j where j sees the same surface: inside, nearest pixel within
-    2 % in depth and facing the same way (so two faces of a thin wall are never taken for one surface); with
-    with_ids also the instance id of each point."""
-    points, normals, ids = _backproject(di, max_points)      # a fixed sample keeps large views fast
-    cam = points @ dj["w2c"][:3, :3].T + dj["w2c"][:3, 3]
-    K = dj["K"]
-    z = cam[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x, y = K[0, 0] * cam[:, 0] / z + K[0, 2], K[1, 1] * cam[:, 1] / z + K[1, 2]
-    h, w = dj["depth"].shape
-    inside = (z > 0) & (x >= 0) & (x < w - 1) & (y >= 0) & (y < h - 1)
-    x, y, z = x[inside], y[inside], z[inside]
-    zj, smooth = sample_depth(dj["depth"], x, y)
-    same = smooth & (np.abs(zj - z) < 0.02 * z)
-    if normals is not None and dj["normal"] is not None:
-        nj = dj["normal"][np.round(y).astype(int), np.round(x).astype(int)].astype(np.float64) @ invert_rigid(dj["w2c"])[:3, :3].T
-        same &= (normals[inside] * nj).sum(1) > 0.5
-    errors = np.abs(zj - z)[same]
-    return (errors, ids[inside][same]) if with_ids else errors
+def reprojection_errors(di, dj, max_points: int = 40000, with_ids: bool = False, pairs: Covisible | None = None):
+    """|dz| of view i's surface points in view j where j sees the same surface (covisible.py); with with_ids also
+    the instance id of each point. `pairs`: the correspondences, when already made."""
+    pairs = covisible(di, dj, max_points) if pairs is None else pairs
+    errors = np.abs(pairs.zj - pairs.z)[pairs.same]
+    if not with_ids:
+        return errors
+    ids = di["instance"][pairs.v, pairs.u] if di["instance"] is not None else np.zeros(len(pairs.v), np.uint16)
+    return errors, ids[pairs.same]
 
 
 def check_multiview(scene: _Scene) -> None:
@@ -235,7 +227,7 @@ def check_multiview(scene: _Scene) -> None:
         for vj, dj in views:
             if vi == vj:
                 continue
-            errors, ids = reprojection_errors(di, dj, with_ids=True)
+            errors, ids = reprojection_errors(di, dj, with_ids=True, pairs=scene.pairs(vi, vj))
             if len(errors) >= 200 and np.median(errors) > MV_MEDIAN_MAX:
                 scene.fail(vi, "multiview", f"into {vj}: median reprojection |dz| {np.median(errors):.4f} m over "
                                             f"{len(errors)} co-visible pixels (> {MV_MEDIAN_MAX} m)")
@@ -247,6 +239,35 @@ def check_multiview(scene: _Scene) -> None:
                     scene.fail(vi, "multiview", f"into {vj}: instance {int(iid)} median reprojection |dz| "
                                                 f"{np.median(own):.4f} m over {len(own)} pixels (> {MV_MEDIAN_MAX} m)")
                     break
+
+
+def check_crossview(scene: _Scene) -> None:
+    """Every ordered pair of views (stereo pairs, multi-view sets): instance ids agree where both see a surface."""
+    views = [(v, d) for v, d in scene.views.items() if d["depth"] is not None and d["instance"] is not None]
+    for vi, di in views:
+        for vj, dj in views:
+            if vi != vj:
+                agreement = id_agreement(scene.pairs(vi, vj), di["instance"], dj["instance"], dj["depth"])
+                for message in crossview_problems(vj, agreement):
+                    scene.fail(vi, "crossview", message)
+
+
+def check_recast(scene: _Scene, recaster) -> None:
+    """A seeded sample of every view's pixels cast again against the scene rebuilt from scene.json (recast.py);
+    `recaster`: spec -> (view index, rows, cols) -> cast values, from render/recast.py via the caller."""
+    spec = scene.spec
+    try:
+        cast_view = recaster(spec)
+    except Exception as e:   # noqa: BLE001 - e.g. an asset missing from this machine's library
+        scene.fail(None, "recast", f"cannot rebuild the scene: {type(e).__name__}: {e}")
+        return
+    for k, camera in enumerate(spec.cameras):
+        written = scene.views.get(camera.name)
+        if written is None:
+            continue
+        rows, cols = sample_pixels(written["instance"], camera.height, camera.width, spec.scene_index, k)
+        for message in recast_problems(written, cast_view(k, rows, cols), rows, cols):
+            scene.fail(camera.name, "recast", message)
 
 
 def check_stereo(scene: _Scene) -> None:
@@ -322,13 +343,17 @@ def check_physics(scene: _Scene, catalog) -> None:
             scene.fail(None, "physics", f"items {outside} are outside their tote or compartment")
 
 
-def verify_scene(path: Path, catalog=None) -> list[Finding]:
+def verify_scene(path: Path, catalog=None, recaster=None) -> list[Finding]:
+    """Every check of one scene folder; physics with a `catalog`, the re-cast check with a `recaster`
+    (render.recast.scene_recaster(catalog), with a Mitsuba variant active)."""
     scene = _Scene(Path(path))
     if not (scene.path / schema.SCENE_JSON).is_file():
         return [Finding(scene.name, None, "files", "scene.json is missing")]
     if _load(scene):
-        for check in (check_depth, check_ids, check_multiview, check_stereo, check_barrier_pair):
+        for check in (check_depth, check_ids, check_multiview, check_crossview, check_stereo, check_barrier_pair):
             check(scene)
+        if recaster is not None:
+            check_recast(scene, recaster)
         if catalog is not None:
             try:
                 check_physics(scene, catalog)
