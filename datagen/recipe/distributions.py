@@ -99,6 +99,11 @@ class Constant(Frozen):
 Dist = Union[Uniform, RandInt, Choice, Constant]
 
 
+SHAPES = {"uniform": "[lo, hi]", "randint": "[lo, hi]", "choice": "a list of options",
+          "value": "a number or a list of numbers"}
+SHAPE_ERRORS = ("missing", "too_short", "too_long", "tuple_type", "float_type", "float_parsing")
+
+
 def parse_dist(value: Any) -> Any:
     """Before-validator: numbers and lists become Constant; a mapping becomes the form its key names."""
     if isinstance(value, (Uniform, RandInt, Choice, Constant)):
@@ -113,10 +118,15 @@ def parse_dist(value: Any) -> Any:
     forms = {"uniform": Uniform, "randint": RandInt, "choice": Choice, "value": Constant}   # value: as dumped
     named = [k for k in forms if isinstance(value, dict) and k in value]
     if len(named) == 1:
+        form = named[0]
         try:
-            return forms[named[0]].model_validate(value)
+            return forms[form].model_validate(value)
         except ValidationError as e:
-            raise ValueError("; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())) from None
+            # pydantic would say `Field required` for `uniform: [1]`: say what the form takes instead
+            if any(err["loc"] and err["loc"][0] == form and err["type"] in SHAPE_ERRORS for err in e.errors()):
+                raise ValueError(f"{form}: expected {SHAPES[form]}, got {value[form]!r}") from None
+            raise ValueError("; ".join(f"{err['loc'][0]}: unknown key" if err["type"] == "extra_forbidden"
+                                       else err["msg"].removeprefix("Value error, ") for err in e.errors())) from None
     raise ValueError(f"expected a number, a list of numbers or {{uniform|randint|choice: ...}}, got {value!r}")
 
 

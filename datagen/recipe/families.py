@@ -21,7 +21,7 @@ from pydantic import (
 
 from datagen.recipe.distributions import Choice, Constant, Dist, Frozen, check_dist, parse_dist
 from datagen.recipe.resources import MATERIALS_DIR
-from datagen.recipe.validation import format_errors
+from datagen.recipe.validation import format_errors, yaml_error
 
 TEXTURE_KINDS = ("noise", "stripes", "checks", "label")   # procedural textures (materials/textures.py)
 CLASS_IDS = {"diffuse": 1, "specular": 2, "transparent": 3, "soft_plastic": 4, "hard_plastic": 5}
@@ -190,7 +190,7 @@ def load_family(name: str, directory: Path = MATERIALS_DIR) -> FamilyCfg:
         data = yaml.safe_load(path.read_text())
         family = FamilyCfg.model_validate(data)
     except yaml.YAMLError as e:
-        raise ValueError(f"{path}: not valid YAML: {e}") from None
+        raise ValueError(yaml_error(path, e)) from None
     except ValidationError as e:
         raise ValueError(format_errors(path, e, FamilyCfg)) from None
     if family.name != name:

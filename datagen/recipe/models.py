@@ -21,7 +21,7 @@ from pydantic import (
 from datagen.recipe.distributions import Choice, Constant, Dist, Frozen, Uniform, check_dist, parse_dist
 from datagen.recipe.families import FamilyCfg, load_family
 from datagen.recipe.resources import HDRI_SUFFIXES, camera_responses, describe, hdri_files, resolve, spectrum_kinds
-from datagen.recipe.validation import format_errors
+from datagen.recipe.validation import format_errors, yaml_error
 
 
 
@@ -507,7 +507,7 @@ def load_recipe(path: str | Path) -> Recipe:
     except FileNotFoundError:
         raise RecipeError(f"{path}: recipe file not found") from None
     except yaml.YAMLError as e:
-        raise RecipeError(f"{path}: not valid YAML: {e}") from None
+        raise RecipeError(yaml_error(path, e)) from None
     recipe = parse_recipe(data, str(path))
     model = recipe.shelf.model
     if recipe.layout == "shelf" and model != "procedural":

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import yaml
 from pydantic import ValidationError
 
 from datagen.recipe.distributions import Frozen
@@ -23,7 +24,14 @@ def _allowed_keys(model: type[Frozen], loc: tuple) -> list[str] | None:
     return sorted(model.model_fields)
 
 
-def format_errors(path: Path | str, err: ValidationError, root: type[Frozen]) -> str:
+def _shown(value) -> str:
+    """The offending value for a message, cut short: a whole mapping or file would swamp the line."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def error_lines(err: ValidationError, root: type[Frozen]) -> list[str]:
+    """`KEY: what is wrong` per error, KEY dotted from the top (e.g. `camera.resolution[1]`)."""
     lines = []
     for e in err.errors():
         loc = tuple(p for p in e["loc"] if p != "[key]")   # pydantic marks bad dict keys with "[key]"
@@ -32,10 +40,31 @@ def format_errors(path: Path | str, err: ValidationError, root: type[Frozen]) ->
             allowed = _allowed_keys(root, loc[:-1])
             msg = "unknown key" + (f"; expected one of: {', '.join(allowed)}" if allowed else "")
         elif e["type"] == "missing":
-            msg = "required key is missing"
+            # a missing list item (`resolution: [32]`) is too short a list, not a forgotten key
+            msg = "required value is missing (too few items)" if loc and isinstance(loc[-1], int) \
+                else "required key is missing"
         else:
             msg = e["msg"].removeprefix("Value error, ")
-            if "input" in e and e["type"] != "value_error":
-                msg += f" (got {e['input']!r})"
-        lines.append(f"{path}: {key}: {msg}")
-    return "\n".join(lines)
+            # json_invalid's input is the whole file
+            if "input" in e and e["type"] not in ("value_error", "json_invalid"):
+                msg += f" (got {_shown(e['input'])})"
+        lines.append(f"{key}: {msg}")
+    return lines
+
+
+def format_errors(path: Path | str, err: ValidationError, root: type[Frozen]) -> str:
+    return "\n".join(f"{path}: {line}" for line in error_lines(err, root))
+
+
+def yaml_error(path: Path | str, err: yaml.YAMLError) -> str:
+    """One line for a YAML syntax error: file, line and column, the problem, and where the construct it broke
+    began (PyYAML's own text spans several lines, with the offending line and a caret)."""
+    mark = getattr(err, "problem_mark", None)
+    where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+    problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+    context, start = getattr(err, "context", None), getattr(err, "context_mark", None)
+    if context and start is not None and (mark is None or start.line != mark.line or start.column != mark.column):
+        problem += f" ({context} that starts at line {start.line + 1}, column {start.column + 1})"
+    elif context:
+        problem += f" ({context})"
+    return f"{path}: {where}not valid YAML: {problem}"
