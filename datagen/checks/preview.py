@@ -9,7 +9,7 @@ from PIL import Image, ImageDraw
 
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
-from datagen.scene_dir.reader import complete_scenes, scene_json
+from datagen.scene_dir.reader import checked_scene_json, complete_scenes
 
 # viridis anchors: dark purple (far) -> yellow (near)
 _VIRIDIS = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], dtype=np.float64)
@@ -73,7 +73,7 @@ def _fit(image: Image.Image, row_height: int) -> Image.Image:
 
 
 def contact_sheet(scene: Path) -> Image.Image:
-    spec = scene_json(scene)
+    spec = checked_scene_json(scene)
     rows, names = [], []
     for view in spec["views"]:
         tiles = _tiles(scene / view)
@@ -89,7 +89,7 @@ def contact_sheet(scene: Path) -> Image.Image:
 
 def crop_sheet(scene: Path, height: int = 192) -> Image.Image | None:
     """Every container crop of a scene's first view, with barriers (top) and without (bottom), `height` px tall."""
-    spec = scene_json(scene)
+    spec = checked_scene_json(scene)
     columns = []
     for crop in spec.get("crops", []):
         vdir = scene / schema.CROPS / f"c{crop['container_id']:03d}" / crop["view"]

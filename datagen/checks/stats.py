@@ -13,7 +13,7 @@ from datagen.materials.spectra import SRGB_LUMINANCE
 from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import atomic_write_bytes, atomic_write_text
 from datagen.scene_dir.imageio import read_exr, read_png
-from datagen.scene_dir.reader import complete_scenes, scene_json
+from datagen.scene_dir.reader import checked_scene_json, complete_scenes
 from datagen.spec.models import MATERIAL_CLASSES
 
 DEPTH_BINS = np.linspace(0.0, 3.0, 31)      # m
@@ -29,7 +29,7 @@ def dataset_stats(root: Path) -> dict:
     barrier_px = total_px = valid_px = views = 0
     depth_min, depth_max = np.inf, 0.0
     for scene in scenes:
-        spec = scene_json(scene)
+        spec = checked_scene_json(scene)
         for obj in spec["objects"]:
             if obj.get("role", "item") == "item":
                 categories[obj["category"]] += 1

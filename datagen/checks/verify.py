@@ -17,6 +17,7 @@ from pydantic import ValidationError
 
 from datagen.geometry.cameras import backproject, invert_rigid, sample_depth
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
+from datagen.recipe.validation import first_error
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes
@@ -83,7 +84,10 @@ class _Scene:
 def _load(scene: _Scene) -> bool:
     try:
         scene.spec = SceneSpec.from_json((scene.path / schema.SCENE_JSON).read_text())
-    except (ValidationError, ValueError) as e:
+    except ValidationError as e:      # names the key (pydantic's own first line is "1 validation error for ...")
+        scene.fail(None, schema.SCENE_JSON, f"does not validate: {first_error(e, SceneSpec)}")
+        return False
+    except ValueError as e:
         scene.fail(None, schema.SCENE_JSON, f"does not validate: {str(e).splitlines()[0]}")
         return False
     spec = scene.spec

@@ -11,6 +11,7 @@ from datagen.checks.preview import write_previews
 from datagen.checks.stats import write_stats
 from datagen.checks.verify import scene_dirs, verify_scene
 from datagen.cli.options import LIBRARY_OPTION
+from datagen.scene_dir.reader import SceneFileError
 
 
 @click.command()
@@ -42,7 +43,10 @@ def verify(directory, no_physics, library):
               help="where stats.json and stats.png go (default: DIRECTORY)")
 def stats(directory, out):
     """Counts per class, material and barrier type, depth range, pixel shares, histograms (stats.png)."""
-    result, json_path, png_path = write_stats(directory, out)
+    try:
+        result, json_path, png_path = write_stats(directory, out)
+    except SceneFileError as e:
+        raise click.ClickException(str(e)) from None
     click.echo(f"{result['scenes']} scene(s), {result['views']} view(s); depth {result['depth_range_m'][0]:.3f}-"
                f"{result['depth_range_m'][1]:.3f} m; transparent pixels {100 * result['pixel_share_transparent']:.1f} %, "
                f"barrier pixels {100 * result['pixel_share_barrier']:.1f} %")
@@ -55,7 +59,10 @@ def stats(directory, out):
 @click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
 def preview(directory):
     """Write a contact sheet per scene to DIR/previews/{index}.png (RGB, depth, instance, material)."""
-    paths = write_previews(directory)
+    try:
+        paths = write_previews(directory)
+    except SceneFileError as e:
+        raise click.ClickException(str(e)) from None
     click.echo(f"{len(paths)} preview(s) in {directory / 'previews'}")
 
 

@@ -14,6 +14,7 @@ from datagen.exporters.mono import export_mono
 from datagen.exporters.mvsnet import export_mvsnet
 from datagen.exporters.pointcloud import export_pointclouds
 from datagen.exporters.sceneflow import export_sceneflow
+from datagen.scene_dir.reader import SceneFileError
 
 
 @click.group()
@@ -54,7 +55,10 @@ def mvsnet(directory, out, size, layout, split, split_seed, no_mvsformer_links):
 @click.option("--stride", type=click.IntRange(min=1), default=1, show_default=True, help="keep every N-th pixel")
 def pointcloud(directory, out, stride):
     """One labelled PLY per scene: visible points (depth) and object back surfaces (depth_back) in world frame."""
-    paths = export_pointclouds(directory, out, stride)
+    try:
+        paths = export_pointclouds(directory, out, stride)
+    except SceneFileError as e:
+        raise click.ClickException(str(e)) from None
     if not paths:
         raise click.ClickException(f"{directory}: no complete scene directories")
     click.echo(f"{len(paths)} point cloud(s) in {out}")

@@ -11,7 +11,7 @@ from datagen.geometry.cameras import backproject
 from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import read_exr, read_png
-from datagen.scene_dir.reader import complete_scenes, load_view, scene_json
+from datagen.scene_dir.reader import checked_scene_json, complete_scenes, load_view
 
 FIELDS = [("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("instance", "<u2"), ("semantic", "<u2"), ("material", "u1"),
           ("view", "u1"), ("visible", "u1")]
@@ -26,7 +26,7 @@ def ply_bytes(points: np.ndarray) -> bytes:
 
 def scene_points(scene: Path, stride: int = 1) -> np.ndarray:
     out = []
-    for k, name in enumerate(scene_json(scene)["views"]):
+    for k, name in enumerate(checked_scene_json(scene)["views"]):
         view = load_view(scene, name)
         semantic = read_png(scene / name / schema.SEMANTIC)
         layers = [(view.depth, 1)]

@@ -52,6 +52,12 @@ def error_lines(err: ValidationError, root: type[Frozen]) -> list[str]:
     return lines
 
 
+def first_error(err: ValidationError, root: type[Frozen]) -> str:
+    """The first `KEY: what is wrong`, and how many more there are: for messages that must stay one line."""
+    lines = error_lines(err, root)
+    return lines[0] + (f" (and {len(lines) - 1} more)" if len(lines) > 1 else "")
+
+
 def format_errors(path: Path | str, err: ValidationError, root: type[Frozen]) -> str:
     return "\n".join(f"{path}: {line}" for line in error_lines(err, root))
 

@@ -6,9 +6,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from pydantic import ValidationError
 
+from datagen.recipe.validation import first_error
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
+from datagen.spec.models import SceneSpec
+
+
+class SceneFileError(ValueError):
+    """A scene.json that cannot be read as the schema says; the message is one line naming the file and key."""
 
 
 @dataclass(frozen=True)
@@ -35,7 +42,26 @@ def complete_scenes(root: Path) -> list[Path]:
 
 
 def scene_json(scene: Path) -> dict:
-    return json.loads((Path(scene) / schema.SCENE_JSON).read_text())
+    """A scene's scene.json as parsed (SceneFileError if it is not a JSON object)."""
+    path = Path(scene) / schema.SCENE_JSON
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as e:     # a copy cut short, or hand-edited
+        raise SceneFileError(f"{path}: not valid JSON: {e}") from None
+    if not isinstance(data, dict):
+        raise SceneFileError(f"{path}: (top level): expected a JSON object, got {type(data).__name__}")
+    return data
+
+
+def checked_scene_json(scene: Path) -> dict:
+    """scene.json checked against SceneSpec first, for readers that use its keys directly (stats, previews, point
+    clouds): a missing or mistyped key is one SceneFileError naming it, not a KeyError deep inside."""
+    data = scene_json(scene)
+    try:
+        SceneSpec.model_validate(data)
+    except ValidationError as e:
+        raise SceneFileError(f"{Path(scene) / schema.SCENE_JSON}: {first_error(e, SceneSpec)}") from None
+    return data
 
 
 def load_view(scene: Path, name: str) -> View:
