@@ -26,7 +26,7 @@ from datagen.exporters.pfm import pfm_bytes
 from datagen.exporters.resize import fit
 from datagen.exporters.view_selection import pair_scores, pair_txt
 from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text
-from datagen.scene_dir.reader import View, complete_scenes, load_view, scene_json
+from datagen.scene_dir.reader import SceneFileError, View, checked_scene_json, complete_scenes, load_view
 
 NDEPTHS = 192
 DEPTH_MARGIN = 0.01       # depth_min / depth_max sit 1 % outside the view's nearest / farthest valid depth
@@ -63,11 +63,16 @@ def _jpeg(rgb: np.ndarray) -> bytes:
 MIN_VIEWS = 3      # a source view and two more: IterMVS trains only on views with 4 sources, MVSFormer pads
 
 
-def _views(scene: Path, size: tuple[int, int] | None) -> list[View]:
-    names = scene_json(scene)["views"]
+def _view_names(scene: Path) -> list[str]:
+    """The views of a multi-view scene (ExportError for fewer, SceneFileError for a broken scene.json)."""
+    names = checked_scene_json(scene)["views"]
     if len(names) < MIN_VIEWS:
         kind = "a stereo pair (export it with sceneflow or crestereo)" if len(names) == 2 else f"{len(names)} view(s)"
         raise ExportError(f"{scene}: {kind}; multi-view stereo needs at least {MIN_VIEWS} views")
+    return names
+
+
+def _views(scene: Path, names: list[str], size: tuple[int, int] | None) -> list[View]:
     views = [load_view(scene, n) for n in names]
     if size is not None:
         views = [_fitted(v, size) for v in views]
@@ -118,16 +123,20 @@ def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None,
     scenes = complete_scenes(root)
     if not scenes:
         raise ExportError(f"{root}: no complete scene directories (scenes/NNNNNN/scene.json)")
+    planned, skipped = {}, []
+    for scene in scenes:      # every scene.json first: data none of it fits fails before anything is written
+        try:
+            planned[scene] = _view_names(scene)
+        except (ExportError, SceneFileError) as e:
+            skipped.append(f"{scene.name}: {e}")
+    if not planned:
+        raise ExportError(f"{root}: no scene could be exported: " + "; ".join(skipped))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    scans, skipped = [], []
-    for scene in (progress(scenes) if progress else scenes):
+    scans = []
+    for scene in (progress(list(planned)) if progress else planned):
         scan = scene.name
-        try:
-            views = _views(scene, size)
-        except ExportError as e:
-            skipped.append(f"{scan}: {e}")
-            continue
+        views = _views(scene, planned[scene], size)
         parent = out if layout == "blendedmvs" else out / "mvsformer"
         parent.mkdir(exist_ok=True)
         tmp = parent / f"{TMP_PREFIX}{scan}-{uuid.uuid4().hex[:8]}"
@@ -142,8 +151,6 @@ def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None,
         if layout == "eval":
             _itermvs_links(out, scan)
         scans.append(scan)
-    if not scans:
-        raise ExportError(f"{root}: no scene could be exported: " + "; ".join(skipped))
     splits = split_scans(scans, split, split_seed)
     if layout == "blendedmvs":
         for name, members in (("all", sorted(scans)), *splits.items()):
