@@ -190,11 +190,13 @@ def run_export(root: Path, out: Path, fmt: str, *, plan: Callable[[Path, dict], 
         try:
             units = plan(scene, scene_json(scene))
         except (Skip, *READ_ERRORS) as e:
-            skip(scene.name, e)
+            skipped.append(f"{scene.name}: {e}")     # logged below, unless the error names them all anyway
             continue
         planned[scene.name] = units
     if not planned:
         raise ExportError(f"{root}: no scene can be exported as {fmt}: " + "; ".join(skipped))
+    for line in skipped:
+        log.warning("%s export: skipped %s", fmt, line)
     splits: dict[str, list[str]] = {}
     for s, names in split_scans(sorted(planned), split, split_seed).items():
         splits[split_names[s]] = sorted(splits.get(split_names[s], []) + names)

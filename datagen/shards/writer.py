@@ -24,7 +24,7 @@ from datagen.exporters.base import split_scans
 from datagen.scene_dir import schema
 from datagen.scene_dir.atomic import atomic_write_text
 from datagen.scene_dir.imageio import read_exr
-from datagen.scene_dir.reader import complete_scenes
+from datagen.scene_dir.reader import SceneFileError, complete_scenes, scene_json
 
 log = logging.getLogger("datagen.shards")
 
@@ -87,7 +87,7 @@ def dataset_name(root: Path) -> str:
 
 def scene_samples(scene: Path, unit: str, split: str, with_exr: bool, prefix: str = "") -> list[ShardSample]:
     """The samples of one scene directory for a unit; stereo units of a scene without a pair give none."""
-    spec = json.loads((scene / schema.SCENE_JSON).read_text())
+    spec = scene_json(scene)
     name = f"{prefix}s{scene.name}"
     meta = {"scene.json": (scene / schema.SCENE_JSON).read_bytes()}
     views = list(spec["views"])
@@ -215,6 +215,17 @@ def _claim(out: Path, roots: list[Path], options: dict) -> None:
         atomic_write_text(path, claim)
 
 
+def _unreadable(scenes: list[Path]) -> list[str]:
+    """`NAME: reason` for each scene whose scene.json cannot be read (checked before any shard is written)."""
+    problems = []
+    for scene in scenes:
+        try:
+            scene_json(scene)
+        except SceneFileError as e:
+            problems.append(f"{scene.name}: {e}")
+    return problems
+
+
 @dataclass
 class ShardSummary:
     shards: list[str]
@@ -235,8 +246,12 @@ def shard_dataset(roots, out: Path, *, unit: str = "scene", per_shard: int | Non
         raise ShardError("shard limits must be positive")
     roots = [Path(roots)] if isinstance(roots, (str, Path)) else [Path(r) for r in roots]
     for root in roots:
-        if not complete_scenes(root):
+        scenes = complete_scenes(root)
+        if not scenes:
             raise ShardError(f"{root}: no complete scene directories")
+        unreadable = _unreadable(scenes)
+        if len(unreadable) == len(scenes):     # else those are skipped with a warning, as any corrupt scene
+            raise ShardError(f"{root}: no scene can be sharded: " + "; ".join(unreadable))
     names = [dataset_name(r) for r in roots]
     if len(set(names)) != len(names):
         raise ShardError(f"datasets need distinct folder names (their keys' prefixes), got {names}")
