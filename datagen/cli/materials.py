@@ -5,8 +5,9 @@ from pathlib import Path
 
 import click
 
-from datagen.cli.options import setup_backend
+from datagen.cli.options import parse_variant, setup_backend
 from datagen.recipe.families import family_names, load_family
+from datagen.recipe.resources import MATERIALS_DIR
 from datagen.render.swatches import write_sheet
 
 
@@ -36,13 +37,17 @@ def list_families():
 @click.option("--size", type=click.IntRange(16, 1024), default=160, show_default=True, help="tile side in pixels")
 @click.option("--spp", type=click.IntRange(min=1), default=64, show_default=True)
 @click.option("--textureless", is_flag=True, help="as in textureless recipes: no texture or colour")
-@click.option("--variant-backend", "backend_variant", default=None, help="Mitsuba variant (default: best available)")
+@click.option("--variant-backend", "backend_variant", callback=parse_variant, default=None,
+              help="Mitsuba variant (default: best available)")
 def sample(name, variant, count, out, seed, size, spp, textureless, backend_variant):
     """Render COUNT materials of a family on spheres into OUT/<family>.png, with their parameters in .json."""
 
+    if name not in family_names():
+        raise click.BadParameter(f"unknown material family {name!r}; families in {MATERIALS_DIR}: "
+                                 f"{', '.join(family_names())}", param_hint="--family")
     try:
         family = load_family(name)
-    except ValueError as e:
+    except ValueError as e:     # the family's file is broken: the message names it and the key
         raise click.ClickException(str(e)) from None
     if variant is not None and variant not in family.variants:
         raise click.BadParameter(f"family {name!r} has no variant {variant!r}; variants: "

@@ -33,6 +33,16 @@ def parse_out(ctx, param, value):
     return path
 
 
+def parse_variant(ctx, param, value):
+    """--variant checked when the command line is read: a typo fails before the recipe's assets are built."""
+    if value is not None:
+        try:
+            backend.check_variant(value)
+        except ValueError as e:
+            raise click.BadParameter(str(e)) from None
+    return value
+
+
 def setup_backend(variant: str | None):
     try:
         return backend.activate(variant)
@@ -67,9 +77,12 @@ def parse_fractions(ctx, param, value):
             parts = (*parts, 0.0)
         if len(parts) != 3:
             raise ValueError
-        return parts
     except ValueError:
         raise click.BadParameter(f"expected TRAIN,VAL[,TEST] fractions, got {value!r}") from None
+    # checked here too (split_scans checks again), so a bad split fails before any scene is read
+    if any(f < 0 for f in parts) or not 0.999 < sum(parts) < 1.001:
+        raise click.BadParameter(f"fractions must be >= 0 and sum to 1, got {value!r}")
+    return parts
 
 
 

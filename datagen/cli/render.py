@@ -8,7 +8,8 @@ from pathlib import Path
 import click
 
 from datagen.assets import AssetError, load_catalog
-from datagen.cli.options import HDRI_LIBRARY_OPTION, LIBRARY_OPTION, parse_out, parse_resolution, setup_backend
+from datagen.cli.options import (HDRI_LIBRARY_OPTION, LIBRARY_OPTION, parse_out, parse_resolution, parse_variant,
+                                 setup_backend)
 from datagen.layouts.scene import check_recipe
 from datagen.recipe.models import RecipeError, load_recipe
 from datagen.recipe.resources import DEFAULT_RECIPE, ROOT, describe, resolve
@@ -38,7 +39,8 @@ def _shown(path: Path) -> str:
 @click.option("--spp", type=click.IntRange(min=1), default=None, help="samples per pixel (overrides the recipe)")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="dataset seed")
 @click.option("--resolution", callback=parse_resolution, default=None, help="WIDTHxHEIGHT (overrides the recipe)")
-@click.option("--variant", default=None, help="Mitsuba variant (default: cuda, else llvm, else scalar spectral)")
+@click.option("--variant", callback=parse_variant, default=None,
+              help="Mitsuba variant (default: cuda, else llvm, else scalar spectral)")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
               help="worker processes (default: the usable cores on CPU variants, 1 on a GPU)")
 @click.option("--scenes-per-worker", type=click.IntRange(min=1), default=50, show_default=True,
@@ -111,7 +113,7 @@ def render(recipe_path, scenes, out, spp, seed, resolution, variant, workers, sc
 @click.command()
 @click.argument("scene_json", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
-@click.option("--variant", default=None, help="Mitsuba variant")
+@click.option("--variant", callback=parse_variant, default=None, help="Mitsuba variant")
 @LIBRARY_OPTION
 @HDRI_LIBRARY_OPTION
 def rerender(scene_json, out, variant, library):

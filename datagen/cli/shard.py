@@ -17,16 +17,16 @@ from datagen.shards.writer import ShardError, shard_dataset
 @click.option("--max-shard-size", callback=parse_bytes, default=None, help="bytes per shard at most, e.g. 1GB (default)")
 @click.option("--unit", type=click.Choice(["scene", "view", "pair", "crop"]), default="scene", show_default=True,
               help="one sample per scene, per view, per stereo pair, or per container crop")
-@click.option("--split", "split", default="0.9,0.05,0.05", show_default=True, help="train,val,test fractions of scenes")
+@click.option("--split", "fractions", callback=parse_fractions, default="0.9,0.05,0.05", show_default=True,
+              help="train,val,test fractions of scenes")
 @click.option("--split-seed", type=int, default=0, show_default=True)
 @click.option("--exr", is_flag=True, help="also store the EXR files (every float image is always stored as .npy)")
-def shard(directories, out, samples_per_shard, max_shard_size, unit, split, split_seed, exr):
+def shard(directories, out, samples_per_shard, max_shard_size, unit, fractions, split_seed, exr):
     """WebDataset tar shards OUT/{split}-{000000}.tar of the complete scenes of one or more datasets (keys then
     start with each dataset's folder name), plus OUT/index.json."""
     from tqdm import tqdm
 
 
-    fractions = parse_fractions(None, None, split)
     if samples_per_shard is None and max_shard_size is None:
         max_shard_size = 10**9
     started = time.perf_counter()

@@ -63,6 +63,14 @@ def _cuda_works() -> bool:
         return False
 
 
+def check_variant(name: str) -> None:
+    """ValueError unless this Mitsuba build has the variant NAME (for the command line, before any work)."""
+    import mitsuba as mi
+
+    if name not in mi.variants():
+        raise ValueError(f"{name!r} is not built into this Mitsuba; available: {', '.join(mi.variants())}")
+
+
 def choose(requested: str | None = None) -> Backend:
     """Pick a variant (without activating it). `requested` overrides the automatic choice."""
     import mitsuba as mi
