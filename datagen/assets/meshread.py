@@ -133,7 +133,9 @@ def read_parts(path: Path) -> tuple[list[Part], list[str]]:
     try:
         loaded = trimesh.load(path, process=False)
     except Exception as e:  # noqa: BLE001 - any reader failure makes the file unusable
-        raise AssetError(f"{path}: cannot read: {type(e).__name__}: {e}") from e
+        # trimesh's own errors on a damaged file are about its internals (e.g. UnboundLocalError): say what failed
+        raise AssetError(f"{path}: not a readable {path.suffix[1:].upper()} file (the reader failed with "
+                         f"{type(e).__name__}: {e})") from e
     # a scene's graph places each geometry; dump() applies those transforms (glTF nodes, several bodies)
     meshes = loaded.dump() if isinstance(loaded, trimesh.Scene) else [loaded]
     parts = []

@@ -15,6 +15,7 @@ from datagen.assets.manifest import read_manifest
 from datagen.assets.meshread import MESH_SUFFIXES
 from datagen.assets.storage import read_entry
 from datagen.cli.options import LIBRARY_OPTION
+from datagen.recipe.validation import first_error
 
 log = logging.getLogger("datagen.assets")
 
@@ -33,6 +34,17 @@ def _mesh_files(paths: tuple[Path, ...]) -> list[Path]:
         else:
             files.append(p)
     return files
+
+
+def _failure(path: Path, error: Exception) -> str:
+    """One line naming the file once: AssetError messages start with it already; a manifest row's bad option
+    (ValidationError) is named by its key."""
+    from pydantic import ValidationError
+
+    if isinstance(error, ValidationError):
+        return f"{path}: {first_error(error, ImportOptions)}"
+    message = str(error)
+    return message if message.startswith(str(path)) else f"{path}: {message}"
 
 
 @click.group()
@@ -89,7 +101,7 @@ def import_(paths, manifest, asset_id, category, units, up, license_, material_c
             result = import_file(path, ImportOptions(**opts), lib, asset_id=aid)
         except (AssetError, ValidationError, OSError) as e:
             failed += 1
-            click.echo(f"FAILED {path}: {e}", err=True)
+            click.echo(f"FAILED {_failure(path, e)}", err=True)
             continue
         e = result.entry
         click.echo(f"{result.status:9s} {e.asset_id:28s} {result.seconds:6.1f} s  {e.triangles_source:7d} -> "
