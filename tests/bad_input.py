@@ -314,8 +314,9 @@ def shown_line(line: str, folder: Path) -> str:
     `<checkout>`, pybullet's data folder as `<pybullet_data>`."""
     import pybullet_data
 
-    places = ((folder.resolve(), "."), (folder, "."), (ROOT, "<checkout>"),
-              (Path(pybullet_data.getDataPath()).resolve(), "<pybullet_data>"))
+    # the most specific first: pybullet's data lies inside the checkout when the venv does
+    places = ((folder.resolve(), "."), (folder, "."), (Path(pybullet_data.getDataPath()).resolve(), "<pybullet_data>"),
+              (Path(pybullet_data.getDataPath()), "<pybullet_data>"), (ROOT, "<checkout>"))
     for path, name in places:
         line = line.replace(f"{path}/", "" if name == "." else f"{name}/").replace(str(path), name)
     return line
