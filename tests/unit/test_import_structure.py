@@ -119,8 +119,10 @@ def test_only_render_imports_mitsuba_or_drjit():
     assert not stray, "mitsuba / drjit imported outside datagen/render/:\n" + "\n".join(stray)
 
 
-# what each stage may import (besides itself); DESIGN.md "Layout"
+# what each stage may import (besides itself and FOUNDATION); DESIGN.md "Layout"
+FOUNDATION = {"durable"}   # datagen/durable.py: fsynced writes and renames; imports nothing of datagen's
 ALLOWED = {
+    "durable": set(),
     "recipe": {"spec"}, "spec": {"recipe"},
     "scene_dir": {"recipe", "spec"}, "assets": set(),
     "materials": {"recipe", "spec", "assets"},   # assets imports nothing of datagen's: a Part is plain data
@@ -141,7 +143,8 @@ def test_stages_import_one_way():
     graph = _graph()
     assert {_stage(m) for m in MODULES} - {""} == set(ALLOWED), "a sub-package without a rule here"
     wrong = sorted(f"{m} -> {d}" for m, deps in graph.items() for d in deps
-                   if _stage(m) and _stage(d) and _stage(d) != _stage(m) and _stage(d) not in ALLOWED[_stage(m)])
+                   if _stage(m) and _stage(d) and _stage(d) != _stage(m)
+                   and _stage(d) not in ALLOWED[_stage(m)] | FOUNDATION)
     assert not wrong, "imports against the layout's direction:\n" + "\n".join(wrong)
 
 
