@@ -1,15 +1,13 @@
-"""The scene directory (layout: docs/scene-format.md), written into a temp dir and renamed: it appears complete or
-not at all."""
+"""The scene directory (layout: docs/scene-format.md), written into a temp dir, fsynced and renamed: it appears
+complete or not at all, also after a power loss."""
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import uuid
 from pathlib import Path
 
+from datagen import durable
 from datagen.scene_dir import destination, schema
-from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text, claimed_dir, is_claimed
 from datagen.scene_dir.crops import crop_view
 from datagen.scene_dir.imageio import to_srgb8, write_depth, write_disparity, write_normals, write_png, write_rgb_exr
 from datagen.scene_dir.readme import write_dataset_readme
@@ -21,38 +19,16 @@ def scene_dir(out: Path, index: int) -> Path:
 
 
 def is_complete(out: Path, index: int) -> bool:
-    # scene.json is written last inside the temp dir, and the dir is renamed whole: its presence means complete
+    # scene.json is written last inside the temp dir, and the dir is fsynced and renamed whole: its presence
+    # means complete
     return (scene_dir(out, index) / schema.SCENE_JSON).is_file()
 
 
-def _pid_running(pid: int) -> bool:
-    """A live, not-yet-dead process on this host (a zombie has exited: its pid lingers until it is reaped)."""
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
-    except (OSError, IndexError):
-        return True   # no /proc (not Linux): trust kill(0)
-
-
 def remove_stale_temps(out: Path) -> int:
-    """Delete temp dirs left by killed runs (never complete). A temp dir (.tmp-INDEX-PID-*) is kept while its
-    writer holds its lock, or while its pid still runs here (the lock is taken a moment after the mkdir).
-    Returns how many were removed."""
-    scenes = Path(out) / schema.SCENES
-    removed = 0
-    for p in scenes.glob(TMP_PREFIX + "*") if scenes.is_dir() else []:
-        parts = p.name[len(TMP_PREFIX):].split("-")
-        pid = int(parts[1]) if len(parts) > 2 and parts[1].isdigit() else None
-        live_pid = pid is not None and pid != os.getpid() and _pid_running(pid)
-        if not is_claimed(p) and not live_pid:
-            shutil.rmtree(p, ignore_errors=True)
-            removed += 1
-    return removed
+    """Delete temp dirs and files left by killed runs (never complete) in OUT/scenes and OUT. A temp
+    (.tmp-NAME-PID-*) is kept while its writer holds its lock, or while its pid still runs here (the lock is
+    taken a moment after the mkdir). Returns how many were removed."""
+    return durable.recover(Path(out) / schema.SCENES) + durable.recover(Path(out))
 
 
 def write_classes(out, classes: dict) -> None:
@@ -71,7 +47,7 @@ def write_classes(out, classes: dict) -> None:
         destination.put_text(out, schema.CLASSES_JSON, text)
     else:
         path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(path, text)
+        durable.write_text(path, text)
 
 
 def camera_json(camera) -> dict:
@@ -142,8 +118,8 @@ def write_scene(out: Path, sample: Sample) -> Path | None:
         return None
     if final.exists():   # a directory without scene.json was not made by this writer's rename: replace it
         shutil.rmtree(final)
-    tmp = final.parent / f"{TMP_PREFIX}{spec.scene_index:06d}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-    with claimed_dir(tmp):
+    tmp = durable.temp_path(final)
+    with durable.claimed_dir(tmp):
         return _fill_and_rename(tmp, final, sample)
 
 
@@ -156,7 +132,7 @@ def _fill_and_rename(tmp: Path, final: Path, sample: Sample) -> Path | None:
             _write_crops(tmp / schema.CROPS, sample)
         (tmp / schema.SCENE_JSON).write_text(spec.to_json())
         try:
-            os.rename(tmp, final)
+            durable.publish_dir(tmp, final)   # every file on disk first, so scene.json never sits beside empty ones
         except OSError:
             if final.exists():   # another worker finished the same scene first: keep theirs
                 shutil.rmtree(tmp, ignore_errors=True)

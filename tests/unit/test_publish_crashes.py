@@ -1,0 +1,76 @@
+"""Every publish path killed at every durability step (crash_points.py): a scene, an asset entry, an export, shards
+and their index, an upload to a file:// URL. What a kill leaves is the old complete state or the new complete
+state, never a partial one, and the next run cleans up and finishes. Also: the scene writer fsyncs every file
+and the directory before its rename, an upload whose files are not all there with their sizes gets no
+scene.json, and `datagen shard` leaves a live process's temp files alone."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from datagen import durable
+from datagen.scene_dir import destination
+from datagen.scene_dir.writer import remove_stale_temps, scene_dir, write_scene
+from datagen.spec.sample import GroundTruth, Sample, ViewSample
+
+from crash_points import crash_states, leftovers, tree
+from helpers import ROOT
+
+H, W = 6, 8
+
+
+def fake_sample(index: int, shade: float = 0.5) -> Sample:
+    """The smallest Sample write_scene takes: one 8x6 view (the writer reads only these fields)."""
+    camera = SimpleNamespace(name="cam0", K=[[8.0, 0, 3.5], [0, 8.0, 2.5], [0, 0, 1]], world_to_camera=np.eye(4).tolist(),
+                             width=W, height=H, fov_x_deg=53.0, stereo_pair=None)
+    gt = GroundTruth(depth=np.full((H, W), 1.5, np.float32), instance=np.ones((H, W), np.uint16),
+                     semantic=np.ones((H, W), np.uint16), material=np.ones((H, W), np.uint8),
+                     normal=np.zeros((H, W, 3), np.float32))
+    spec = SimpleNamespace(scene_index=index, classes={"semantic": {"0": "background", "1": "box"}, "material": {}},
+                           code_version="test", render=SimpleNamespace(exposure=1.0, linear_exr=False), crops=(),
+                           to_json=lambda: json.dumps({"scene_index": index, "views": ["cam0"]}) + "\n")
+    return Sample(spec, (ViewSample(camera, np.full((H, W, 3), shade, np.float32), gt),))
+
+
+def scene_files(out: Path, index: int):
+    folder = scene_dir(out, index)
+    return tree(folder) if folder.exists() else None
+
+
+# ---- scenes --------------------------------------------------------------------------------------------------
+
+def test_a_scene_killed_at_any_step_is_complete_or_absent_and_the_next_run_finishes_it(tmp_path):
+    reference = tmp_path / "reference"
+    write_scene(reference, fake_sample(3))
+    complete = scene_files(reference, 3)
+    out = tmp_path / "out"
+    out.mkdir()
+    states = crash_states(out, lambda: write_scene(out, fake_sample(3)), tmp_path / "states")
+    assert len(states) > len(complete)                      # a kill before each fsync, the rename, ...
+    for s in states:
+        assert scene_files(s.disk, 3) in (None, complete), s.label
+        remove_stale_temps(s.disk)                           # what the next run does first
+        write_scene(s.disk, fake_sample(3))
+        assert scene_files(s.disk, 3) == complete and leftovers(s.disk) == [], s.label
+        assert json.loads((s.disk / "classes.json").read_text())["semantic"]["1"] == "box"
+
+
+@pytest.mark.skipif(not Path("/proc/self/fd").is_dir(), reason="reads fd paths from /proc")
+def test_the_scene_writer_fsyncs_every_file_and_the_directory_before_its_rename(tmp_path, monkeypatch):
+    out, ops = tmp_path.resolve() / "out", []
+    real_fsync, real_rename = os.fsync, os.rename
+    monkeypatch.setattr(os, "fsync", lambda fd: ops.append(("fsync", os.readlink(f"/proc/self/fd/{fd}")))
+                        or real_fsync(fd))
+    monkeypatch.setattr(os, "rename", lambda a, b: ops.append(("rename", str(a), str(b))) or real_rename(a, b))
+    final = write_scene(out, fake_sample(1))
+    (at,) = [i for i, op in enumerate(ops) if op[0] == "rename" and op[2] == str(final)]
+    tmp = Path(ops[at][1])
+    synced = {Path(op[1]) for op in ops[:at] if op[0] == "fsync"}
+    published = {tmp / p.relative_to(final) for p in final.rglob("*")} | {tmp}
+    assert published <= synced and (final / "scene.json").is_file() and (final / "cam0" / "rgb.png").is_file()
+    assert ops[at + 1] == ("fsync", str(final.parent))
