@@ -8,6 +8,7 @@ from pathlib import Path
 
 import yaml
 
+from datagen import durable
 from datagen.assets.bundled import bundled_items
 from datagen.assets.catalog_item import CatalogItem
 from datagen.assets.errors import AssetError
@@ -90,6 +91,7 @@ def _library_items(lib: Path) -> dict[str, CatalogItem]:
     items = {}
     if not lib.is_dir():
         return items
+    durable.recover(lib)   # an import killed while replacing an entry: put the old one back before listing
     for entry_file in sorted(lib.glob(f"*/{ENTRY_FILE}")):
         folder = entry_file.parent
         if folder.name.startswith("."):

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from datagen import durable
 from datagen.assets.collision import convex_hulls
 from datagen.assets.decimate import decimate_part
 from datagen.assets.entry import MATERIAL_CLASS_NAMES, AssetEntry, ImportOptions, MassRecord, PartRecord
@@ -91,6 +92,7 @@ def import_source(read, source: str, sha: str, options: ImportOptions, folder: P
     """Shared by file imports and generated assets: `read()` gives (parts in file units, warnings)."""
     t0 = time.perf_counter()
     key = import_key(sha, options)
+    durable.recover(folder.parent, folder.name)   # an earlier import of it killed while replacing the entry
     if (folder / ENTRY_FILE).is_file():
         try:
             existing = read_entry(folder)

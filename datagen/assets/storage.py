@@ -1,15 +1,15 @@
-"""Where assets live on disk, and how an entry folder is written (atomically) and read back."""
+"""Where assets live on disk, and how an entry folder is written (atomically and durably) and read back."""
 from __future__ import annotations
 
 import functools
 import os
 import shutil
-import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from datagen import durable
 from datagen.assets.collision import reduced_hull
 from datagen.assets.entry import AssetEntry
 from datagen.assets.errors import AssetError
@@ -59,9 +59,11 @@ class StoredAsset:
 
 def write_entry(folder: Path, entry: AssetEntry, parts: list[Part], textures: dict[int, bytes],
                 hulls: list[np.ndarray]) -> None:
-    """Write the entry folder next to its final place and swap it in by rename."""
+    """Write the entry folder next to its final place, fsync it and swap it in (durable.replace_dir: an earlier
+    entry is replaced in one step, or moved aside first where the filesystem cannot swap; then durable.recover,
+    which the importer and the catalog run first, puts it back if a crash came before the new one landed)."""
     folder.parent.mkdir(parents=True, exist_ok=True)
-    tmp = folder.with_name(f".tmp-{folder.name}-{os.getpid()}-{uuid.uuid4().hex[:6]}")
+    tmp = durable.temp_path(folder)
     (tmp / "textures").mkdir(parents=True)
     try:
         arrays = {}
@@ -78,13 +80,7 @@ def write_entry(folder: Path, entry: AssetEntry, parts: list[Part], textures: di
         for k, data in textures.items():
             (tmp / "textures" / entry.parts[k].texture).write_bytes(data)
         (tmp / ENTRY_FILE).write_text(entry.model_dump_json(indent=1) + "\n")
-        old = None
-        if folder.exists():
-            old = folder.with_name(f".old-{folder.name}-{uuid.uuid4().hex[:6]}")
-            folder.rename(old)
-        tmp.rename(folder)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+        durable.replace_dir(tmp, folder)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

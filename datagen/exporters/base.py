@@ -1,8 +1,10 @@
 """The exporters' base: the shared error (ExportError), the train/val/test split of scans (split_scans), and what
 the per-view exporters (sceneflow, crestereo, bop, mono, completion) share: plan every scene first
 (cheap checks of scene.json and which files exist), split the exportable scenes, then read and write one unit
-(a scene, a crop or a view) at a time into a temp folder beside OUT that is renamed into place at the end, so
-OUT appears complete or not at all (an earlier export there is moved aside first, then deleted).
+(a scene, a crop or a view) at a time into a temp folder beside OUT that is fsynced and renamed into place at
+the end, so OUT appears complete or not at all, also after a power loss (an earlier export there is swapped out
+in one step where the filesystem can, else moved aside first and put back by the next run if the new one never
+landed: datagen.durable).
 
 A scene a format cannot use (wrong kind, a file missing or unreadable) is skipped with one warning line and
 listed in the summary; it never stops the run. Errors while *writing* are not caught: they are real faults.
@@ -11,9 +13,7 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import shutil
-import uuid
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,8 +21,8 @@ from typing import Callable, Iterator
 
 import numpy as np
 
+from datagen import durable
 from datagen.scene_dir import schema
-from datagen.scene_dir.atomic import TMP_PREFIX
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, scene_json
 
@@ -151,21 +151,18 @@ def staged(out: Path) -> Iterator[Path]:
     """A temp folder beside OUT, renamed to OUT when the block ends without error (an earlier datagen export at
     OUT is replaced; any other non-empty OUT is refused before work starts)."""
     out = Path(out).absolute()
+    durable.recover(out.parent, out.name)   # what a killed export into OUT left: its temp, or OUT moved aside
     if out.exists() and (not out.is_dir() or (any(out.iterdir()) and not (out / "export.json").is_file())):
         raise ExportError(f"{out} exists and is not an earlier datagen export; choose a new or empty folder")
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.parent / f"{TMP_PREFIX}{out.name}-{uuid.uuid4().hex[:8]}"
-    tmp.mkdir()
-    try:
-        yield tmp
-        old = out.parent / f"{TMP_PREFIX}{out.name}-old-{uuid.uuid4().hex[:8]}"
-        if out.exists():
-            os.rename(out, old)
-        os.rename(tmp, out)
-        shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    tmp = durable.temp_path(out)
+    with durable.claimed_dir(tmp):   # locked: a concurrent export's recover leaves it alone
+        try:
+            yield tmp
+            durable.replace_dir(tmp, out)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
 
 
 def run_export(root: Path, out: Path, fmt: str, *, plan: Callable[[Path, dict], list[Unit]],

@@ -6,7 +6,8 @@ layout "blendedmvs" (training):  OUT/{scan}/blended_images/{v:08d}.jpg, cams/{v:
                                  ROOT/{scan}/{scan}/{scan} nesting; OUT/{all,train,val,test}_list.txt
 layout "eval" (testing):         OUT/mvsformer/{scan}/images, pair.txt, cams/ (and depth_gt/ with the PFMs)
                                  OUT/itermvs/{scan}/images, pair.txt, cams_1/ as relative links to the former
-Each scan is written under a temp name and renamed into place; the lists and README are written last.
+Each scan is written under a temp name, fsynced and swapped into place (datagen.durable.replace_dir); the lists
+and README are written last. A run first cleans up what a killed one left (durable.recover).
 """
 from __future__ import annotations
 
@@ -14,18 +15,17 @@ import io
 import json
 import os
 import shutil
-import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from PIL import Image
 
+from datagen import durable
 from datagen.exporters.base import ExportError, split_scans
 from datagen.exporters.pfm import pfm_bytes
 from datagen.exporters.resize import fit
 from datagen.exporters.view_selection import pair_scores, pair_txt
-from datagen.scene_dir.atomic import TMP_PREFIX, atomic_write_text
 from datagen.scene_dir.reader import View, complete_scenes, load_view, scene_json
 
 NDEPTHS = 192
@@ -93,21 +93,14 @@ def _write_scan(views: list[View], folder: Path, layout: str) -> None:
     (cams / "pair.txt" if layout == "blendedmvs" else folder / "pair.txt").write_text(pairs)
 
 
-def _replace_dir(tmp: Path, final: Path) -> None:
-    if final.is_symlink() or final.is_file():
-        final.unlink()
-    elif final.exists():
-        shutil.rmtree(final)
-    os.rename(tmp, final)
-
-
 def _itermvs_links(out: Path, scan: str) -> None:
     """IterMVS's custom eval wants cams_1/; MVSFormer's test loader must not see one next to cams/."""
-    tmp = out / "itermvs" / f"{TMP_PREFIX}{scan}-{uuid.uuid4().hex[:8]}"
-    tmp.mkdir(parents=True)
-    for name, target in (("images", "images"), ("pair.txt", "pair.txt"), ("cams_1", "cams")):
-        os.symlink(Path("..") / ".." / "mvsformer" / scan / target, tmp / name)
-    _replace_dir(tmp, out / "itermvs" / scan)
+    final = out / "itermvs" / scan
+    final.parent.mkdir(parents=True, exist_ok=True)
+    with durable.claimed_dir(durable.temp_path(final)) as tmp:
+        for name, target in (("images", "images"), ("pair.txt", "pair.txt"), ("cams_1", "cams")):
+            os.symlink(Path("..") / ".." / "mvsformer" / scan / target, tmp / name)
+        durable.replace_dir(tmp, final)
 
 
 def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None, layout: str = "blendedmvs",
@@ -120,6 +113,8 @@ def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None,
         raise ExportError(f"{root}: no complete scene directories (scenes/NNNNNN/scene.json)")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    for folder in (out, out / "mvsformer", out / "itermvs"):
+        durable.recover(folder)
     scans, skipped = [], []
     for scene in (progress(scenes) if progress else scenes):
         scan = scene.name
@@ -130,12 +125,13 @@ def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None,
             continue
         parent = out if layout == "blendedmvs" else out / "mvsformer"
         parent.mkdir(exist_ok=True)
-        tmp = parent / f"{TMP_PREFIX}{scan}-{uuid.uuid4().hex[:8]}"
+        tmp = durable.temp_path(parent / scan)
         try:
-            _write_scan(views, tmp, layout)
-            if layout == "blendedmvs" and mvsformer_links:
-                os.symlink(".", tmp / scan)   # ROOT/{scan}/{scan}/{scan} resolves to ROOT/{scan}
-            _replace_dir(tmp, parent / scan)
+            with durable.claimed_dir(tmp):   # locked: a concurrent run's recover leaves it alone
+                _write_scan(views, tmp, layout)
+                if layout == "blendedmvs" and mvsformer_links:
+                    os.symlink(".", tmp / scan)   # ROOT/{scan}/{scan}/{scan} resolves to ROOT/{scan}
+                durable.replace_dir(tmp, parent / scan)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
@@ -147,14 +143,14 @@ def export_mvsnet(root: Path, out: Path, *, size: tuple[int, int] | None = None,
     splits = split_scans(scans, split, split_seed)
     if layout == "blendedmvs":
         for name, members in (("all", sorted(scans)), *splits.items()):
-            atomic_write_text(out / f"{name}_list.txt", "".join(f"{s}\n" for s in members))
+            durable.write_text(out / f"{name}_list.txt", "".join(f"{s}\n" for s in members))
     else:
         for tree in ("mvsformer", "itermvs"):
-            atomic_write_text(out / tree / "test_list.txt", "".join(f"{s}\n" for s in sorted(scans)))
-    atomic_write_text(out / "export.json", json.dumps({"format": "mvsnet", "layout": layout, "size": size,
-                                                       "split": list(split), "split_seed": split_seed,
-                                                       "scans": len(scans), "skipped": skipped}, indent=1) + "\n")
-    atomic_write_text(out / "README.md", README[layout])
+            durable.write_text(out / tree / "test_list.txt", "".join(f"{s}\n" for s in sorted(scans)))
+    durable.write_text(out / "export.json", json.dumps({"format": "mvsnet", "layout": layout, "size": size,
+                                                        "split": list(split), "split_seed": split_seed,
+                                                        "scans": len(scans), "skipped": skipped}, indent=1) + "\n")
+    durable.write_text(out / "README.md", README[layout])
     return MvsnetSummary(scans, skipped, splits)
 
 

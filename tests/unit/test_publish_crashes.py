@@ -74,3 +74,74 @@ def test_the_scene_writer_fsyncs_every_file_and_the_directory_before_its_rename(
     published = {tmp / p.relative_to(final) for p in final.rglob("*")} | {tmp}
     assert published <= synced and (final / "scene.json").is_file() and (final / "cam0" / "rgb.png").is_file()
     assert ops[at + 1] == ("fsync", str(final.parent))
+
+
+# ---- asset entries -------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def two_imports(tmp_path_factory):
+    """write_entry's arguments for one asset imported two ways (mm, then cm): the old entry and its replacement."""
+    from datagen.assets import importer, storage
+    from datagen.assets.entry import ImportOptions
+
+    import asset_fixtures as fx
+
+    src = tmp_path_factory.mktemp("src")
+    calls = []
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(importer, "write_entry", lambda *args: calls.append(args) or storage.write_entry(*args))
+        for units in ("auto", "cm"):
+            importer.import_file(fx.broken_cube_obj(src), ImportOptions(units=units, collision="hull"),
+                                 tmp_path_factory.mktemp("lib"))
+    return calls
+
+
+@pytest.mark.parametrize("swap", [True, False], ids=["exchange", "backup"])
+def test_an_asset_entry_replaced_while_killed_is_the_old_or_the_new_one(tmp_path, monkeypatch, two_imports, swap):
+    from datagen.assets import load_catalog
+    from datagen.assets.storage import write_entry
+
+    if not swap:
+        monkeypatch.setattr(durable, "_exchange", lambda a, b: False)
+    lib = tmp_path / "lib"
+    (_, *old), (_, *new) = two_imports
+    write_entry(lib / "broken_cube", *old)
+    before = tree(lib / "broken_cube")
+    states = crash_states(lib, lambda: write_entry(lib / "broken_cube", *new), tmp_path / "states")
+    after = tree(lib / "broken_cube")
+    assert before != after
+    for s in states:
+        entry = s.disk / "broken_cube"
+        assert (tree(entry) in (before, after)) if entry.exists() else not swap, s.label
+        catalog = load_catalog(s.disk, include_bundled=False)    # the next run: recovers, then lists the library
+        assert tree(entry) in (before, after) and leftovers(s.disk) == [], s.label
+        assert catalog.stored("broken_cube").entry.units == ("cm" if tree(entry) == after else "mm")
+
+
+# ---- exports -------------------------------------------------------------------------------------------------
+
+def _export(out: Path, version: str) -> None:
+    from datagen.exporters.base import staged
+
+    with staged(out) as tmp:
+        (tmp / "train").mkdir()
+        (tmp / "train" / "000000.png").write_text(f"image {version}")
+        (tmp / "export.json").write_text(json.dumps({"version": version}))
+
+
+@pytest.mark.parametrize("swap", [True, False], ids=["exchange", "backup"])
+def test_an_export_replaced_while_killed_is_the_old_or_the_new_one(tmp_path, monkeypatch, swap):
+    if not swap:
+        monkeypatch.setattr(durable, "_exchange", lambda a, b: False)
+    exports = tmp_path / "exports"
+    _export(exports / "sf", "old")
+    old = tree(exports / "sf")
+    states = crash_states(exports, lambda: _export(exports / "sf", "new"), tmp_path / "states")
+    new = tree(exports / "sf")
+    for s in states:
+        out = s.disk / "sf"
+        assert (tree(out) in (old, new)) if out.exists() else not swap, s.label
+        durable.recover(s.disk, "sf")                              # what staged() does first
+        assert tree(out) in (old, new) and leftovers(s.disk) == [], s.label
+        _export(out, "new")
+        assert tree(out) == new and leftovers(s.disk) == [], s.label
