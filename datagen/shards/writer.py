@@ -2,17 +2,16 @@
 
 A sample is one unit (a scene, a view, a stereo pair or a container crop) with every file that belongs to it;
 its key has no dots, its members are adjacent and sorted (webdataset's TarWriter), float EXRs also go in as
-`.npy` (webdataset has no EXR decoder). Shards are written under a temp name and renamed when complete;
-OUT/index.json (sample -> shard, member sizes, sha256 per shard, counts per split) is written last. The same
-input and options give byte-identical shards, so a killed run started again keeps the finished shards and
-writes the rest."""
+`.npy` (webdataset has no EXR decoder). Shards are written under a temp name, fsynced and renamed when complete;
+OUT/index.json (sample -> shard, member sizes, sha256 per shard, counts per split) is written last, the same way.
+The same input and options give byte-identical shards, so a killed run started again keeps the finished shards
+and writes the rest; it removes only temp files whose writer is gone, never a live run's."""
 from __future__ import annotations
 
 import hashlib
 import io
 import json
 import logging
-import os
 import tarfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,9 +19,9 @@ from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
+from datagen import durable
 from datagen.exporters.base import split_scans
 from datagen.scene_dir import schema
-from datagen.scene_dir.atomic import atomic_write_text
 from datagen.scene_dir.imageio import read_exr
 from datagen.scene_dir.reader import complete_scenes
 
@@ -182,18 +181,12 @@ def write_shard(plan: ShardPlan, out: Path) -> Path:
     import webdataset as wds
 
     final = out / plan.name
-    tmp = out / f".tmp-{plan.name}-{os.getpid()}"
-    try:
-        with open(tmp, "wb") as f:
-            writer = wds.TarWriter(f, user=OWNER, group=OWNER, mode=0o644, encoder=False, mtime=MTIME,
-                                   format=tarfile.USTAR_FORMAT)
-            for sample in plan.samples:
-                writer.write({"__key__": sample.key, **sample.members})
-            writer.close()
-        os.replace(tmp, final)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    with durable.replacing(final) as f:
+        writer = wds.TarWriter(f, user=OWNER, group=OWNER, mode=0o644, encoder=False, mtime=MTIME,
+                               format=tarfile.USTAR_FORMAT)
+        for sample in plan.samples:
+            writer.write({"__key__": sample.key, **sample.members})
+        writer.close()
     return final
 
 
@@ -212,7 +205,7 @@ def _claim(out: Path, roots: list[Path], options: dict) -> None:
     if not path.is_file():
         if any(out.glob("*.tar")):
             raise ShardError(f"{out} holds shards this tool did not record; shard into an empty folder")
-        atomic_write_text(path, claim)
+        durable.write_text(path, claim)
 
 
 @dataclass
@@ -242,8 +235,7 @@ def shard_dataset(roots, out: Path, *, unit: str = "scene", per_shard: int | Non
         raise ShardError(f"datasets need distinct folder names (their keys' prefixes), got {names}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    for stale in out.glob(".tmp-*"):          # what a killed run left: never a finished shard
-        stale.unlink()
+    durable.recover(out)   # temp files a killed run left (never a finished shard); a live run's are locked
     options = {"unit": unit, "samples_per_shard": per_shard, "max_shard_bytes": max_bytes, "split": list(fractions),
                "split_seed": seed, "exr": with_exr}
     _claim(out, roots, options)
@@ -262,6 +254,6 @@ def shard_dataset(roots, out: Path, *, unit: str = "scene", per_shard: int | Non
         for sample in plan.samples:
             index["samples"][sample.key] = {"shard": plan.name, "members": {k: len(v) for k, v in sample.members.items()}}
             index["counts"][plan.split] = index["counts"].get(plan.split, 0) + 1
-    atomic_write_text(out / "index.json", json.dumps(index, indent=1, sort_keys=True) + "\n")
+    durable.write_text(out / "index.json", json.dumps(index, indent=1, sort_keys=True) + "\n")
     return ShardSummary(sorted(index["shards"]), written, kept, index["counts"],
                         sum(s["bytes"] for s in index["shards"].values()))

@@ -107,7 +107,7 @@ def test_an_interrupted_run_leaves_no_half_shard_and_resumes(mixed, tmp_path, mo
 
     def dying(plan, folder):
         if len(written) == 2:               # the third shard dies half way: its temp file is all there is
-            (folder / f".tmp-{plan.name}-1").write_bytes(b"half a tar")
+            (folder / f".tmp-{plan.name}-999999999-deadbeef").write_bytes(b"half a tar")   # its writer is gone
             raise KeyboardInterrupt
         written.append(real(plan, folder))
         return written[-1]

@@ -145,3 +145,74 @@ def test_an_export_replaced_while_killed_is_the_old_or_the_new_one(tmp_path, mon
         assert tree(out) in (old, new) and leftovers(s.disk) == [], s.label
         _export(out, "new")
         assert tree(out) == new and leftovers(s.disk) == [], s.label
+
+
+# ---- shards and their index ----------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory):
+    root = tmp_path_factory.mktemp("dataset")
+    for index in range(3):
+        write_scene(root, fake_sample(index, shade=0.2 + 0.3 * index))
+    return root
+
+
+def _shard(dataset, out):
+    from datagen.shards.writer import shard_dataset
+
+    return shard_dataset(dataset, out, unit="view", per_shard=1, fractions=(1.0, 0.0, 0.0))
+
+
+def test_shards_killed_at_any_step_are_each_whole_and_the_next_run_finishes(dataset, tmp_path):
+    reference = tmp_path / "reference"
+    _shard(dataset, reference)
+    complete = tree(reference)
+    assert sorted(complete) == [".shard-run.json", "index.json", "train-000000.tar", "train-000001.tar",
+                                "train-000002.tar"]
+    out = tmp_path / "out"
+    out.mkdir()
+    for s in crash_states(out, lambda: _shard(dataset, out), tmp_path / "states"):
+        now = {k: v for k, v in tree(s.disk).items() if not k.startswith(".tmp-")}
+        assert all(v == complete[k] for k, v in now.items()), s.label     # every shard and the index whole
+        assert "index.json" not in now or now == complete, s.label       # the index only once all shards are
+        summary = _shard(dataset, s.disk)
+        assert tree(s.disk) == complete and leftovers(s.disk) == [], s.label
+        assert len(summary.kept) == sum(k.endswith(".tar") for k in now), s.label
+
+
+HOLDER = """
+import fcntl, os, sys, time
+from pathlib import Path
+out = Path(sys.argv[1])
+locked = out / f".tmp-train-000000.tar-{os.getpid()}-a1"          # as durable.replacing names and locks it
+f = open(locked, "xb")
+fcntl.flock(f.fileno(), fcntl.LOCK_EX)
+(out / f".tmp-train-000001.tar-{os.getpid()}-b2").write_bytes(b"")  # created, not yet locked: its pid runs
+print("held", flush=True)
+time.sleep(60)
+"""
+
+
+def test_datagen_shard_leaves_a_live_processs_temp_files_alone(dataset, tmp_path):
+    from click.testing import CliRunner
+
+    from datagen.cli.shard import shard   # the `datagen shard` command (the whole CLI would load Mitsuba)
+
+    out = tmp_path / "out"
+    out.mkdir()
+    dead = out / ".tmp-train-000002.tar-999999999-c3"
+    dead.write_bytes(b"half a tar")
+    holder = subprocess.Popen([sys.executable, "-c", HOLDER, str(out)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        done = CliRunner().invoke(shard, [str(dataset), str(out), "--samples-per-shard", "1", "--split", "1,0,0",
+                                         "--unit", "view"])
+        assert done.exit_code == 0, done.output
+        assert sorted(p.name for p in out.glob(".tmp-*")) == [f".tmp-train-000000.tar-{holder.pid}-a1",
+                                                               f".tmp-train-000001.tar-{holder.pid}-b2"]
+    finally:
+        holder.kill()
+        holder.wait()
+    assert len(list(out.glob("*.tar"))) == 3
+    _shard(dataset, out)                     # the holder is gone now: its temps are stale
+    assert leftovers(out) == []
