@@ -216,3 +216,44 @@ def test_datagen_shard_leaves_a_live_processs_temp_files_alone(dataset, tmp_path
     assert len(list(out.glob("*.tar"))) == 3
     _shard(dataset, out)                     # the holder is gone now: its temps are stale
     assert leftovers(out) == []
+
+
+# ---- uploads -------------------------------------------------------------------------------------------------
+
+def test_an_upload_to_a_file_url_killed_at_any_step_has_scene_json_only_beside_every_file(tmp_path):
+    stage = tmp_path / "stage"
+    write_scene(stage, fake_sample(4))
+    complete = scene_files(stage, 4)
+    dest = tmp_path / "dest"
+    dest.mkdir()
+    url = f"file://{dest}"
+    for s in crash_states(dest, lambda: destination.publish_scene(stage, url, 4), tmp_path / "states"):
+        now = {k: v for k, v in (scene_files(s.disk, 4) or {}).items() if not Path(k).name.startswith(".tmp-")}
+        assert "scene.json" not in now or now == complete, s.label
+        destination.publish_scene(stage, f"file://{s.disk}", 4)   # the next run redoes a scene without scene.json
+        assert scene_files(s.disk, 4) == complete and leftovers(s.disk) == [], s.label
+    assert destination.complete_indices(url) == {4}
+
+
+@pytest.mark.parametrize("kind", ["file", "memory"])
+def test_an_upload_with_a_short_file_gets_no_scene_json(tmp_path, monkeypatch, kind):
+    import fsspec
+
+    stage = tmp_path / "stage"
+    write_scene(stage, fake_sample(5))
+    url = f"file://{tmp_path / 'dest'}" if kind == "file" else f"memory://durability-{os.getpid()}-{tmp_path.name}"
+    fs_class = type(fsspec.core.url_to_fs(url)[0])
+    real = fs_class.put_file
+
+    def short(self, lpath, rpath, *args, **kwargs):   # a transfer that stopped early without an error
+        real(self, lpath, rpath, *args, **kwargs)
+        if rpath.endswith("rgb.png"):
+            self.pipe_file(rpath, Path(lpath).read_bytes()[:10])
+
+    monkeypatch.setattr(fs_class, "put_file", short)
+    with pytest.raises(OSError, match=r"upload incomplete.*rgb.png \(10 bytes"):
+        destination.publish_scene(stage, url, 5)
+    assert destination.complete_indices(url) == set()
+    monkeypatch.setattr(fs_class, "put_file", real)
+    destination.publish_scene(stage, url, 5)
+    assert destination.complete_indices(url) == {5}
