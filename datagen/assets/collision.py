@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from datagen import durable
+
 log = logging.getLogger("datagen.assets")
 
 # CoACD settings per quality; `threshold` is the concavity allowed per hull (lower = more, tighter hulls)
@@ -89,8 +91,6 @@ def convex_hulls(vertices: np.ndarray, faces: np.ndarray, method: str, quality: 
         raise RuntimeError("CoACD returned no hulls")
     if cached is not None:
         cache_dir.mkdir(parents=True, exist_ok=True)
-        tmp = cached.with_name(f".tmp-{cached.name}")
-        with open(tmp, "wb") as f:
+        with durable.replacing(cached) as f:   # a temp name of its own: processes importing the same mesh race
             np.savez(f, **{f"hull{k}": h for k, h in enumerate(hulls)})
-        tmp.replace(cached)
     return hulls

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
+from datagen import durable
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, scene_json
@@ -107,15 +108,15 @@ def write_previews(directory: Path) -> list[Path]:
     directory = Path(directory)
     out = directory / "previews"
     out.mkdir(exist_ok=True)
+    durable.recover(out)   # temp files of a killed preview run
     paths = []
     for scene in complete_scenes(directory):
         path = out / f"{scene.name}.png"
-        tmp = out / f".tmp-{scene.name}.png"
-        contact_sheet(scene).save(tmp, format="PNG")
-        tmp.replace(path)
+        with durable.replacing(path) as f:
+            contact_sheet(scene).save(f, format="PNG")
         paths.append(path)
         crops = crop_sheet(scene)
         if crops is not None:
-            crops.save(tmp, format="PNG")
-            tmp.replace(out / f"{scene.name}_crops.png")
+            with durable.replacing(out / f"{scene.name}_crops.png") as f:
+                crops.save(f, format="PNG")
     return paths

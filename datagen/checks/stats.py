@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
+from datagen import durable
 from datagen.materials.spectra import SRGB_LUMINANCE
 from datagen.scene_dir import schema
-from datagen.scene_dir.atomic import atomic_write_bytes, atomic_write_text
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, scene_json
 from datagen.spec.models import MATERIAL_CLASSES
@@ -110,8 +110,8 @@ def write_stats(root: Path, out: Path | None = None) -> tuple[dict, Path, Path]:
     out = Path(out or root)
     out.mkdir(parents=True, exist_ok=True)
     json_path, png_path = out / "stats.json", out / "stats.png"
-    atomic_write_text(json_path, json.dumps(stats, indent=1) + "\n")
+    durable.write_text(json_path, json.dumps(stats, indent=1) + "\n")
     buffer = io.BytesIO()
     stats_png(stats).save(buffer, format="PNG")
-    atomic_write_bytes(png_path, buffer.getvalue())
+    durable.write_bytes(png_path, buffer.getvalue())
     return stats, json_path, png_path

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from datagen import durable
 from datagen.geometry.cameras import backproject
 from datagen.scene_dir import schema
-from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import read_exr, read_png
 from datagen.scene_dir.reader import complete_scenes, load_view, scene_json
 
@@ -48,9 +48,10 @@ def scene_points(scene: Path, stride: int = 1) -> np.ndarray:
 def export_pointclouds(root: Path, out: Path, stride: int = 1) -> list[Path]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    durable.recover(out)   # temp files of a killed export
     paths = []
     for scene in complete_scenes(root):
         path = out / f"{scene.name}.ply"
-        atomic_write_bytes(path, ply_bytes(scene_points(scene, stride)))
+        durable.write_bytes(path, ply_bytes(scene_points(scene, stride)))
         paths.append(path)
     return paths

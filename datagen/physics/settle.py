@@ -9,13 +9,13 @@ import numpy as np
 import pybullet as p
 import trimesh
 
+from datagen import durable
 from datagen.assets import Catalog, cache_dir
 from datagen.assets.collision import reduced_hull
 from datagen.geometry.barriers import PACKAGING_KINDS, barrier_part, packaging_local
 from datagen.geometry.objects import ObjectGeometry, object_geometry, primitive_geometry
 from datagen.geometry.transforms import apply, matrix_to_quat, quat_to_matrix, rigid
 from datagen.recipe.models import PhysicsCfg
-from datagen.scene_dir.atomic import atomic_write_text
 from datagen.spec.models import PhysicsRecord, SceneSpec, matrix
 
 
@@ -88,7 +88,7 @@ def _hulls_obj(pieces: list[np.ndarray]) -> Path:
         lines += [f"f {a + base} {b + base} {c + base}" for a, b, c in hull.faces]
         base += len(hull.vertices)
     path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(path, "\n".join(lines) + "\n")
+    durable.write_text(path, "\n".join(lines) + "\n")
     return path
 
 

@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
+from datagen import durable
 from datagen.materials.families import sample_family
 from datagen.recipe.families import FamilyCfg
 from datagen.render.emitters import emission_dict, environment_dict
 from datagen.render.materials import to_mitsuba
 from datagen.render.objects import to_objects
-from datagen.scene_dir.atomic import atomic_write_bytes
 from datagen.scene_dir.imageio import to_srgb8
 from datagen.spec.models import EmissionSpec, EnvironmentSpec, MaterialSpec, TextureSpec
 
@@ -110,9 +110,9 @@ def write_sheet(family: FamilyCfg, n: int, out: Path, *, seed: int = 0, size: in
     png, record = out / f"{family.name}.png", out / f"{family.name}.json"
     buffer = io.BytesIO()
     Image.fromarray(image).save(buffer, format="PNG")
-    atomic_write_bytes(png, buffer.getvalue())
-    atomic_write_bytes(record, (json.dumps({"family": family.name, "seed": seed, "variant": variant,
-                                            "textureless": textureless, "columns": math.ceil(math.sqrt(n)),
-                                            "materials": [m.model_dump(mode="json") for m in materials]},
-                                           indent=1) + "\n").encode())
+    durable.write_bytes(png, buffer.getvalue())
+    durable.write_bytes(record, (json.dumps({"family": family.name, "seed": seed, "variant": variant,
+                                             "textureless": textureless, "columns": math.ceil(math.sqrt(n)),
+                                             "materials": [m.model_dump(mode="json") for m in materials]},
+                                            indent=1) + "\n").encode())
     return png, record

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from datagen.scene_dir.atomic import atomic_write_text
+from datagen import durable
 
 TEXT = """# datagen dataset
 
@@ -34,4 +34,4 @@ def write_dataset_readme(out: Path, version: str) -> None:
     path = Path(out) / "README.md"
     if path.exists():
         return
-    atomic_write_text(path, TEXT.format(version=version))
+    durable.write_text(path, TEXT.format(version=version))

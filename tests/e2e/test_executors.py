@@ -173,7 +173,7 @@ def test_a_killed_writers_temp_dir_is_removed_even_while_it_is_a_zombie(tmp_path
     scenes = tmp_path / "scenes"
     scenes.mkdir()
     # the temp dir carries its writer's pid, as write_scene names it
-    script = ("import os, sys, time; from pathlib import Path; from datagen.scene_dir.atomic import claimed_dir\n"
+    script = ("import os, sys, time; from pathlib import Path; from datagen.durable import claimed_dir\n"
               "tmp = Path(sys.argv[1]) / f'.tmp-000007-{os.getpid()}-cafef00d'\n"
               "with claimed_dir(tmp):\n    print('held', flush=True); time.sleep(600)\n")
     proc = subprocess.Popen([sys.executable, "-c", script, str(scenes)], cwd=ROOT, stdout=subprocess.PIPE, text=True)

@@ -7,6 +7,7 @@ import sys
 import threading
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from datagen import durable
@@ -179,6 +180,24 @@ def test_two_concurrent_writers_of_one_file_do_not_share_a_temp(tmp_path):
         t.join()
     assert len(set(names)) == 2
     assert target.read_bytes() in (b"\1" * 1000, b"\2" * 1000) and leftovers(tmp_path) == []
+
+
+def test_the_collision_cache_writes_under_a_unique_temp_name(tmp_path, monkeypatch):
+    import coacd
+
+    from datagen.assets import collision
+
+    cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64)
+    monkeypatch.setattr(coacd, "run_coacd", lambda *a, **k: [(cube, None)])   # the cache is the subject, not CoACD
+    names, real = [], durable.temp_path
+    monkeypatch.setattr(durable, "temp_path", lambda target, *a: names.append(real(target, *a)) or names[-1])
+    faces = np.array([[0, 1, 2]])
+    for _ in range(2):
+        for p in tmp_path.glob("*.npz"):
+            p.unlink()
+        collision.convex_hulls(cube, faces, "coacd", "fast", tmp_path)
+    assert len(names) == 2 and names[0] != names[1] and all(f"-{os.getpid()}-" in n.name for n in names)
+    assert len(list(tmp_path.glob("*.npz"))) == 1 and leftovers(tmp_path) == []
 
 
 KILLED_AT_RENAME = """

@@ -127,7 +127,7 @@ ALLOWED = {
     "scene_dir": {"recipe", "spec"}, "assets": set(),
     "materials": {"recipe", "spec", "assets"},   # assets imports nothing of datagen's: a Part is plain data
     "geometry": {"recipe", "spec", "assets"},
-    "physics": {"recipe", "spec", "assets", "geometry", "scene_dir"},
+    "physics": {"recipe", "spec", "assets", "geometry"},
     "layouts": {"recipe", "spec", "assets", "geometry", "materials"},
     "render": {"recipe", "spec", "assets", "geometry", "materials", "scene_dir"},
     "exporters": {"recipe", "spec", "assets", "geometry", "scene_dir"},
