@@ -17,6 +17,13 @@ from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, CameraNoise
 from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 
+def _max_spp(render) -> int | None:
+    """Adaptive sampling's cap: the recipe's, else 4 x spp; None when adaptive sampling is off."""
+    if render.target_error is None:
+        return None
+    return render.max_spp or 4 * render.spp
+
+
 def _denoiser_version() -> str:
     """The installed OIDN binding's version, recorded in scene.json (pyoidn's 2.5.1.0 is OIDN 2.5.1)."""
     return importlib.metadata.version("pyoidn")
@@ -68,7 +75,8 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           integrator=recipe.render.integrator, sampler=recipe.render.sampler,
                           paired=domain.paired, packaging_mask=domain.packaging_mask,
                           denoise=recipe.render.denoise, keep_noisy=recipe.render.keep_noisy,
-                          guide_spp=recipe.render.guide_spp,
+                          guide_spp=recipe.render.guide_spp, target_error=recipe.render.target_error,
+                          max_spp=_max_spp(recipe.render), clamp=recipe.render.clamp,
                           denoiser_version=_denoiser_version() if recipe.render.denoise == "oidn" else None),
         floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),
         crops=tuple(crops),

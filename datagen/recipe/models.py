@@ -60,6 +60,13 @@ class RenderCfg(Frozen):
                             "then keeps as texture); none: the raw path-traced image, Mitsuba's gaussian filter")
     keep_noisy: bool = Field(False, description="denoising: also write the raw images (rgb_noisy.png, ...)")
     guide_spp: int = Field(8, gt=0, description="denoising: samples per pixel of the albedo / normal guide pass")
+    target_error: float | None = Field(
+        None, gt=0, description="adaptive sampling: after `spp` samples everywhere, more passes of `spp` only on the "
+                                "16 x 16 tiles whose estimated relMSE (raw image) is above this; none: off")
+    max_spp: int | None = Field(None, gt=0, description="adaptive sampling: most samples a pixel gets (default 4 x spp)")
+    clamp: float | None = Field(
+        None, gt=0, description="biased, off by default: cap each indirect light contribution (after the first "
+                                "bounce) at this radiance, removing fireflies at a measured darkening (README)")
 
     @field_validator("camera_response")
     @classmethod
@@ -68,6 +75,16 @@ class RenderCfg(Frozen):
         if v not in known:
             raise ValueError(f"unknown camera response {v!r}; expected one of {', '.join(known)}")
         return v
+
+    @model_validator(mode="after")
+    def _sampling_options(self):
+        if self.max_spp is not None and self.target_error is None:
+            raise ValueError("max_spp is adaptive sampling's cap: set target_error too")
+        if self.max_spp is not None and self.max_spp < self.spp:
+            raise ValueError(f"max_spp ({self.max_spp}) is below spp ({self.spp}), the first pass")
+        if self.clamp is not None and self.integrator == "path":
+            raise ValueError("clamp is datagen_path's (stock path has none): use integrator auto or datagen_path")
+        return self
 
 
 class RigCfg(Frozen):

@@ -12,6 +12,11 @@ sheets. Everything else (rough and thick dielectrics, reflection off the sheet, 
 `path`. A hazy film (a blend of a thin and a rough dielectric) passes shadow rays in proportion to its thin
 lobe only: its rough lobe keeps stock behaviour.
 
+`clamp` (render.clamp, off by default) is the one biased option: each light contribution found after the
+first bounce (not the light a camera ray's first surface receives or shows) is scaled so that its largest
+channel is at most `clamp`. That removes fireflies (rare, very bright paths such as a diffuse surface seeing a
+small bulb through glass) at the price of some darkening, measured in docs/rendering.md.
+
 Registered with Mitsuba by `register()` (idempotent), JIT-compiled like the built-in integrators.
 """
 from __future__ import annotations
@@ -39,6 +44,15 @@ def _make_class():
             self.max_depth = int(props.get("max_depth", 16))
             self.rr_depth = int(props.get("rr_depth", 8))
             self.max_crossings = int(props.get("max_crossings", 8))
+            self.clamp = float(props.get("clamp", 0.0))   # 0: off
+
+        def capped(self, contribution, depth):
+            """A contribution with its largest channel capped at `clamp` after the first bounce (depth >= 1)."""
+            if self.clamp <= 0:
+                return contribution
+            peak = dr.max(mi.unpolarized_spectrum(contribution))
+            scale = dr.select((depth >= 1) & (peak > self.clamp), self.clamp / peak, 1.0)
+            return contribution * scale
 
         @dr.syntax
         def shadow_transmittance(self, scene, si, ds, active):
@@ -83,7 +97,7 @@ def _make_class():
                 ds = mi.DirectionSample3f(scene, si=si, ref=prev_si)
                 em_pdf = scene.pdf_emitter_direction(prev_si, ds, active & ~prev_delta)
                 weight = dr.select(prev_delta, 1.0, _mis(prev_pdf, em_pdf))
-                L += beta * weight * ds.emitter.eval(si, active)
+                L += self.capped(beta * weight * ds.emitter.eval(si, active), depth)
 
                 active_next = active & si.is_valid() & (depth + 1 < self.max_depth)
                 valid_ray |= active & si.is_valid()
@@ -97,7 +111,7 @@ def _make_class():
                 wo = si.to_local(ds_em.d)
                 bsdf_val, bsdf_pdf = bsdf.eval_pdf(ctx, si, wo, active_em)
                 em_mis = dr.select(ds_em.delta, 1.0, _mis(ds_em.pdf, bsdf_pdf))
-                L += dr.select(active_em, beta * em_mis * bsdf_val * em_weight * transmittance, 0.0)
+                L += dr.select(active_em, self.capped(beta * em_mis * bsdf_val * em_weight * transmittance, depth), 0.0)
 
                 # BSDF sampling
                 bs, bsdf_weight = bsdf.sample(ctx, si, sampler.next_1d(), sampler.next_2d(), active_next)
@@ -122,7 +136,8 @@ def _make_class():
             return []
 
         def to_string(self):
-            return f"ThinBarrierPathIntegrator[max_depth={self.max_depth}, max_crossings={self.max_crossings}]"
+            return (f"ThinBarrierPathIntegrator[max_depth={self.max_depth}, max_crossings={self.max_crossings}, "
+                    f"clamp={self.clamp}]")
 
     return ThinBarrierPathIntegrator
 

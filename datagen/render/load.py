@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from datagen.assets import Catalog
+from datagen.render.adaptive import render_adaptive
 from datagen.render.objects import to_objects
 from datagen.render.scene_dict import Label, build_scene_dict, without_barriers
 from datagen.spec.models import SceneSpec
@@ -49,27 +50,40 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
 
 def render_rgb(loaded: LoadedScene, view_index: int, scene=None) -> np.ndarray:
     """Linear RGB radiance, H x W x 3 float32, with the spec's spp and sampler seed."""
-    import mitsuba as mi
-
-    spec = loaded.spec
-    image = mi.render(loaded.scene if scene is None else scene, sensor=view_index, spp=spec.render.spp, seed=spec.render.seed)
-    return np.array(image, dtype=np.float32)[..., :3]
+    return _render_sensor(loaded.spec, loaded.scene if scene is None else scene, view_index)[0]
 
 
-def render_views(loaded: LoadedScene, scene=None) -> list[np.ndarray]:
+@dataclass(frozen=True)
+class RenderedViews:
+    images: list[np.ndarray]              # per view, H x W x 3 float32 linear radiance
+    spp: list[np.ndarray] | None = None   # per view, H x W samples per pixel (adaptive sampling only)
+
+
+def render_views(loaded: LoadedScene, scene=None) -> RenderedViews:
     """Every view's linear RGB of `scene` (default: the full scene; pass loaded.nobarrier for the paired render):
     in one pass through the batch sensor when the scene has one (it follows the per-view sensors), else view by
-    view. Same sampler seed either way."""
-    import mitsuba as mi
-
+    view. Same sampler seed either way; adaptively sampled when the spec sets render.target_error."""
     spec = loaded.spec
     scene = loaded.scene if scene is None else scene
     n = len(spec.cameras)
     if len(scene.sensors()) == n + 1:
-        image = mi.render(scene, sensor=n, spp=spec.render.spp, seed=spec.render.seed)
-        image = np.array(image, dtype=np.float32)[..., :3]
+        image, spp = _render_sensor(spec, scene, n)
         width = spec.cameras[0].width
-        return [image[:, k * width:(k + 1) * width].copy() for k in range(n)]
-    return [render_rgb(loaded, k, scene) for k in range(n)]
+        columns = [slice(k * width, (k + 1) * width) for k in range(n)]
+        return RenderedViews([image[:, c].copy() for c in columns], None if spp is None else [spp[:, c] for c in columns])
+    rendered = [_render_sensor(spec, scene, k) for k in range(n)]
+    spp = None if spec.render.target_error is None else [s for _, s in rendered]
+    return RenderedViews([image for image, _ in rendered], spp)
 
 
+def _render_sensor(spec: SceneSpec, scene, sensor_index: int) -> tuple[np.ndarray, np.ndarray | None]:
+    """(linear RGB, samples per pixel or None) of one sensor's film."""
+    import mitsuba as mi
+
+    render = spec.render
+    if render.target_error is not None:
+        done = render_adaptive(scene, scene.sensors()[sensor_index], render.spp, render.target_error,
+                               render.max_spp, render.seed)
+        return done.rgb, done.spp
+    image = mi.render(scene, sensor=sensor_index, spp=render.spp, seed=render.seed)
+    return np.array(image, dtype=np.float32)[..., :3], None

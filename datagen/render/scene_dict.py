@@ -160,10 +160,16 @@ def integrator_dict(spec: SceneSpec, scene: dict) -> dict:
     "auto" picks it when the scene holds a thin sheet. Both take the same max depth and Russian roulette."""
     name = spec.render.integrator
     if name == "auto":
-        name = "datagen_path" if has_thin_sheets(scene) else "path"
+        # the clamp is datagen_path's: stock path has none
+        name = "datagen_path" if has_thin_sheets(scene) or spec.render.clamp else "path"
     if name == "datagen_path":
         register()
-    return {"type": name, "max_depth": spec.render.max_depth, "rr_depth": 8}
+    integrator = {"type": name, "max_depth": spec.render.max_depth, "rr_depth": 8}
+    if spec.render.clamp:
+        if name != "datagen_path":
+            raise ValueError(f"render.clamp needs integrator datagen_path or auto, not {name}")
+        integrator["clamp"] = spec.render.clamp
+    return integrator
 
 
 def without_barriers(scene: dict, spec: SceneSpec, only_ignored: bool = False) -> dict:

@@ -72,14 +72,16 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
     with timer.stage("scene_build"):
         loaded = load(spec, catalog)
     with timer.stage("render"):
-        images = render_views(loaded)
+        rendered = render_views(loaded)
+        images = rendered.images
+        spp = rendered.spp or [None] * len(images)
         # no ignored barrier (no hard plastic) in this scene: the paired render is the one already made
         if loaded.nobarrier is not None:
-            paired = render_views(loaded, loaded.nobarrier)
+            paired = render_views(loaded, loaded.nobarrier).images
         else:
             paired = [rgb.copy() if spec.render.paired or spec.barriers else None for rgb in images]
         if loaded.bare is not None:
-            bare = render_views(loaded, loaded.bare)
+            bare = render_views(loaded, loaded.bare).images
         else:
             bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
     noisy = [{} for _ in spec.cameras]
@@ -90,14 +92,14 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         with timer.stage("camera_noise"):
             images, paired, bare = (_camera_views(spec, views) for views in (images, paired, bare))
     views = []
-    for k, (camera, rgb, rgb_nobarrier, rgb_bare) in enumerate(zip(spec.cameras, images, paired, bare)):
+    for k, (camera, rgb, rgb_nobarrier, rgb_bare, spp_map) in enumerate(zip(spec.cameras, images, paired, bare, spp)):
         with timer.stage("ground_truth"):
             gt = cast(loaded, camera, depth_back=spec.render.depth_back)
         sensor = None
         if spec.sensor is not None:
             with timer.stage("sensor_depth"):
                 sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
-        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare, noisy[k]))
+        views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare, noisy[k], spp_map))
     return Sample(spec, tuple(views))
 
 

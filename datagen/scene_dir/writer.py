@@ -6,6 +6,8 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
+
 from datagen import durable
 from datagen.scene_dir import destination, schema
 from datagen.scene_dir.crops import crop_view
@@ -69,6 +71,8 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
         write_png(vdir / schema.RGB_NOPACKAGING, to_srgb8(view.rgb_nopackaging, exposure))
     for stem, raw in view.noisy.items():     # render.keep_noisy: the images before denoising
         write_png(vdir / schema.noisy(stem), to_srgb8(raw, exposure))
+    if view.spp is not None:
+        write_png(vdir / schema.SPP, np.minimum(view.spp, 65535).astype(np.uint16))
     if linear_exr:
         write_rgb_exr(vdir / schema.RGB_EXR, view.rgb)
     write_depth(vdir / schema.DEPTH, view.gt.depth)

@@ -205,6 +205,9 @@ class RenderSpec(Spec):
     denoiser_version: str | None = None   # the OIDN version that denoised (pyoidn's)
     guide_spp: int = 8              # samples per pixel of the denoiser's albedo / normal pass
     keep_noisy: bool = False        # also write the raw images beside the denoised ones
+    target_error: float | None = None   # adaptive sampling (render/adaptive.py): tile relMSE to reach; None: off
+    max_spp: int | None = None          # adaptive sampling: most samples per pixel
+    clamp: float | None = None          # biased firefly clamp of indirect contributions; None: off
 
 
 class ActiveStereoSpec(Spec):

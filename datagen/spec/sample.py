@@ -18,6 +18,7 @@ class ViewSample:
     rgb_nopackaging: np.ndarray | None = None # same camera and seed, all packaging removed, hard plastic too
     noisy: dict[str, np.ndarray] = field(default_factory=dict)  # denoised scenes with render.keep_noisy: the
                                                                 # raw image of each of rgb / rgb_nobarrier / ...
+    spp: np.ndarray | None = None    # H x W samples per pixel of rgb, when adaptively sampled
 
 
 @dataclass(frozen=True)
