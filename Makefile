@@ -9,9 +9,9 @@ SCENES ?= 4
 SHELF_OUT    ?= out/shelf
 SHELF_SCENES ?= 6
 SHELF_RESOLUTION ?= 612x512
-SHELF_SPP    ?= 36
+SHELF_SPP    ?= 25
 
-.PHONY: setup llvm test test-fast smoke bench dataset shelf-dataset clean distclean
+.PHONY: setup llvm test test-fast smoke bench bench-quick dataset shelf-dataset clean distclean
 
 setup: $(STAMP)
 
@@ -41,6 +41,11 @@ bench: setup
 	$(BIN)/python tools/bench.py
 	$(BIN)/python tools/bench_scale.py
 	$(BIN)/python tools/bench_integrator.py
+	$(BIN)/python tools/bench_clean.py
+
+# the clean-image benchmark alone, at 306x256 against a 512 spp reference (cached after its first run)
+bench-quick: setup
+	$(BIN)/python tools/bench_clean.py --quick
 
 # A small default dataset: $(SCENES) tote scenes into $(OUT), then a contact sheet per scene.
 dataset: setup
@@ -48,7 +53,9 @@ dataset: setup
 	$(BIN)/datagen preview $(OUT)
 
 # The headline dataset: $(SHELF_SCENES) shelf scenes behind elastic bands (stereo, with and without bands, crops)
-# into $(SHELF_OUT), then contact sheets; about 10 minutes on 2 cores at 612x512, 36 spp. The paper's images:
+# into $(SHELF_OUT), then contact sheets, at 612x512 and 25 spp, denoised: relMSE 3.7x lower than the raw 36 spp
+# this target rendered before (8x lower behind the bands) in 70 % of its time (docs/rendering.md, clean-image
+# bench). The paper's images:
 # make shelf-dataset SHELF_RESOLUTION=2448x2048 SHELF_SPP=64 (the recipe's own settings).
 shelf-dataset: setup
 	$(BIN)/datagen render --recipe scenes/shelf.yaml --scenes $(SHELF_SCENES) --out $(SHELF_OUT) \

@@ -8,6 +8,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from datagen.assets import Catalog
 from datagen.layouts.scene import sample_scene
 from datagen.physics.settle import settle
@@ -143,11 +145,20 @@ class Outcome:
     host: str | None = None           # host name of the machine that ran it (set by the executor)
     worker: int | None = None         # pid of the process that ran it (set by the executor)
     peak_rss_mb: float | None = None  # that process's peak resident memory so far (set by the executor)
+    spp_mean: float | None = None     # mean samples per pixel of the views' rgb (adaptive sampling varies it)
 
     @property
     def status(self) -> str:
         """ok / failed / skipped, as the run log and `datagen report` name it."""
         return "failed" if not self.ok else "skipped" if self.skipped else "ok"
+
+
+def spp_mean(sample: Sample) -> float:
+    """Mean samples per pixel of the views' rgb: the spec's spp, or the adaptive maps' mean."""
+    maps = [v.spp for v in sample.views if v.spp is not None]
+    if not maps:
+        return float(sample.spec.render.spp)
+    return float(np.mean([m.mean() for m in maps]))
 
 
 def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out: Path,
@@ -167,7 +178,8 @@ def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out:
             sample = render_spec(spec, catalog, timer)
             with timer.stage("write"):
                 written = write_scene(out, sample)
-            return Outcome(index, True, attempt + 1, timer.seconds, skipped=written is None)
+            return Outcome(index, True, attempt + 1, timer.seconds, skipped=written is None,
+                           spp_mean=spp_mean(sample))
         except ResourceError as e:   # a missing file stays missing: another draw cannot help
             errors.append(f"attempt {attempt}: {type(e).__name__}: {e}")
             return Outcome(index, False, attempt + 1, timer.seconds, error="; ".join(errors))

@@ -54,6 +54,7 @@ def summarise(directory: Path) -> dict:
                   if r.get("event") == "start")
     wall = sum(_wall_seconds(records) for records in runs)
     rss = [s["peak_rss_mb"] for s in scenes if s.get("peak_rss_mb") is not None]
+    spp = [s["spp_mean"] for s in scenes if s.get("spp_mean") is not None and status(s) == "ok"]
     return {
         "directory": str(directory),
         "runs": len(runs),
@@ -64,6 +65,7 @@ def summarise(directory: Path) -> dict:
         "scenes_per_hour": 3600 * len(written) / wall if wall > 0 else None,
         "stages": _stages(scenes),
         "peak_rss_mb": max(rss) if rss else None,
+        "spp": {"mean": sum(spp) / len(spp), "min": min(spp), "max": max(spp)} if spp else None,
         "failures": [{"index": i, "attempts": s.get("attempts"), "error": s.get("error")}
                      for i, s in sorted(failures.items())],
     }
@@ -79,6 +81,9 @@ def format_summary(summary: dict) -> str:
         f"rate: {rate:.1f} scenes per hour" if rate is not None else "rate: -",
         f"peak RSS of a worker: {summary['peak_rss_mb']:.0f} MB" if summary["peak_rss_mb"] else "peak RSS: -",
     ]
+    if summary.get("spp"):
+        spp = summary["spp"]
+        lines.append(f"samples per pixel spent (scene means): {spp['mean']:.1f} mean, {spp['min']:.1f}-{spp['max']:.1f}")
     if summary["stages"]:
         lines.append(f"{'stage':<14}{'mean s':>9}{'share':>8}")
         lines += [f"{name:<14}{s['mean_seconds']:>9.3f}{100 * s['share']:>7.1f}%"

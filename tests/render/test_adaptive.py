@@ -140,3 +140,24 @@ def test_recipes_name_the_sampling_options_they_get_wrong():
                        ({"clamp": 10.0, "integrator": "path"}, "datagen_path")):
         with pytest.raises(ValidationError, match=words):
             type(render).model_validate({**render.model_dump(), **bad})
+
+
+def test_report_shows_the_samples_an_adaptive_run_spent(jit, catalog, tmp_path):
+    from helpers import tiny_recipe
+
+    from datagen.run.pipeline import generate_scene
+    from datagen.run.report import format_summary, summarise
+    from datagen.run.runlog import RunLog
+
+    recipe = tiny_recipe().with_overrides(spp=4, resolution=(32, 24))
+    recipe = recipe.model_copy(update={"render": recipe.render.model_copy(update={"target_error": 0.05,
+                                                                                    "max_spp": 16})})
+    run = RunLog(tmp_path, {"recipe": recipe.name})
+    outcomes = [generate_scene(recipe, catalog, 5, index, tmp_path) for index in range(2)]
+    for outcome in outcomes:
+        run.scene(outcome)
+    run.close({})
+    assert all(o.ok for o in outcomes)
+    spp = summarise(tmp_path)["spp"]
+    assert 4 <= spp["min"] <= spp["mean"] <= spp["max"] <= 16
+    assert "samples per pixel spent" in format_summary(summarise(tmp_path))
