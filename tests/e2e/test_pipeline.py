@@ -9,6 +9,9 @@ import time
 import numpy as np
 import pytest
 
+from datagen.geometry.objects import object_geometry
+from datagen.geometry.overlap import MAX_PENETRATION, render_overlaps
+from datagen.geometry.transforms import apply
 from datagen.layouts.scene import sample_scene
 from datagen.physics.settle import SceneRejected, max_penetration, outside_container, settle
 from datagen.run.local import run_local
@@ -86,11 +89,14 @@ def test_items_rest_inside_the_tote_without_interpenetrating(catalog):
         else:
             raise AssertionError(f"scene {index}: no accepted layout in {recipe.max_attempts} attempts")
         assert outside_container(spec, catalog, recipe.physics.containment_tolerance) == []
-        assert max_penetration(spec, catalog) < 0.003, index   # 3 mm
+        assert max_penetration(spec, catalog) < 0.003, index   # 3 mm between PyBullet's hulls
+        deep = [o for o in render_overlaps(spec, catalog) if o.depth > MAX_PENETRATION]
+        assert not deep, (index, deep)                         # the render meshes: items, tote walls and floor
         tote = next(o for o in spec.objects if o.role == "container")
-        floor_top = np.asarray(tote.pose)[2, 3]
-        for item in spec.items():
-            assert np.asarray(item.pose)[2, 3] > floor_top - 0.2     # nothing fell through the floor
+        to_tote = np.linalg.inv(np.asarray(tote.pose))          # origin: the inner floor's top face
+        for item in spec.items():                               # nothing below the tote's floor, to 2 mm
+            lowest = apply(to_tote @ np.asarray(item.pose), object_geometry(item, catalog).vertices)[:, 2].min()
+            assert lowest > -MAX_PENETRATION, (index, item.asset_id, lowest)
     assert first_try >= 4
 
 
