@@ -4,8 +4,9 @@ Each check returns findings (scene, view, check, message); no findings means the
 files and dtypes, camera.json vs scene.json, depth (finite, >= 0, in range), normals, depth_back and
 object_depth, depth vs depth_first vs barrier_mask, ids in the masks vs scene.json, stereo disparity and
 left/right consistency, cross-view reprojection, instance ids across views, with/without-barrier RGB outside the
-barrier, a sample of pixels re-cast against the scene rebuilt from scene.json, and objects at rest (re-simulated
-from the recorded poses) inside their container when the scene required it.
+barrier, a sample of pixels re-cast against the scene rebuilt from scene.json, objects at rest (re-simulated
+from the recorded poses) inside their container when the scene required it, and, when asked, render meshes that
+do not interpenetrate (geometry/overlap.py).
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from datagen.checks.covisible import Covisible, covisible
 from datagen.checks.crossview import crossview_problems, id_agreement
 from datagen.checks.recast import recast_problems, sample_pixels
 from datagen.geometry.cameras import invert_rigid
+from datagen.geometry.overlap import FLOOR_ID, MAX_PENETRATION, render_overlaps
 from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
 from datagen.recipe.validation import first_error
 from datagen.scene_dir import schema
@@ -347,9 +349,21 @@ def check_physics(scene: _Scene, catalog) -> None:
             scene.fail(None, "physics", f"items {outside} are outside their tote or compartment")
 
 
-def verify_scene(path: Path, catalog=None, recaster=None) -> list[Finding]:
+def check_overlap(scene: _Scene, catalog) -> None:
+    """The render meshes of items, their containers and the floor share at most MAX_PENETRATION."""
+    deep = [o for o in render_overlaps(scene.spec, catalog) if o.depth > MAX_PENETRATION]
+    if deep:
+        name = {FLOOR_ID: "the floor"}
+        pairs = ", ".join(f"{name.get(o.source, o.source)} into {name.get(o.target, o.target)} by "
+                          f"{1000 * o.depth:.1f} mm" for o in deep[:3])
+        scene.fail(None, "overlap", f"render meshes interpenetrate beyond {1000 * MAX_PENETRATION:.0f} mm: {pairs}"
+                                    + (f" (and {len(deep) - 3} more pairs)" if len(deep) > 3 else ""))
+
+
+def verify_scene(path: Path, catalog=None, recaster=None, overlap_catalog=None) -> list[Finding]:
     """Every check of one scene folder; physics with a `catalog`, the re-cast check with a `recaster`
-    (render.recast.scene_recaster(catalog), with a Mitsuba variant active)."""
+    (render.recast.scene_recaster(catalog), with a Mitsuba variant active), the render-mesh overlap check with an
+    `overlap_catalog`."""
     scene = _Scene(Path(path))
     if not (scene.path / schema.SCENE_JSON).is_file():
         return [Finding(scene.name, None, "files", "scene.json is missing")]
@@ -363,6 +377,11 @@ def verify_scene(path: Path, catalog=None, recaster=None) -> list[Finding]:
                 check_physics(scene, catalog)
             except Exception as e:   # noqa: BLE001 - e.g. an asset missing from this machine's library
                 scene.fail(None, "physics", f"cannot re-simulate: {type(e).__name__}: {e}")
+        if overlap_catalog is not None:
+            try:
+                check_overlap(scene, overlap_catalog)
+            except Exception as e:   # noqa: BLE001 - as above
+                scene.fail(None, "overlap", f"cannot build the render meshes: {type(e).__name__}: {e}")
     return scene.findings
 
 

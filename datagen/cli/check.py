@@ -11,6 +11,7 @@ from datagen.checks.preview import write_previews
 from datagen.checks.stats import write_stats
 from datagen.checks.verify import scene_dirs, verify_scene
 from datagen.cli.options import LIBRARY_OPTION, setup_backend
+from datagen.geometry.overlap import MAX_PENETRATION
 from datagen.render.recast import scene_recaster
 from datagen.scene_dir.reader import SceneFileError
 
@@ -21,22 +22,25 @@ from datagen.scene_dir.reader import SceneFileError
 @click.option("--no-recast", is_flag=True,
               help="skip re-casting a sample of pixels against the scene rebuilt from scene.json (needs Mitsuba "
                    "and the scenes' assets)")
+@click.option("--overlap", is_flag=True,
+              help="also check that the render meshes of items, containers and the floor interpenetrate by at most "
+                   f"{1000 * MAX_PENETRATION:.0f} mm (needs the scenes' assets; about 0.5-2 s per scene)")
 @click.option("--variant", default=None, help="Mitsuba variant for the re-cast (default: cuda, else llvm, else scalar)")
 @LIBRARY_OPTION
-def verify(directory, no_physics, no_recast, variant, library):
+def verify(directory, no_physics, no_recast, overlap, variant, library):
     """Check every scene of DIRECTORY; print each failure; exit 1 if any scene fails."""
 
     scenes = scene_dirs(directory)
     if not scenes:
         raise click.ClickException(f"{directory}: no scene directories (scenes/NNNNNN/)")
-    catalog = None if no_physics and no_recast else load_catalog(library)
+    catalog = None if no_physics and no_recast and not overlap else load_catalog(library)
     recaster = None
     if not no_recast:
         setup_backend(variant)
         recaster = scene_recaster(catalog)
     failed, t0 = 0, time.perf_counter()
     for scene in scenes:
-        findings = verify_scene(scene, None if no_physics else catalog, recaster)
+        findings = verify_scene(scene, None if no_physics else catalog, recaster, catalog if overlap else None)
         failed += bool(findings)
         for finding in findings:
             click.echo(str(finding))

@@ -1,6 +1,7 @@
 """Ground-truth extras (depth_back, sensor-like depth, point clouds, stats) and `datagen verify`, which passes on
 fresh data (single view, six views, a stereo shelf) and names the failure on deliberately corrupted copies."""
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -222,6 +223,20 @@ def test_verify_catches_a_missing_file_and_a_floating_item(datasets, tmp_path):
     assert done.returncode == 1
     assert "FAIL 000000/cam0 files: normal.exr is missing" in done.stdout, done.stdout
     assert "FAIL 000001 physics: items [1] not at rest" in done.stdout, done.stdout
+
+
+def test_verify_overlap_passes_fresh_data_and_names_an_item_sunk_1_cm(datasets, tmp_path):
+    scene = copy(datasets, "tote", tmp_path)
+    fresh = verify(tmp_path / "tote", "--no-physics", "--no-recast", "--overlap")
+    assert fresh.returncode == 0, fresh.stdout
+    spec = json.loads((scene / "scene.json").read_text())
+    spec["objects"][0]["pose"][2][3] -= 0.01                 # 1 cm down: into the tote floor or an item below
+    (scene / "scene.json").write_text(json.dumps(spec))
+    done = verify(tmp_path / "tote", "--no-physics", "--no-recast", "--overlap")
+    assert done.returncode == 1
+    assert re.search(r"FAIL 000000 overlap: render meshes interpenetrate beyond 2 mm: .*(\b1 into|into 1 by)",
+                     done.stdout), done.stdout
+    assert "000001" not in done.stdout, done.stdout
 
 
 def test_stats_count_what_scene_json_lists(datasets, tmp_path):
