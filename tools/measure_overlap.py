@@ -38,11 +38,12 @@ def measure(path: Path, catalog, scenes: int, seed: int) -> dict:
         if spec is None:
             rows.append({"index": index, "made": False})
             continue
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()      # CPU time too: the machine may be shared
         found = render_overlaps(spec, catalog)
-        check = time.perf_counter() - t
+        check, check_cpu = time.perf_counter() - t, time.process_time() - cpu
         worst = found[0] if found else None
         rows.append({"index": index, "made": True, "items": len(spec.items()), "physics_s": physics, "check_s": check,
+                     "check_cpu_s": check_cpu,
                      "depth_mm": 1000 * worst.depth if worst else 0.0,
                      "pair": [worst.source, worst.target] if worst else None,
                      "over": [[o.source, o.target, round(1000 * o.depth, 3)] for o in found if o.depth > MAX_PENETRATION]})
@@ -54,6 +55,7 @@ def measure(path: Path, catalog, scenes: int, seed: int) -> dict:
                "worst_mm": float(depth.max()), "median_mm": float(np.median(depth)),
                "p99_mm": float(np.percentile(depth, 99)), "over_2mm": int((depth > 1000 * MAX_PENETRATION).sum()),
                "check_s_per_scene": float(np.mean([r["check_s"] for r in made])),
+               "check_cpu_s_per_scene": float(np.mean([r["check_cpu_s"] for r in made])),
                "physics_s_per_scene": float(np.mean([r["physics_s"] for r in made]))}
     return {"summary": summary, "rows": rows}
 
@@ -67,11 +69,12 @@ def main():
     args = ap.parse_args()
     catalog = load_catalog()
     results = [measure(path, catalog, args.scenes, args.seed) for path in args.recipes]
-    print("recipe      scenes  worst mm  median mm  p99 mm  > 2 mm  check s/scene  physics s/scene")
+    print("recipe      scenes  worst mm  median mm  p99 mm  > 2 mm  check s/scene (CPU s)  physics s/scene")
     for r in results:
         s = r["summary"]
         print(f"{s['recipe']:10s} {s['scenes']:6d} {s['worst_mm']:9.2f} {s['median_mm']:10.2f} {s['p99_mm']:7.2f} "
-              f"{s['over_2mm']:7d} {s['check_s_per_scene']:14.2f} {s['physics_s_per_scene']:16.2f}")
+              f"{s['over_2mm']:7d} {s['check_s_per_scene']:8.2f} ({s['check_cpu_s_per_scene']:.2f}) "
+              f"{s['physics_s_per_scene']:16.2f}")
     if args.json:
         args.json.write_text(json.dumps(results, indent=1))
 
