@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from datagen.geometry.overlap import FLOOR_ID, deepest_overlap, render_overlaps
+from datagen.geometry.overlap import FLOOR_ID, component_solids, deepest_overlap, render_overlaps
+from datagen.geometry.packaging import hard_shell_meshes
 from datagen.geometry.solids import MeshSolid, winding_numbers
 from datagen.geometry.transforms import rigid
 from datagen.materials.looks import diffuse
@@ -54,6 +55,18 @@ def test_a_thin_wall_cutting_into_an_item_is_measured_from_the_wall_too():
     found = {(o.source, o.target): o.depth for o in render_overlaps(cut, None)}
     assert found[(1, 9)] <= 0.002 + 1e-9
     assert found[(9, 1)] > 0.015
+
+
+def test_a_hard_shell_counts_filled_and_two_apart_boxes_are_not_one_convex_solid():
+    item = trimesh.creation.box((0.06, 0.04, 0.02)).vertices
+    shell, _ = hard_shell_meshes(item, {"style": "clamshell", "margin": 0.008, "wall": 0.001, "corner_radius": 0.004,
+                                        "card_margin": 0.0, "card_thickness": 0.0, "card_gap": 0.0})
+    solids = component_solids(np.asarray(shell.triangles))
+    assert len(solids) == 1                                  # the inward-facing inner wall is left out
+    assert solids[0].deepest(np.array([[0.0, 0.0, 0.0]])) == pytest.approx(0.018, abs=1e-3)   # the hollow's middle
+    apart = np.vstack([trimesh.creation.box((0.02,) * 3, rigid(None, (x, 0, 0))).triangles for x in (-0.05, 0.05)])
+    assert not MeshSolid(apart).convex
+    assert MeshSolid(apart).deepest(np.array([[0.0, 0.0, 0.0]])) == 0.0          # between the two boxes
 
 
 def test_winding_numbers_see_inside_an_open_mesh():
