@@ -149,9 +149,11 @@ class Outcome:
 
 
 def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out: Path,
-                   recipe_hash: str | None = None) -> Outcome:
-    """Make scene `index` into `out`; each failed attempt retries with a derived sub-seed, then it is recorded."""
-    timer = Timer()
+                   recipe_hash: str | None = None, timer: Timer | None = None) -> Outcome:
+    """Make scene `index` into `out`; each failed attempt retries with a derived sub-seed, then it is recorded.
+    `timer` (default: a new Timer) collects the seconds per stage (`datagen estimate` passes one that also
+    separates kernel compile time)."""
+    timer = Timer() if timer is None else timer
     catalog = timer.timing_assets(catalog)
     errors = []
     for attempt in range(recipe.max_attempts):
