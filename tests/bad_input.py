@@ -259,6 +259,13 @@ CASES = [
          scene(), ("--unit",)),
     Case("cli-report-no-logs", "command line", "`report` of a dataset without run logs", ("report", "ds"),
          scene(), ("ds", "runs")),
+    Case("cli-estimate-recipe-missing", "command line", "`estimate --recipe` names no file",
+         ("estimate", "--recipe", "recipe.yaml", "--scenes", "10"), nothing, ("recipe.yaml",)),
+    Case("cli-estimate-scenes-zero", "command line", "`estimate --scenes 0`",
+         ("estimate", "--recipe", "recipe.yaml", "--scenes", "0"), recipe(), ("--scenes",)),
+    Case("cli-estimate-workers-and-gpus", "command line", "`estimate --workers 2 --gpus 1`",
+         ("estimate", "--recipe", "recipe.yaml", "--scenes", "10", "--workers", "2", "--gpus", "1"), recipe(),
+         ("--workers", "--gpus")),
     Case("cli-materials-unknown", "command line", "`materials sample --family velvet`",
          ("materials", "sample", "--family", "velvet", "--out", "sw"), nothing, ("--family", "velvet")),
 ]

@@ -8,6 +8,7 @@ import click
 from datagen import __version__
 from datagen.cli.assets import assets
 from datagen.cli.check import preview, stats, verify
+from datagen.cli.estimate import estimate
 from datagen.cli.export import export
 from datagen.cli.materials import materials
 from datagen.cli.render import render, rerender
@@ -33,3 +34,4 @@ main.add_command(export)
 main.add_command(verify)
 main.add_command(stats)
 main.add_command(report)
+main.add_command(estimate)

@@ -134,8 +134,9 @@ ALLOWED = {
     "shards": {"scene_dir", "exporters"},
     "checks": {"recipe", "spec", "assets", "geometry", "physics", "scene_dir", "materials"},
     "run": {"recipe", "spec", "assets", "geometry", "materials", "layouts", "physics", "render", "scene_dir"},
+    "estimate": {"recipe", "render", "run", "scene_dir"},   # measures through run's pipeline, models the figures
     "cli": {"recipe", "spec", "assets", "geometry", "materials", "layouts", "physics", "render", "scene_dir", "run",
-            "checks", "exporters", "shards"},
+            "checks", "exporters", "shards", "estimate"},
 }
 
 

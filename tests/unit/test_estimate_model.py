@@ -1,0 +1,118 @@
+"""`datagen estimate`'s arithmetic on made-up measurements: the split into fixed, per-pixel and per-sample time,
+the extrapolation to another size, the one-off per worker, the projection onto N scenes and W workers, and the
+table. No rendering (tests/e2e/test_estimate.py runs the command)."""
+from math import ceil, isclose
+
+import pytest
+
+from datagen.estimate.measurement import Measurement, SceneTiming, Size, calibration_size
+from datagen.estimate.model import growing_share, kind, one_off_seconds, scene_cost, weak_growth
+from datagen.estimate.plan import project
+from datagen.estimate.table import text
+
+SMALL, BIG = Size(32, 24, 2), Size(64, 48, 2)
+FULL = Size(640, 480, 64)
+
+
+def timing(index, size, render_scale=1.0, compile_render=0.0):
+    """A scene whose stages follow exact laws: render 0.05 + 2e-4 per pixel-sample, ground truth 0.01 + 1e-5 per
+    pixel, physics 0.3; bytes 1000 + 3 per pixel."""
+    render = render_scale * (0.05 + 2e-4 * size.pixel_samples)
+    seconds = {"physics": 0.3, "render": render + compile_render, "ground_truth": 0.01 + 1e-5 * size.pixels}
+    return SceneTiming(index, size, seconds, {"render": compile_render} if compile_render else {},
+                       1000 + 3 * size.pixels)
+
+
+def measurement(calibrated=True, first_wall=9.0):
+    scenes = (timing(0, SMALL, compile_render=4.0), timing(1, SMALL), timing(2, SMALL))
+    return Measurement(scenes, first_wall, timing(2, BIG, compile_render=2.0) if calibrated else None,
+                       "llvm_ad_spectral", 1, True)
+
+
+def test_stage_kinds():
+    assert [kind(s) for s in ("physics", "scene_build", "render", "ground_truth", "write", "denoise", "new_stage")] \
+        == ["fixed", "fixed", "per_sample", "per_pixel", "per_pixel", "per_pixel", "per_pixel"]
+
+
+def test_growing_share_of_a_linear_law_and_its_clamps():
+    assert isclose(growing_share(1 + 2 * 10, 1 + 2 * 40, 10, 40), 20 / 21)
+    assert growing_share(1.0, 0.9, 10, 40) == 0.0       # looked as if it shrank
+    assert growing_share(1.0, 9.0, 10, 40) == 1.0       # grew faster than in proportion
+    assert growing_share(1.0, 2.0, 10, 10) == 0.0       # no step: nothing to measure
+
+
+def test_calibration_size_steps_towards_what_was_overridden():
+    assert calibration_size(FULL, FULL) is None
+    assert calibration_size(SMALL, FULL) == BIG
+    assert calibration_size(Size(640, 480, 4), FULL) == Size(640, 480, 16)
+
+
+def test_at_the_measured_size_the_cost_is_the_steady_mean_without_compile():
+    cost = scene_cost(measurement(), SMALL)
+    steady = timing(1, SMALL)
+    assert isclose(cost.seconds, sum(steady.seconds.values()))
+    assert isclose(cost.seconds_of("fixed"), 0.3) and isclose(cost.bytes, steady.bytes)
+
+
+def test_extrapolation_follows_the_laws_exactly():
+    cost = scene_cost(measurement(), FULL)
+    assert isclose(cost.seconds_of("fixed"), 0.3)
+    assert isclose(cost.seconds_of("per_sample"), 0.05 + 2e-4 * FULL.pixel_samples)   # compile taken out at BIG
+    assert isclose(cost.seconds_of("per_pixel"), 0.01 + 1e-5 * FULL.pixels)
+    assert isclose(cost.bytes, 1000 + 3 * FULL.pixels)
+    assert weak_growth(cost, measurement()) == []
+
+
+def test_the_growing_share_scales_the_mean_of_scenes_that_differ():
+    """Scenes heavier than the calibrated one scale by the same share: the mean render doubles, so does its
+    extrapolation."""
+    m = measurement()
+    heavy = Measurement((m.scenes[0], timing(1, SMALL, render_scale=3.0), m.scenes[2]), m.first_wall_seconds,
+                        m.calibration, m.variant, 1, True)
+    assert isclose(scene_cost(heavy, FULL).seconds_of("per_sample"), 2 * scene_cost(m, FULL).seconds_of("per_sample"))
+
+
+def test_one_off_is_the_first_scenes_extra_wall_time():
+    m = measurement(first_wall=9.0)
+    assert isclose(one_off_seconds(m), 9.0 - scene_cost(m, SMALL).seconds)
+    assert one_off_seconds(measurement(first_wall=0.1)) == 0.0
+
+
+def test_a_weak_growth_is_warned_about():
+    m = measurement()
+    flat = Measurement(m.scenes, m.first_wall_seconds,   # scene 2 took as long at BIG: nothing grew
+                       SceneTiming(2, BIG, m.scenes[2].seconds, {}, m.scenes[2].bytes), m.variant, 1, True)
+    warnings = weak_growth(scene_cost(flat, FULL), flat)
+    assert len(warnings) == 1 and "render 0%" in warnings[0] and "--resolution" in warnings[0]
+
+
+@pytest.mark.parametrize("scenes,workers,cores", [(7, 1, 2), (100, 2, 2), (100, 4, 2), (3, 8, 2), (1000, 3, 4)])
+def test_projection(scenes, workers, cores):
+    cost = scene_cost(measurement(), SMALL)
+    p = project(cost, scenes, workers, cores, scenes_per_worker=10)
+    used = min(workers, scenes)
+    busiest = ceil(scenes / used)
+    assert p.workers == used
+    assert isclose(p.wall_seconds, (busiest * cost.seconds + ceil(busiest / 10) * cost.one_off_seconds)
+                   * max(1, used / cores))
+    assert p.worker_starts >= ceil(scenes / 10) and p.worker_starts <= ceil(scenes / 10) + used
+    assert isclose(p.busy_hours, (scenes * cost.seconds + p.worker_starts * cost.one_off_seconds) / 3600)
+    assert isclose(p.disk_bytes, scenes * cost.bytes)
+
+
+def test_one_worker_takes_n_times_a_scene_plus_its_starts():
+    cost = scene_cost(measurement(), SMALL)
+    p = project(cost, 120, 1, 2, scenes_per_worker=50)
+    assert isclose(p.wall_seconds, 120 * cost.seconds + 3 * cost.one_off_seconds)
+    assert isclose(p.busy_hours * 3600, p.wall_seconds)
+
+
+def test_the_table_is_aligned_and_has_a_line_per_size():
+    m = measurement()
+    lines = [(c, project(c, 1000, 2, 2, 50)) for c in (scene_cost(m, SMALL), scene_cost(m, FULL))]
+    out = text("scenes/tote.yaml", m, lines, gpu=False, scenes_per_worker=50, warnings=[]).splitlines()
+    head = next(k for k, line in enumerate(out) if line.startswith("size"))
+    rows = out[head:head + 3]
+    assert rows[1].startswith("32x24, 2 spp") and rows[2].startswith("640x480, 64 spp")
+    assert len({len(r) for r in rows}) == 1                      # right-aligned columns end together
+    assert "CPU-hours" in rows[0] and "1000 scenes of scenes/tote.yaml on 2 worker(s) on 2 core(s)" in out[0]
