@@ -30,7 +30,8 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
             say: Callable[[str], None] = lambda line: None) -> Measurement:
     """`recipe` is the recipe at the estimate's size (overrides applied), `full` the recipe's own size. On a CPU
     variant the worker renders with one thread on one core (the rate of one worker of a run with a worker per
-    core); on a GPU with the machine's cores, as `render` runs its one GPU worker."""
+    core), and its CPU seconds are counted; on a GPU with the machine's cores, as `render` runs its one GPU
+    worker, and wall seconds are counted (CPU time would miss the GPU's)."""
     measured = Size.of(recipe)
     calibration = calibration_size(measured, full)
     core = None if gpu else _one_core()
@@ -54,4 +55,5 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
                 say(f"estimate: scene {index} at {done.size.label()} took {sum(done.seconds.values()):.1f} s "
                     f"({len(timings)}/{len(order)})")
     again = timings[count] if calibration is not None else None
-    return Measurement(tuple(timings[:count]), first_wall, again, variant, threads, core is not None)
+    return Measurement(tuple(timings[:count]), first_wall, again, variant, threads, core is not None,
+                       "wall" if gpu else "cpu")

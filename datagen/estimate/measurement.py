@@ -50,17 +50,25 @@ class SceneTiming:
     index: int
     size: Size
     seconds: dict[str, float]           # wall seconds per stage, as the run log records them
-    compile_seconds: dict[str, float]   # the part of each stage Dr.Jit spent making kernels
+    cpu_seconds: dict[str, float]       # the worker process's CPU seconds per stage (all its threads)
+    compile_seconds: dict[str, float]   # the wall seconds of each stage that Dr.Jit spent making kernels
     bytes: int                          # the scene directory on disk (sum of its files' sizes)
+    process_cpu_seconds: float          # the worker's CPU seconds from its start to this scene's end
 
-    @property
-    def steady(self) -> dict[str, float]:
-        """Seconds per stage without kernel making: what the same scene costs a worker that has the kernels."""
-        return {name: max(0.0, s - self.compile_seconds.get(name, 0.0)) for name, s in self.seconds.items()}
+    def steady(self, clock: str) -> dict[str, float]:
+        """Seconds per stage by `clock` (wall or cpu) without kernel making: what the same scene costs a worker
+        that has its kernels. Kernel making's CPU share is taken to be its stage's (cpu / wall)."""
+        return {name: self._clocked(clock, name) * (1 - self._compile_share(name)) for name in self.seconds}
 
-    @property
-    def compile_total(self) -> float:
-        return sum(self.compile_seconds.values())
+    def compile_total(self, clock: str) -> float:
+        return sum(self._clocked(clock, name) * self._compile_share(name) for name in self.seconds)
+
+    def _clocked(self, clock: str, name: str) -> float:
+        return self.cpu_seconds.get(name, 0.0) if clock == "cpu" else self.seconds[name]
+
+    def _compile_share(self, name: str) -> float:
+        wall = self.seconds[name]
+        return min(1.0, self.compile_seconds.get(name, 0.0) / wall) if wall > 0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -71,3 +79,17 @@ class Measurement:
     variant: str
     threads: int                        # the worker's renderer threads
     pinned: bool                        # the worker ran on one core
+    clock: str                          # what the model counts: "cpu" (CPU variants) or "wall" (a GPU's time)
+
+    @property
+    def first_seconds(self) -> float:
+        """The worker's start and first scene together, by `clock`."""
+        return self.scenes[0].process_cpu_seconds if self.clock == "cpu" else self.first_wall_seconds
+
+    @property
+    def core_share(self) -> float:
+        """CPU seconds over wall seconds of the measured scenes: below 1 / threads, the worker waited for its
+        core (other jobs on the machine) or for the GPU."""
+        cpu = sum(sum(s.cpu_seconds.values()) for s in self.scenes)
+        wall = sum(sum(s.seconds.values()) for s in self.scenes)
+        return cpu / wall if wall > 0 else 1.0

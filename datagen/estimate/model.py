@@ -72,28 +72,28 @@ def _mean(values) -> float:
 
 def steady_seconds(measurement: Measurement) -> dict[str, float]:
     """Mean seconds per stage over the measured scenes after the worker's first, kernel making taken out."""
-    later = measurement.scenes[1:]
+    later = [s.steady(measurement.clock) for s in measurement.scenes[1:]]
     names = dict.fromkeys(name for s in measurement.scenes for name in s.seconds)
-    return {name: _mean(s.steady.get(name, 0.0) for s in later) for name in names}
+    return {name: _mean(s.get(name, 0.0) for s in later) for name in names}
 
 
 def one_off_seconds(measurement: Measurement) -> float:
-    """What a worker pays once: its first scene's wall time (process start and set-up included) above a steady
-    scene, plus kernels made in its later scenes (a stereo recipe's second kernel)."""
+    """What a worker pays once: its start and first scene above a steady scene, plus kernels made in its later
+    scenes (a stereo recipe's second kernel)."""
     later = measurement.scenes[1:]
-    extra = measurement.first_wall_seconds - sum(steady_seconds(measurement).values())
-    return max(0.0, extra + sum(s.compile_total for s in later))
+    extra = measurement.first_seconds - sum(steady_seconds(measurement).values())
+    return max(0.0, extra + sum(s.compile_total(measurement.clock) for s in later))
 
 
-def _shares(a: SceneTiming | None, b: SceneTiming | None) -> tuple[dict[str, float], float]:
+def _shares(a: SceneTiming | None, b: SceneTiming | None, clock: str) -> tuple[dict[str, float], float]:
     """Per stage, and for bytes, the growing share from the scene measured at two sizes (none: nothing grows)."""
     if a is None or b is None:
         return {}, 0.0
-    shares = {}
-    for name, seconds in a.steady.items():
+    shares, at_b = {}, b.steady(clock)
+    for name, seconds in a.steady(clock).items():
         k = kind(name)
         if k != "fixed":
-            shares[name] = growing_share(seconds, b.steady.get(name, 0.0), extent(k, a.size), extent(k, b.size))
+            shares[name] = growing_share(seconds, at_b.get(name, 0.0), extent(k, a.size), extent(k, b.size))
     return shares, growing_share(a.bytes, b.bytes, a.size.pixels, b.size.pixels)
 
 
@@ -101,7 +101,7 @@ def scene_cost(measurement: Measurement, target: Size) -> SceneCost:
     """The cost of a scene at `target`; at the measured size it is the measured means themselves."""
     measured = measurement.scenes[0].size
     calibrated = measurement.calibration
-    shares, bytes_share = _shares(measurement.scenes[-1] if calibrated else None, calibrated)
+    shares, bytes_share = _shares(measurement.scenes[-1] if calibrated else None, calibrated, measurement.clock)
     stages = []
     for name, seconds in steady_seconds(measurement).items():
         k = kind(name)

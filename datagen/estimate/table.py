@@ -10,18 +10,22 @@ from datagen.estimate.plan import Projection
 ASSUMPTIONS = (
     "seconds per scene are the mean of the measured scenes after the worker's first, kernel compile and "
     "disk-cache loads taken out (Dr.Jit's kernel history)",
-    "one-off per worker process: its first scene's extra wall time (process start, catalog, kernel palette, "
-    "kernel compile or load) plus kernels made in its later scenes; paid again at each worker replacement",
+    "one-off per worker process: its start and first scene above a steady scene (process start, catalog, kernel "
+    "palette, kernel compile or load) plus kernels made in its later scenes; paid again at each worker "
+    "replacement",
     "fixed stages (sample, asset_load, physics, scene_build) do not change with resolution or spp; ground truth, "
     "denoise, camera noise, sensor depth and write grow with pixels; render grows with pixels x spp",
     "the share of each stage that grows is measured on one scene rendered at two sizes; disk grows with pixels "
     "the same way",
-    "the machine was as busy during the measurement as it will be during the run",
 )
-CPU_ASSUMPTION = ("CPU: a worker renders at the measured rate of one worker with one renderer thread on one core; "
-                  "scenes per hour grow with min(workers, cores), each worker slowed by workers / cores beyond "
-                  "that (fewer workers than cores get more threads each in a real run: conservative there)")
-GPU_ASSUMPTION = "GPU: one worker per GPU at the rate measured on this machine's GPU"
+CPU_ASSUMPTION = ("CPU: seconds are the worker's CPU seconds (all its threads), what a worker with its core to "
+                  "itself takes, so other jobs during the measurement do not count; a worker renders at the "
+                  "measured rate of one worker with one renderer thread on one core; scenes per hour grow with "
+                  "min(workers, cores), each worker slowed by workers / cores beyond that (fewer workers than "
+                  "cores get more threads each in a real run: conservative there; workers sharing memory "
+                  "bandwidth are not modelled)")
+GPU_ASSUMPTION = ("GPU: seconds are wall seconds; one worker per GPU at the rate measured on this machine's GPU, "
+                  "on a machine as busy as during the measurement")
 
 
 def assumptions(gpu: bool) -> list[str]:
@@ -61,6 +65,8 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
               if measurement.calibration else "")
            + f"; 1 worker, {measurement.threads} thread(s){', one core' if measurement.pinned else ''}, "
              f"{measurement.variant}")
+    clock = (f"CPU seconds of one worker (it had {100 * measurement.core_share:.0f}% of its core while measured)"
+             if measurement.clock == "cpu" else "wall seconds of one worker")
     head = ["size", "s/scene", "fixed", "per-pixel", "render", "one-off", "wall", f"{unit}-hours", "disk/scene",
             "disk"]
     rows = [[cost.size.label(), f"{cost.seconds:.2f}", f"{cost.seconds_of('fixed'):.2f}",
@@ -75,7 +81,7 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
         _row(head, widths),
         *(_row(r, widths) for r in rows),
         "",
-        f"seconds per scene on one worker in steady state; one-off: per worker process, again every "
+        f"s/scene: {clock} in steady state; one-off: per worker process, again every "
         f"{scenes_per_worker} scenes; model: docs/scaling.md#datagen-estimate",
         *(f"warning: {w}" for w in warnings),
     ])
@@ -96,6 +102,9 @@ def as_json(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, 
             "scenes": [asdict(s) for s in measurement.scenes],
             "calibration": asdict(measurement.calibration) if measurement.calibration else None,
             "first_scene_wall_seconds": measurement.first_wall_seconds,
+            "first_scene_seconds": measurement.first_seconds,
+            "clock": measurement.clock,
+            "core_share": measurement.core_share,
             "threads": measurement.threads,
             "one_core": measurement.pinned,
         },

@@ -1,9 +1,11 @@
 """The measuring worker process: set up as a pool worker is (run/worker.py: variant, renderer threads, catalog,
 its own process group), pinned to one core on the CPU variants, and rendering each scene with the pipeline's
-generate_scene, timed by a Timer that also books the seconds Dr.Jit spent making kernels per stage."""
+generate_scene, timed by a Timer that also books CPU seconds and the seconds Dr.Jit spent making kernels per
+stage."""
 from __future__ import annotations
 
 import os
+import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,9 +23,12 @@ class SceneFailed(RuntimeError):
 
 
 @dataclass
-class CompileTimer(Timer):
-    """The pipeline's Timer, plus `compile_seconds[stage]`: kernel making that fell in each stage (the innermost
-    one open when the kernel was launched), read from Dr.Jit's kernel history at every stage boundary."""
+class EstimateTimer(Timer):
+    """The pipeline's Timer (wall seconds per stage), plus per stage `cpu.seconds`, this process's CPU seconds
+    (all its threads: on a shared machine they are what the scene cost, however long the worker waited for its
+    core), and `compile_seconds`, Dr.Jit's kernel making in the stage (in the innermost stage open when the
+    kernel was launched), read from the kernel history at every stage boundary."""
+    cpu: Timer = field(default_factory=lambda: Timer(clock=time.process_time))
     compile_seconds: dict[str, float] = field(default_factory=dict)
     _open: list[str] = field(default_factory=list, repr=False)
 
@@ -37,7 +42,7 @@ class CompileTimer(Timer):
         self._book()   # what ran before this stage opened belongs to the enclosing one
         self._open.append(name)
         try:
-            with super().stage(name):
+            with super().stage(name), self.cpu.stage(name):
                 yield
         finally:
             self._book()
@@ -59,10 +64,11 @@ def directory_bytes(path: Path) -> int:
 
 def measure_scene(run: RunConfig, index: int) -> SceneTiming:
     """Scene `index` of the run into run.out, as a run makes it; its stage and kernel seconds and bytes."""
-    timer = CompileTimer()
+    timer = EstimateTimer()
     outcome = generate_scene(run.recipe, worker_catalog(run.library), run.seed, index, Path(run.out),
                              run.recipe_hash, timer)
     if not outcome.ok:
         raise SceneFailed(f"scene {index} failed in every attempt: {outcome.error}")
-    return SceneTiming(index, Size.of(run.recipe), dict(timer.seconds), dict(timer.compile_seconds),
-                       directory_bytes(scene_dir(Path(run.out), index)))
+    return SceneTiming(index, Size.of(run.recipe), dict(timer.seconds), dict(timer.cpu.seconds),
+                       dict(timer.compile_seconds), directory_bytes(scene_dir(Path(run.out), index)),
+                       time.process_time())

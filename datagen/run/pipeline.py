@@ -7,6 +7,7 @@ import traceback
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from datagen.assets import Catalog
 from datagen.layouts.scene import sample_scene
@@ -28,18 +29,20 @@ log = logging.getLogger("datagen.pipeline")
 @dataclass
 class Timer:
     seconds: dict[str, float] = field(default_factory=dict)
+    clock: Callable[[], float] = field(default=time.perf_counter, repr=False)   # wall time; estimate adds CPU time
     _nested: list[float] = field(default_factory=list, repr=False)   # per open stage: seconds of stages inside it
 
     @contextmanager
     def stage(self, name: str):
-        """Adds the wall time of the block to `seconds[name]`. A stage opened inside another (asset_load during
-        sample) is taken out of the outer one, so no second is counted twice and the shares of stages add up."""
-        t0 = time.perf_counter()
+        """Adds the time of the block (by `clock`) to `seconds[name]`. A stage opened inside another (asset_load
+        during sample) is taken out of the outer one, so no second is counted twice and the shares of stages add
+        up."""
+        t0 = self.clock()
         self._nested.append(0.0)
         try:
             yield
         finally:
-            elapsed = time.perf_counter() - t0
+            elapsed = self.clock() - t0
             self.seconds[name] = self.seconds.get(name, 0.0) + elapsed - self._nested.pop()
             if self._nested:
                 self._nested[-1] += elapsed

@@ -40,8 +40,11 @@ def estimated(backend, tmp_path_factory):
     return json.loads(done.stdout), scratch
 
 
-def steady(scene: dict) -> float:
-    return sum(s - scene["compile_seconds"].get(name, 0.0) for name, s in scene["seconds"].items())
+def cpu_and_compile(scene: dict) -> tuple[float, float]:
+    """A scene's CPU seconds without kernel making, and kernel making's CPU seconds (its stage's CPU share)."""
+    cpu, wall, made = scene["cpu_seconds"], scene["seconds"], scene["compile_seconds"]
+    making = sum(cpu[name] * min(1.0, made.get(name, 0.0) / wall[name]) for name in wall if wall[name] > 0)
+    return sum(cpu.values()) - making, making
 
 
 def test_json_has_its_keys(estimated):
@@ -63,11 +66,13 @@ def test_figures_follow_from_the_measured_scene_times(estimated):
     scenes = out["measured"]["scenes"]
     assert [s["index"] for s in scenes] == [0, 1] and all(s["bytes"] > 0 for s in scenes)
     line = out["estimates"][0]
-    seconds = steady(scenes[1])                  # the one steady scene: scene 0 carried the worker's start
+    seconds, making = cpu_and_compile(scenes[1])   # the one steady scene: scene 0 carried the worker's start
+    assert out["measured"]["clock"] == "cpu" and 0 < out["measured"]["core_share"] <= 1.05
     assert isclose(line["seconds_per_scene"], seconds)
     assert isclose(line["fixed_seconds"] + line["per_pixel_seconds"] + line["render_seconds"], seconds)
-    one_off = out["measured"]["first_scene_wall_seconds"] - seconds + sum(scenes[1]["compile_seconds"].values())
-    assert isclose(line["one_off_seconds_per_worker"], max(0.0, one_off))
+    first = out["measured"]["first_scene_seconds"]    # the worker's CPU seconds from its start to scene 0's end
+    assert first >= sum(scenes[0]["cpu_seconds"].values())
+    assert isclose(line["one_off_seconds_per_worker"], max(0.0, first - seconds + making))
     starts = ceil(SCENES / out["scenes_per_worker"])
     assert isclose(line["wall_seconds"], SCENES * seconds + starts * line["one_off_seconds_per_worker"])
     assert isclose(line["cpu_hours"] * 3600, line["wall_seconds"])        # one worker: its wall time is the work

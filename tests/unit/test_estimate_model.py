@@ -1,6 +1,7 @@
 """`datagen estimate`'s arithmetic on made-up measurements: the split into fixed, per-pixel and per-sample time,
 the extrapolation to another size, the one-off per worker, the projection onto N scenes and W workers, and the
 table. No rendering (tests/e2e/test_estimate.py runs the command)."""
+from dataclasses import replace
 from math import ceil, isclose
 
 import pytest
@@ -14,19 +15,22 @@ SMALL, BIG = Size(32, 24, 2), Size(64, 48, 2)
 FULL = Size(640, 480, 64)
 
 
-def timing(index, size, render_scale=1.0, compile_render=0.0):
-    """A scene whose stages follow exact laws: render 0.05 + 2e-4 per pixel-sample, ground truth 0.01 + 1e-5 per
-    pixel, physics 0.3; bytes 1000 + 3 per pixel."""
-    render = render_scale * (0.05 + 2e-4 * size.pixel_samples)
-    seconds = {"physics": 0.3, "render": render + compile_render, "ground_truth": 0.01 + 1e-5 * size.pixels}
-    return SceneTiming(index, size, seconds, {"render": compile_render} if compile_render else {},
-                       1000 + 3 * size.pixels)
+def timing(index, size, render_scale=1.0, compile_render=0.0, core_share=1.0):
+    """A scene whose stages follow exact laws in CPU seconds: render 0.05 + 2e-4 per pixel-sample, ground truth
+    0.01 + 1e-5 per pixel, physics 0.3; bytes 1000 + 3 per pixel. With a core share below 1 the wall seconds are
+    longer (the worker waited for its core); compile_render is kernel making on top of render."""
+    cpu = {"physics": 0.3, "render": render_scale * (0.05 + 2e-4 * size.pixel_samples) + compile_render * core_share,
+           "ground_truth": 0.01 + 1e-5 * size.pixels}
+    wall = {name: seconds / core_share for name, seconds in cpu.items()}
+    return SceneTiming(index, size, wall, cpu, {"render": compile_render} if compile_render else {},
+                       1000 + 3 * size.pixels, process_cpu_seconds=0.0)
 
 
-def measurement(calibrated=True, first_wall=9.0):
-    scenes = (timing(0, SMALL, compile_render=4.0), timing(1, SMALL), timing(2, SMALL))
-    return Measurement(scenes, first_wall, timing(2, BIG, compile_render=2.0) if calibrated else None,
-                       "llvm_ad_spectral", 1, True)
+def measurement(calibrated=True, first_seconds=9.0, core_share=1.0):
+    scenes = (replace(timing(0, SMALL, compile_render=4.0, core_share=core_share), process_cpu_seconds=first_seconds),
+              timing(1, SMALL, core_share=core_share), timing(2, SMALL, core_share=core_share))
+    calibration = timing(2, BIG, compile_render=2.0, core_share=core_share) if calibrated else None
+    return Measurement(scenes, 2 * first_seconds, calibration, "llvm_ad_spectral", 1, True, "cpu")
 
 
 def test_stage_kinds():
@@ -68,20 +72,32 @@ def test_the_growing_share_scales_the_mean_of_scenes_that_differ():
     extrapolation."""
     m = measurement()
     heavy = Measurement((m.scenes[0], timing(1, SMALL, render_scale=3.0), m.scenes[2]), m.first_wall_seconds,
-                        m.calibration, m.variant, 1, True)
+                        m.calibration, m.variant, 1, True, "cpu")
     assert isclose(scene_cost(heavy, FULL).seconds_of("per_sample"), 2 * scene_cost(m, FULL).seconds_of("per_sample"))
 
 
-def test_one_off_is_the_first_scenes_extra_wall_time():
-    m = measurement(first_wall=9.0)
+def test_one_off_is_the_first_scenes_extra_cpu_time():
+    m = measurement(first_seconds=9.0)
     assert isclose(one_off_seconds(m), 9.0 - scene_cost(m, SMALL).seconds)
-    assert one_off_seconds(measurement(first_wall=0.1)) == 0.0
+    assert one_off_seconds(measurement(first_seconds=0.1)) == 0.0
+
+
+def test_cpu_seconds_count_and_a_busy_machine_does_not():
+    """The worker had a third of its core: wall seconds tripled, CPU seconds (and the estimate) did not; kernel
+    making is taken out in CPU seconds by its stage's core share."""
+    idle, busy = measurement(), measurement(core_share=1 / 3)
+    assert isclose(busy.core_share, 1 / 3)
+    for size in (SMALL, FULL):
+        assert isclose(scene_cost(busy, size).seconds, scene_cost(idle, size).seconds)
+    assert isclose(busy.scenes[0].compile_total("cpu"), 4.0 / 3) and isclose(busy.scenes[0].compile_total("wall"), 4.0)
+    wall = replace(busy, clock="wall")       # on a GPU the wall seconds count
+    assert isclose(scene_cost(wall, SMALL).seconds, 3 * scene_cost(idle, SMALL).seconds)
 
 
 def test_a_weak_growth_is_warned_about():
     m = measurement()
-    flat = Measurement(m.scenes, m.first_wall_seconds,   # scene 2 took as long at BIG: nothing grew
-                       SceneTiming(2, BIG, m.scenes[2].seconds, {}, m.scenes[2].bytes), m.variant, 1, True)
+    same = m.scenes[2]   # scene 2 took as long at BIG: nothing grew
+    flat = Measurement(m.scenes, m.first_wall_seconds, replace(same, size=BIG), m.variant, 1, True, "cpu")
     warnings = weak_growth(scene_cost(flat, FULL), flat)
     assert len(warnings) == 1 and "render 0%" in warnings[0] and "--resolution" in warnings[0]
 
