@@ -40,13 +40,13 @@ from datagen.run.local import default_workers, usable_cores
 @click.option("--scenes-per-worker", type=click.IntRange(min=1), default=50, show_default=True,
               help="scenes a worker process renders before the run replaces it (each start is a one-off)")
 @click.option("--measure", "count", type=click.IntRange(min=2), default=3, show_default=True,
-              help="scenes to render (0..COUNT-1; the first is the worker's start-up, the rest its steady state)")
+              help="scenes to measure (0..COUNT-1, after scene 0 once as the worker's first: its start-up)")
 @click.option("--json", "as_json", is_flag=True, help="print the estimate as JSON")
 @LIBRARY_OPTION
 @HDRI_LIBRARY_OPTION
 def estimate(recipe_path, scenes, workers, gpus, spp, resolution, variant, seed, scenes_per_worker, count, as_json,
              library):
-    """Render COUNT scenes of RECIPE here (in a temp folder, removed after), then print the time, CPU-hours and
+    """Render COUNT (+2) scenes of RECIPE here (in a temp folder, removed after), then print the time, CPU-hours and
     disk for SCENES scenes on --workers processes (or --gpus GPUs), at the measured size and, when --resolution or
     --spp made it smaller, at the recipe's own size."""
     if workers is not None and gpus is not None:

@@ -1,6 +1,7 @@
-"""Render the estimate's scenes: scenes 0..k-1 at the estimate's size, then the last of them once more at the
-calibration size, all in one spawned worker process (a fresh one, as a run starts its workers) into a temp
-folder that is removed afterwards."""
+"""Render the estimate's scenes, all in one spawned worker process (a fresh one, as a run starts its workers) into
+a temp folder that is removed afterwards: scene 0 as the worker's first scene (its start-up falls in it), then
+scenes 0..k-1 at the estimate's size (scene 0 once more, so that the start-up is the difference of one scene
+rendered twice, not of two scenes), then the last of them at the calibration size."""
 from __future__ import annotations
 
 import multiprocessing
@@ -36,8 +37,8 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
     calibration = calibration_size(measured, full)
     core = None if gpu else _one_core()
     threads = usable_cores() if gpu else 1
-    recipes = {"measured": recipe}
-    order = [("measured", index) for index in range(count)]
+    recipes = {"warmup": recipe, "measured": recipe}
+    order = [("warmup", 0)] + [("measured", index) for index in range(count)]
     if calibration is not None:   # the last measured scene again: the same scene at two sizes
         recipes["calibration"] = recipe.with_overrides(**calibration.overrides())
         order.append(("calibration", count - 1))
@@ -54,6 +55,6 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
                     first_wall = time.perf_counter() - started   # the process's start and set-up included
                 say(f"estimate: scene {index} at {done.size.label()} took {sum(done.seconds.values()):.1f} s "
                     f"({len(timings)}/{len(order)})")
-    again = timings[count] if calibration is not None else None
-    return Measurement(tuple(timings[:count]), first_wall, again, variant, threads, core is not None,
-                       "wall" if gpu else "cpu")
+    again = timings[count + 1] if calibration is not None else None
+    return Measurement(timings[0], tuple(timings[1:count + 1]), first_wall, again, variant, threads,
+                       core is not None, "wall" if gpu else "cpu")

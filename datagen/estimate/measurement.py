@@ -73,8 +73,9 @@ class SceneTiming:
 
 @dataclass(frozen=True)
 class Measurement:
-    scenes: tuple[SceneTiming, ...]     # scenes 0..k-1 at the estimate's size, in order; [0] was the worker's first
-    first_wall_seconds: float           # from starting the worker process to scene 0's result
+    warmup: SceneTiming                 # scene 0 as the worker's first scene: its start-up fell in it
+    scenes: tuple[SceneTiming, ...]     # then scenes 0..k-1 at the estimate's size, in order: the steady state
+    first_wall_seconds: float           # from starting the worker process to the warm-up's result
     calibration: SceneTiming | None     # scenes[-1] once more at calibration_size, in the same worker
     variant: str
     threads: int                        # the worker's renderer threads
@@ -84,7 +85,7 @@ class Measurement:
     @property
     def first_seconds(self) -> float:
         """The worker's start and first scene together, by `clock`."""
-        return self.scenes[0].process_cpu_seconds if self.clock == "cpu" else self.first_wall_seconds
+        return self.warmup.process_cpu_seconds if self.clock == "cpu" else self.first_wall_seconds
 
     @property
     def core_share(self) -> float:

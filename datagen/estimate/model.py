@@ -71,18 +71,18 @@ def _mean(values) -> float:
 
 
 def steady_seconds(measurement: Measurement) -> dict[str, float]:
-    """Mean seconds per stage over the measured scenes after the worker's first, kernel making taken out."""
-    later = [s.steady(measurement.clock) for s in measurement.scenes[1:]]
+    """Mean seconds per stage over the measured scenes (the warm-up left out), kernel making taken out."""
+    steady = [s.steady(measurement.clock) for s in measurement.scenes]
     names = dict.fromkeys(name for s in measurement.scenes for name in s.seconds)
-    return {name: _mean(s.get(name, 0.0) for s in later) for name in names}
+    return {name: _mean(s.get(name, 0.0) for s in steady) for name in names}
 
 
 def one_off_seconds(measurement: Measurement) -> float:
-    """What a worker pays once: its start and first scene above a steady scene, plus kernels made in its later
-    scenes (a stereo recipe's second kernel)."""
-    later = measurement.scenes[1:]
-    extra = measurement.first_seconds - sum(steady_seconds(measurement).values())
-    return max(0.0, extra + sum(s.compile_total(measurement.clock) for s in later))
+    """What a worker pays once: its start and first scene (the warm-up) above the same scene rendered again in
+    steady state, plus kernels made in its later scenes (a stereo recipe's second kernel)."""
+    again = measurement.scenes[0]
+    extra = measurement.first_seconds - sum(again.steady(measurement.clock).values())
+    return max(0.0, extra + sum(s.compile_total(measurement.clock) for s in measurement.scenes))
 
 
 def _shares(a: SceneTiming | None, b: SceneTiming | None, clock: str) -> tuple[dict[str, float], float]:

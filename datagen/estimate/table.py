@@ -60,7 +60,7 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
     unit = "GPU" if gpu else "CPU"
     machine = f"{first.cores} GPU(s)" if gpu else f"{first.workers} worker(s) on {first.cores} core(s)"
     measured = measurement.scenes
-    how = (f"{len(measured)} scenes at {measured[0].size.label()}"
+    how = (f"scene 0 as the worker's first, then scenes 0-{len(measured) - 1} at {measured[0].size.label()}"
            + (f", scene {measurement.calibration.index} again at {measurement.calibration.size.label()}"
               if measurement.calibration else "")
            + f"; 1 worker, {measurement.threads} thread(s){', one core' if measurement.pinned else ''}, "
@@ -99,6 +99,7 @@ def as_json(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, 
         "scenes_per_worker": scenes_per_worker,
         "variant": measurement.variant,
         "measured": {
+            "warmup": asdict(measurement.warmup),
             "scenes": [asdict(s) for s in measurement.scenes],
             "calibration": asdict(measurement.calibration) if measurement.calibration else None,
             "first_scene_wall_seconds": measurement.first_wall_seconds,

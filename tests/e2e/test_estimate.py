@@ -51,7 +51,8 @@ def test_json_has_its_keys(estimated):
     out, _ = estimated
     assert {"recipe", "scenes", "workers", "cores", "gpus", "scenes_per_worker", "variant", "measured", "estimates",
             "warnings", "assumptions"} <= set(out)
-    assert {"scenes", "calibration", "first_scene_wall_seconds", "threads", "one_core"} <= set(out["measured"])
+    assert {"warmup", "scenes", "calibration", "first_scene_wall_seconds", "first_scene_seconds", "clock",
+            "core_share", "threads", "one_core"} <= set(out["measured"])
     for line in out["estimates"]:
         assert {"resolution", "spp", "seconds_per_scene", "fixed_seconds", "per_pixel_seconds", "render_seconds",
                 "stages", "one_off_seconds_per_worker", "bytes_per_scene", "wall_seconds", "cpu_hours",
@@ -63,16 +64,20 @@ def test_json_has_its_keys(estimated):
 
 def test_figures_follow_from_the_measured_scene_times(estimated):
     out, _ = estimated
-    scenes = out["measured"]["scenes"]
-    assert [s["index"] for s in scenes] == [0, 1] and all(s["bytes"] > 0 for s in scenes)
+    measured = out["measured"]
+    scenes = measured["scenes"]         # scene 0 again and scene 1, after scene 0 as the worker's first
+    assert measured["warmup"]["index"] == 0 and [s["index"] for s in scenes] == [0, 1]
+    assert all(s["bytes"] > 0 for s in scenes) and scenes[0]["bytes"] == measured["warmup"]["bytes"]
     line = out["estimates"][0]
-    seconds, making = cpu_and_compile(scenes[1])   # the one steady scene: scene 0 carried the worker's start
-    assert out["measured"]["clock"] == "cpu" and 0 < out["measured"]["core_share"] <= 1.05
+    steady = [cpu_and_compile(s) for s in scenes]
+    seconds = sum(cpu for cpu, _ in steady) / len(steady)
+    assert measured["clock"] == "cpu" and 0 < measured["core_share"] <= 1.05
     assert isclose(line["seconds_per_scene"], seconds)
     assert isclose(line["fixed_seconds"] + line["per_pixel_seconds"] + line["render_seconds"], seconds)
-    first = out["measured"]["first_scene_seconds"]    # the worker's CPU seconds from its start to scene 0's end
-    assert first >= sum(scenes[0]["cpu_seconds"].values())
-    assert isclose(line["one_off_seconds_per_worker"], max(0.0, first - seconds + making))
+    first = measured["first_scene_seconds"]     # the worker's CPU seconds from its start to the warm-up's end
+    assert first >= sum(measured["warmup"]["cpu_seconds"].values())
+    one_off = first - steady[0][0] + sum(making for _, making in steady)   # scene 0 the first time and again
+    assert isclose(line["one_off_seconds_per_worker"], max(0.0, one_off))
     starts = ceil(SCENES / out["scenes_per_worker"])
     assert isclose(line["wall_seconds"], SCENES * seconds + starts * line["one_off_seconds_per_worker"])
     assert isclose(line["cpu_hours"] * 3600, line["wall_seconds"])        # one worker: its wall time is the work

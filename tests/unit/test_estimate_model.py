@@ -27,10 +27,10 @@ def timing(index, size, render_scale=1.0, compile_render=0.0, core_share=1.0):
 
 
 def measurement(calibrated=True, first_seconds=9.0, core_share=1.0):
-    scenes = (replace(timing(0, SMALL, compile_render=4.0, core_share=core_share), process_cpu_seconds=first_seconds),
-              timing(1, SMALL, core_share=core_share), timing(2, SMALL, core_share=core_share))
+    warmup = replace(timing(0, SMALL, compile_render=4.0, core_share=core_share), process_cpu_seconds=first_seconds)
+    scenes = tuple(timing(index, SMALL, core_share=core_share) for index in range(3))
     calibration = timing(2, BIG, compile_render=2.0, core_share=core_share) if calibrated else None
-    return Measurement(scenes, 2 * first_seconds, calibration, "llvm_ad_spectral", 1, True, "cpu")
+    return Measurement(warmup, scenes, 2 * first_seconds, calibration, "llvm_ad_spectral", 1, True, "cpu")
 
 
 def test_stage_kinds():
@@ -71,14 +71,15 @@ def test_the_growing_share_scales_the_mean_of_scenes_that_differ():
     """Scenes heavier than the calibrated one scale by the same share: the mean render doubles, so does its
     extrapolation."""
     m = measurement()
-    heavy = Measurement((m.scenes[0], timing(1, SMALL, render_scale=3.0), m.scenes[2]), m.first_wall_seconds,
-                        m.calibration, m.variant, 1, True, "cpu")
+    heavy = replace(m, scenes=(m.scenes[0], timing(1, SMALL, render_scale=4.0), m.scenes[2]))
     assert isclose(scene_cost(heavy, FULL).seconds_of("per_sample"), 2 * scene_cost(m, FULL).seconds_of("per_sample"))
 
 
 def test_one_off_is_the_first_scenes_extra_cpu_time():
     m = measurement(first_seconds=9.0)
-    assert isclose(one_off_seconds(m), 9.0 - scene_cost(m, SMALL).seconds)
+    assert isclose(one_off_seconds(m), 9.0 - sum(m.scenes[0].steady("cpu").values()))
+    made = replace(m, scenes=(m.scenes[0], timing(1, SMALL, compile_render=1.5), m.scenes[2]))   # a second kernel
+    assert isclose(one_off_seconds(made), one_off_seconds(m) + 1.5)
     assert one_off_seconds(measurement(first_seconds=0.1)) == 0.0
 
 
@@ -89,7 +90,7 @@ def test_cpu_seconds_count_and_a_busy_machine_does_not():
     assert isclose(busy.core_share, 1 / 3)
     for size in (SMALL, FULL):
         assert isclose(scene_cost(busy, size).seconds, scene_cost(idle, size).seconds)
-    assert isclose(busy.scenes[0].compile_total("cpu"), 4.0 / 3) and isclose(busy.scenes[0].compile_total("wall"), 4.0)
+    assert isclose(busy.warmup.compile_total("cpu"), 4.0 / 3) and isclose(busy.warmup.compile_total("wall"), 4.0)
     wall = replace(busy, clock="wall")       # on a GPU the wall seconds count
     assert isclose(scene_cost(wall, SMALL).seconds, 3 * scene_cost(idle, SMALL).seconds)
 
@@ -97,7 +98,7 @@ def test_cpu_seconds_count_and_a_busy_machine_does_not():
 def test_a_weak_growth_is_warned_about():
     m = measurement()
     same = m.scenes[2]   # scene 2 took as long at BIG: nothing grew
-    flat = Measurement(m.scenes, m.first_wall_seconds, replace(same, size=BIG), m.variant, 1, True, "cpu")
+    flat = replace(m, calibration=replace(same, size=BIG))
     warnings = weak_growth(scene_cost(flat, FULL), flat)
     assert len(warnings) == 1 and "render 0%" in warnings[0] and "--resolution" in warnings[0]
 
