@@ -46,7 +46,7 @@ from datagen.run.local import default_workers, usable_cores
 @HDRI_LIBRARY_OPTION
 def estimate(recipe_path, scenes, workers, gpus, spp, resolution, variant, seed, scenes_per_worker, count, as_json,
              library):
-    """Render COUNT (+2) scenes of RECIPE here (in a temp folder, removed after), then print the time, CPU-hours and
+    """Render COUNT (+3) scenes of RECIPE here (in a temp folder, removed after), then print the time, CPU-hours and
     disk for SCENES scenes on --workers processes (or --gpus GPUs), at the measured size and, when --resolution or
     --spp made it smaller, at the recipe's own size."""
     if workers is not None and gpus is not None:

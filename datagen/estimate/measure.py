@@ -1,7 +1,8 @@
 """Render the estimate's scenes, all in one spawned worker process (a fresh one, as a run starts its workers) into
 a temp folder that is removed afterwards: scene 0 as the worker's first scene (its start-up falls in it), then
 scenes 0..k-1 at the estimate's size (scene 0 once more, so that the start-up is the difference of one scene
-rendered twice, not of two scenes), then the last of them at the calibration size."""
+rendered twice, not of two scenes), then the last of them twice at the calibration size (the first time
+compiles that size's kernels)."""
 from __future__ import annotations
 
 import multiprocessing
@@ -40,8 +41,9 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
     recipes = {"warmup": recipe, "measured": recipe}
     order = [("warmup", 0)] + [("measured", index) for index in range(count)]
     if calibration is not None:   # the last measured scene again: the same scene at two sizes
-        recipes["calibration"] = recipe.with_overrides(**calibration.overrides())
-        order.append(("calibration", count - 1))
+        recipes["calibration-first"] = recipes["calibration"] = recipe.with_overrides(**calibration.overrides())
+        # twice: the first compiles the size's kernels (they hold the size), which would swamp the second
+        order += [("calibration-first", count - 1), ("calibration", count - 1)]
     timings: list[SceneTiming] = []
     with tempfile.TemporaryDirectory(prefix="datagen-estimate-") as tmp:
         configs = {name: RunConfig(r, seed, Path(tmp) / name, r.digest(), library) for name, r in recipes.items()}
@@ -55,6 +57,6 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
                     first_wall = time.perf_counter() - started   # the process's start and set-up included
                 say(f"estimate: scene {index} at {done.size.label()} took {sum(done.seconds.values()):.1f} s "
                     f"({len(timings)}/{len(order)})")
-    again = timings[count + 1] if calibration is not None else None
+    again = timings[-1] if calibration is not None else None
     return Measurement(timings[0], tuple(timings[1:count + 1]), first_wall, again, variant, threads,
                        core is not None, "wall" if gpu else "cpu")

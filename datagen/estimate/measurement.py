@@ -45,6 +45,11 @@ def calibration_size(measured: Size, full: Size) -> Size | None:
     return Size(measured.width, measured.height, 4 * measured.spp)
 
 
+# stages that wait on the disk or the network: their wall seconds count on the CPU clock too (fsync waits are
+# time a worker spends, and use no CPU)
+WALL_STAGES = frozenset({"write", "upload"})
+
+
 @dataclass(frozen=True)
 class SceneTiming:
     index: int
@@ -56,15 +61,16 @@ class SceneTiming:
     process_cpu_seconds: float          # the worker's CPU seconds from its start to this scene's end
 
     def steady(self, clock: str) -> dict[str, float]:
-        """Seconds per stage by `clock` (wall or cpu) without kernel making: what the same scene costs a worker
-        that has its kernels. Kernel making's CPU share is taken to be its stage's (cpu / wall)."""
+        """Seconds per stage by `clock` (wall or cpu; WALL_STAGES always wall) without kernel making: what the
+        same scene costs a worker that has its kernels. Kernel making's CPU share is taken to be its stage's
+        (cpu / wall)."""
         return {name: self._clocked(clock, name) * (1 - self._compile_share(name)) for name in self.seconds}
 
     def compile_total(self, clock: str) -> float:
         return sum(self._clocked(clock, name) * self._compile_share(name) for name in self.seconds)
 
     def _clocked(self, clock: str, name: str) -> float:
-        return self.cpu_seconds.get(name, 0.0) if clock == "cpu" else self.seconds[name]
+        return self.cpu_seconds.get(name, 0.0) if clock == "cpu" and name not in WALL_STAGES else self.seconds[name]
 
     def _compile_share(self, name: str) -> float:
         wall = self.seconds[name]

@@ -19,7 +19,8 @@ ASSUMPTIONS = (
     "the same way",
 )
 CPU_ASSUMPTION = ("CPU: seconds are the worker's CPU seconds (all its threads), what a worker with its core to "
-                  "itself takes, so other jobs during the measurement do not count; a worker renders at the "
+                  "itself takes, so other jobs during the measurement do not count (writing counts wall seconds: "
+                  "it waits on the disk); a worker renders at the "
                   "measured rate of one worker with one renderer thread on one core; scenes per hour grow with "
                   "min(workers, cores), each worker slowed by workers / cores beyond that (fewer workers than "
                   "cores get more threads each in a real run: conservative there; workers sharing memory "
@@ -61,11 +62,12 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
     machine = f"{first.cores} GPU(s)" if gpu else f"{first.workers} worker(s) on {first.cores} core(s)"
     measured = measurement.scenes
     how = (f"scene 0 as the worker's first, then scenes 0-{len(measured) - 1} at {measured[0].size.label()}"
-           + (f", scene {measurement.calibration.index} again at {measurement.calibration.size.label()}"
+           + (f", scene {measurement.calibration.index} twice at {measurement.calibration.size.label()}"
               if measurement.calibration else "")
            + f"; 1 worker, {measurement.threads} thread(s){', one core' if measurement.pinned else ''}, "
              f"{measurement.variant}")
-    clock = (f"CPU seconds of one worker (it had {100 * measurement.core_share:.0f}% of its core while measured)"
+    clock = (f"CPU seconds (write: wall) of one worker (it had {100 * measurement.core_share:.0f}% of its core "
+             f"while measured)"
              if measurement.clock == "cpu" else "wall seconds of one worker")
     head = ["size", "s/scene", "fixed", "per-pixel", "render", "one-off", "wall", f"{unit}-hours", "disk/scene",
             "disk"]

@@ -41,8 +41,10 @@ def estimated(backend, tmp_path_factory):
 
 
 def cpu_and_compile(scene: dict) -> tuple[float, float]:
-    """A scene's CPU seconds without kernel making, and kernel making's CPU seconds (its stage's CPU share)."""
-    cpu, wall, made = scene["cpu_seconds"], scene["seconds"], scene["compile_seconds"]
+    """A scene's CPU seconds (writing: wall) without kernel making, and kernel making's CPU seconds (its stage's
+    CPU share)."""
+    wall, made = scene["seconds"], scene["compile_seconds"]
+    cpu = {**scene["cpu_seconds"], "write": wall["write"]}
     making = sum(cpu[name] * min(1.0, made.get(name, 0.0) / wall[name]) for name in wall if wall[name] > 0)
     return sum(cpu.values()) - making, making
 
@@ -105,7 +107,7 @@ def test_text_table_at_the_recipes_own_size(backend, tmp_path, own_tmp):
     assert lines[0] == f"40 scenes of {path} on 4 worker(s) on {lines[0].split(' on ')[-1]}"
     head = next(k for k, line in enumerate(lines) if line.startswith("size"))
     assert lines[head + 1].startswith("32x24, 2 spp") and lines[head + 2] == ""   # one size: no extrapolation
-    assert "again at" not in lines[1]
+    assert "twice at" not in lines[1]
     assert list(own_tmp.iterdir()) == []
 
 

@@ -75,6 +75,12 @@ def test_the_growing_share_scales_the_mean_of_scenes_that_differ():
     assert isclose(scene_cost(heavy, FULL).seconds_of("per_sample"), 2 * scene_cost(m, FULL).seconds_of("per_sample"))
 
 
+def test_writing_counts_wall_seconds_on_the_cpu_clock():
+    """fsync waits use no CPU, yet a worker spends them."""
+    scene = SceneTiming(0, SMALL, {"physics": 1.0, "write": 0.8}, {"physics": 0.5, "write": 0.1}, {}, 10, 0.0)
+    assert scene.steady("cpu") == {"physics": 0.5, "write": 0.8}
+
+
 def test_one_off_is_the_first_scenes_extra_cpu_time():
     m = measurement(first_seconds=9.0)
     assert isclose(one_off_seconds(m), 9.0 - sum(m.scenes[0].steady("cpu").values()))
