@@ -34,15 +34,18 @@ class Size:
         return {"spp": self.spp, "resolution": (self.width, self.height)}
 
 
-def calibration_size(measured: Size, full: Size) -> Size | None:
-    """The second size one scene is rendered at, or None when the estimate is rendered at the recipe's own size.
-    Twice the width and height (4x the pixels and pixel-samples), or 4x the spp when only spp was overridden:
-    a wide enough step that timing noise on a shared machine does not swamp the growth."""
-    if measured == full:
-        return None
+def calibration_steps(measured: Size, full: Size) -> dict[str, Size]:
+    """The sizes one scene is rendered at besides the measured size: "pixels", twice the width and height, when
+    the resolution was overridden, and "samples", 4x the spp, when the spp was; none at the recipe's own size.
+    Render time has a part that grows with pixels (film, per-pixel set-up: on the shelf about 10 samples' worth)
+    and one that grows with samples, so a step in each tells them apart. 4x: wide enough that timing noise on
+    a shared machine does not swamp the growth."""
+    steps = {}
     if (measured.width, measured.height) != (full.width, full.height):
-        return Size(2 * measured.width, 2 * measured.height, measured.spp)
-    return Size(measured.width, measured.height, 4 * measured.spp)
+        steps["pixels"] = Size(2 * measured.width, 2 * measured.height, measured.spp)
+    if measured.spp != full.spp:
+        steps["samples"] = Size(measured.width, measured.height, 4 * measured.spp)
+    return steps
 
 
 # stages that wait on the disk or the network: their wall seconds count on the CPU clock too (fsync waits are
@@ -82,7 +85,7 @@ class Measurement:
     warmup: SceneTiming                 # scene 0 as the worker's first scene: its start-up fell in it
     scenes: tuple[SceneTiming, ...]     # then scenes 0..k-1 at the estimate's size, in order: the steady state
     first_wall_seconds: float           # from starting the worker process to the warm-up's result
-    calibration: SceneTiming | None     # scenes[-1] once more at calibration_size, in the same worker
+    steps: dict[str, SceneTiming]       # scenes[-1] again at each of calibration_steps, in the same worker
     variant: str
     threads: int                        # the worker's renderer threads
     pinned: bool                        # the worker ran on one core

@@ -3,19 +3,20 @@
 Each pipeline stage is one of three kinds:
 - fixed: sample, asset_load, physics, scene_build (and upload): the same at every resolution and spp;
 - per-pixel: ground_truth (one ray per pixel), denoise (with its guide pass at the recipe's own guide_spp),
-  camera_noise, sensor_depth, write, and any stage not named here: grow with pixels, not with spp;
-- per-sample: render (path tracing): grows with pixels x spp.
+  camera_noise, sensor_depth, write, and any stage not named here: c + a P (P pixels), not growing with spp;
+- per-sample: render (path tracing): c + a P + b P spp. The per-pixel part is real: on the shelf, one pixel
+  costs about as much as 10 of its samples.
 
-A growing stage is c + g x (x = pixels or pixel-samples). The same scene rendered at two sizes gives, per stage,
-the share g x / (c + g x) of its time that grows; the mean steady-state time of the measured scenes is split by
-that share, and its growing part scaled by the size ratio. The scene directory's bytes are split and scaled the
-same way, by pixels.
+The last measured scene, rendered again with 4x the pixels and with 4x the spp, gives per stage the shares of
+its time at the measured size that are a P (pixel share) and b P spp (sample share). The mean steady-state time
+of the measured scenes is split by these shares, and each part scaled by its size ratio. The scene directory's
+bytes are split and scaled the same way, by pixels.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from datagen.estimate.measurement import Measurement, SceneTiming, Size
+from datagen.estimate.measurement import Measurement, Size
 
 FIXED = frozenset({"sample", "asset_load", "physics", "scene_build", "upload"})
 PER_SAMPLE = frozenset({"render"})
@@ -44,7 +45,8 @@ class StageCost:
     name: str
     kind: str
     measured_seconds: float    # mean steady-state seconds at the measured size
-    growing_share: float       # of measured_seconds, the part that grows with the stage's extent
+    pixel_share: float         # of measured_seconds, the part that grows with pixels
+    sample_share: float        # of measured_seconds, the part that grows with pixels x spp
     seconds: float             # at the target size
 
 
@@ -55,7 +57,7 @@ class SceneCost:
     stages: tuple[StageCost, ...]
     one_off_seconds: float      # per worker process: start, kernel palette, kernel compile or disk-cache load
     bytes: float                # per scene directory
-    bytes_growing_share: float
+    bytes_pixel_share: float
 
     @property
     def seconds(self) -> float:
@@ -85,46 +87,59 @@ def one_off_seconds(measurement: Measurement) -> float:
     return max(0.0, extra + sum(s.compile_total(measurement.clock) for s in measurement.scenes))
 
 
-def _shares(a: SceneTiming | None, b: SceneTiming | None, clock: str) -> tuple[dict[str, float], float]:
-    """Per stage, and for bytes, the growing share from the scene measured at two sizes (none: nothing grows)."""
-    if a is None or b is None:
-        return {}, 0.0
-    shares, at_b = {}, b.steady(clock)
-    for name, seconds in a.steady(clock).items():
-        k = kind(name)
-        if k != "fixed":
-            shares[name] = growing_share(seconds, at_b.get(name, 0.0), extent(k, a.size), extent(k, b.size))
-    return shares, growing_share(a.bytes, b.bytes, a.size.pixels, b.size.pixels)
+def _shares(measurement: Measurement) -> tuple[dict[str, tuple[float, float]], float]:
+    """Per stage (pixel share, sample share), and the pixel share of bytes, from the last measured scene and its
+    calibration steps. A step not taken is a ratio that stays 1, so its share cannot matter; it is 0 here."""
+    base, steps, clock = measurement.scenes[-1], measurement.steps, measurement.clock
+    at_base = base.steady(clock)
+    at = {name: step.steady(clock) for name, step in steps.items()}
+
+    def grew(step: str, name: str, extent_of) -> float | None:
+        if step not in steps:
+            return None
+        return growing_share(at_base[name], at[step].get(name, 0.0), extent_of(base.size), extent_of(steps[step].size))
+
+    shares = {}
+    for name in at_base:
+        if kind(name) == "fixed":
+            continue
+        by_samples = grew("samples", name, lambda size: size.spp) if kind(name) == "per_sample" else None
+        sample = by_samples or 0.0
+        by_pixels = grew("pixels", name, lambda size: size.pixels)   # both parts grow with pixels
+        shares[name] = (min(1.0 - sample, max(0.0, by_pixels - sample)) if by_pixels is not None else 0.0, sample)
+    pixels = steps.get("pixels")
+    bytes_share = growing_share(base.bytes, pixels.bytes, base.size.pixels, pixels.size.pixels) if pixels else 0.0
+    return shares, bytes_share
 
 
 def scene_cost(measurement: Measurement, target: Size) -> SceneCost:
     """The cost of a scene at `target`; at the measured size it is the measured means themselves."""
     measured = measurement.scenes[0].size
-    calibrated = measurement.calibration
-    shares, bytes_share = _shares(measurement.scenes[-1] if calibrated else None, calibrated, measurement.clock)
+    by_pixels = target.pixels / measured.pixels
+    by_samples = target.pixel_samples / measured.pixel_samples
+    shares, bytes_share = _shares(measurement)
     stages = []
     for name, seconds in steady_seconds(measurement).items():
-        k = kind(name)
-        share = shares.get(name, 0.0)
-        ratio = extent(k, target) / extent(k, measured)
-        stages.append(StageCost(name, k, seconds, share, seconds * (1 - share + share * ratio)))
+        pixel, sample = shares.get(name, (0.0, 0.0))
+        scale = 1 - pixel - sample + pixel * by_pixels + sample * by_samples
+        stages.append(StageCost(name, kind(name), seconds, pixel, sample, seconds * scale))
     mean_bytes = _mean(s.bytes for s in measurement.scenes)
-    scaled_bytes = mean_bytes * (1 - bytes_share + bytes_share * target.pixels / measured.pixels)
+    scaled_bytes = mean_bytes * (1 - bytes_share + bytes_share * by_pixels)
     return SceneCost(target, tuple(stages), one_off_seconds(measurement), scaled_bytes, bytes_share)
 
 
 def weak_growth(cost: SceneCost, measurement: Measurement) -> list[str]:
-    """A warning when stages are extrapolated far (beyond the calibration step) on a small measured growth: at a
-    tiny size a render is mostly per-pass overhead, and its growing share is a small difference of two noisy
+    """A warning when stages are extrapolated far (beyond the calibration steps) on a small measured growth: at
+    a tiny size a render is mostly per-pass overhead, and its growing shares are small differences of noisy
     times. Render always counts (it dominates at a recipe's own size); other stages from 10 % of the time."""
-    measured, calibrated = measurement.scenes[0].size, measurement.calibration
+    measured = measurement.scenes[0].size
     total = sum(s.measured_seconds for s in cost.stages) or 1.0
-    weak = [s for s in cost.stages if s.kind != "fixed" and s.growing_share < 0.5
+    weak = [s for s in cost.stages if s.kind != "fixed" and s.pixel_share + s.sample_share < 0.5
             and extent(s.kind, cost.size) > 4 * extent(s.kind, measured)
             and (s.kind == "per_sample" or s.measured_seconds > 0.1 * total)]
-    if not weak or calibrated is None:
+    if not weak or not measurement.steps:
         return []
-    grew = ", ".join(f"{s.name} {100 * s.growing_share:.0f}%" for s in weak)
-    return [f"at {measured.label()} little of the time grew with size ({grew}; scene {calibrated.index} at "
-            f"{calibrated.size.label()}), so the {cost.size.label()} figures rest on small differences: measure at "
-            f"a larger --resolution or --spp"]
+    grew = ", ".join(f"{s.name} {100 * (s.pixel_share + s.sample_share):.0f}%" for s in weak)
+    return [f"at {measured.label()} little of the time grew with size ({grew}; scene {measurement.scenes[-1].index} "
+            f"at {' and '.join(step.size.label() for step in measurement.steps.values())}), so the "
+            f"{cost.size.label()} figures rest on small differences: measure at a larger --resolution or --spp"]

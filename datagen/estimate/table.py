@@ -15,8 +15,8 @@ ASSUMPTIONS = (
     "replacement",
     "fixed stages (sample, asset_load, physics, scene_build) do not change with resolution or spp; ground truth, "
     "denoise, camera noise, sensor depth and write grow with pixels; render grows with pixels x spp",
-    "the share of each stage that grows is measured on one scene rendered at two sizes; disk grows with pixels "
-    "the same way",
+    "the shares of each stage that grow with pixels and with pixels x spp are measured on one scene rendered "
+    "again with 4x the pixels and with 4x the spp; disk grows with pixels the same way",
 )
 CPU_ASSUMPTION = ("CPU: seconds are the worker's CPU seconds (all its threads), what a worker with its core to "
                   "itself takes, so other jobs during the measurement do not count (writing counts wall seconds: "
@@ -62,8 +62,8 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
     machine = f"{first.cores} GPU(s)" if gpu else f"{first.workers} worker(s) on {first.cores} core(s)"
     measured = measurement.scenes
     how = (f"scene 0 as the worker's first, then scenes 0-{len(measured) - 1} at {measured[0].size.label()}"
-           + (f", scene {measurement.calibration.index} twice at {measurement.calibration.size.label()}"
-              if measurement.calibration else "")
+           + (f", scene {measured[-1].index} also at "
+              + " and ".join(step.size.label() for step in measurement.steps.values()) if measurement.steps else "")
            + f"; 1 worker, {measurement.threads} thread(s){', one core' if measurement.pinned else ''}, "
              f"{measurement.variant}")
     clock = (f"CPU seconds (write: wall) of one worker (it had {100 * measurement.core_share:.0f}% of its core "
@@ -103,7 +103,7 @@ def as_json(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, 
         "measured": {
             "warmup": asdict(measurement.warmup),
             "scenes": [asdict(s) for s in measurement.scenes],
-            "calibration": asdict(measurement.calibration) if measurement.calibration else None,
+            "steps": {name: asdict(step) for name, step in measurement.steps.items()},
             "first_scene_wall_seconds": measurement.first_wall_seconds,
             "first_scene_seconds": measurement.first_seconds,
             "clock": measurement.clock,
@@ -119,11 +119,12 @@ def as_json(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, 
             "per_pixel_seconds": cost.seconds_of("per_pixel"),
             "render_seconds": cost.seconds_of("per_sample"),
             "stages": {s.name: {"kind": s.kind, "measured_seconds": s.measured_seconds,
-                                "growing_share": s.growing_share, "seconds": s.seconds} for s in cost.stages},
+                                "pixel_share": s.pixel_share, "sample_share": s.sample_share,
+                                "seconds": s.seconds} for s in cost.stages},
             "one_off_seconds_per_worker": cost.one_off_seconds,
             "worker_starts": p.worker_starts,
             "bytes_per_scene": cost.bytes,
-            "bytes_growing_share": cost.bytes_growing_share,
+            "bytes_pixel_share": cost.bytes_pixel_share,
             "wall_seconds": p.wall_seconds,
             busy: p.busy_hours,
             "scenes_per_hour": p.scenes_per_hour,

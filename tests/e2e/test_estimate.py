@@ -53,15 +53,17 @@ def test_json_has_its_keys(estimated):
     out, _ = estimated
     assert {"recipe", "scenes", "workers", "cores", "gpus", "scenes_per_worker", "variant", "measured", "estimates",
             "warnings", "assumptions"} <= set(out)
-    assert {"warmup", "scenes", "calibration", "first_scene_wall_seconds", "first_scene_seconds", "clock",
+    assert {"warmup", "scenes", "steps", "first_scene_wall_seconds", "first_scene_seconds", "clock",
             "core_share", "threads", "one_core"} <= set(out["measured"])
     for line in out["estimates"]:
         assert {"resolution", "spp", "seconds_per_scene", "fixed_seconds", "per_pixel_seconds", "render_seconds",
                 "stages", "one_off_seconds_per_worker", "bytes_per_scene", "wall_seconds", "cpu_hours",
                 "scenes_per_hour", "disk_bytes"} <= set(line)
     assert [(e["resolution"], e["spp"]) for e in out["estimates"]] == [([32, 24], 2), ([96, 96], 8)]
-    calibration = out["measured"]["calibration"]
-    assert calibration["index"] == 1 and calibration["size"] == {"width": 64, "height": 48, "spp": 2}
+    steps = out["measured"]["steps"]       # scene 1 again with 4x the pixels and with 4x the spp
+    assert {name: (step["index"], step["size"]) for name, step in steps.items()} == {
+        "pixels": (1, {"width": 64, "height": 48, "spp": 2}), "samples": (1, {"width": 32, "height": 24, "spp": 8})}
+    assert {"pixel_share", "sample_share"} <= set(out["estimates"][1]["stages"]["render"])
 
 
 def test_figures_follow_from_the_measured_scene_times(estimated):
@@ -107,7 +109,7 @@ def test_text_table_at_the_recipes_own_size(backend, tmp_path, own_tmp):
     assert lines[0] == f"40 scenes of {path} on 4 worker(s) on {lines[0].split(' on ')[-1]}"
     head = next(k for k, line in enumerate(lines) if line.startswith("size"))
     assert lines[head + 1].startswith("32x24, 2 spp") and lines[head + 2] == ""   # one size: no extrapolation
-    assert "twice at" not in lines[1]
+    assert "also at" not in lines[1]
     assert list(own_tmp.iterdir()) == []
 
 

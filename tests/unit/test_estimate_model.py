@@ -6,31 +6,37 @@ from math import ceil, isclose
 
 import pytest
 
-from datagen.estimate.measurement import Measurement, SceneTiming, Size, calibration_size
+from datagen.estimate.measurement import Measurement, SceneTiming, Size, calibration_steps
 from datagen.estimate.model import growing_share, kind, one_off_seconds, scene_cost, weak_growth
 from datagen.estimate.plan import project
 from datagen.estimate.table import text
 
-SMALL, BIG = Size(32, 24, 2), Size(64, 48, 2)
+SMALL = Size(32, 24, 2)
+STEPS = {"pixels": Size(64, 48, 2), "samples": Size(32, 24, 8)}
 FULL = Size(640, 480, 64)
 
 
+def render_law(size):
+    return 0.05 + 1e-4 * size.pixels + 2e-4 * size.pixel_samples
+
+
 def timing(index, size, render_scale=1.0, compile_render=0.0, core_share=1.0):
-    """A scene whose stages follow exact laws in CPU seconds: render 0.05 + 2e-4 per pixel-sample, ground truth
-    0.01 + 1e-5 per pixel, physics 0.3; bytes 1000 + 3 per pixel. With a core share below 1 the wall seconds are
-    longer (the worker waited for its core); compile_render is kernel making on top of render."""
-    cpu = {"physics": 0.3, "render": render_scale * (0.05 + 2e-4 * size.pixel_samples) + compile_render * core_share,
+    """A scene whose stages follow exact laws in CPU seconds: render 0.05 + 1e-4 per pixel + 2e-4 per
+    pixel-sample, ground truth 0.01 + 1e-5 per pixel, physics 0.3; bytes 1000 + 3 per pixel. With a core share
+    below 1 the wall seconds are longer (the worker waited for its core); compile_render is kernel making on top
+    of render."""
+    cpu = {"physics": 0.3, "render": render_scale * render_law(size) + compile_render * core_share,
            "ground_truth": 0.01 + 1e-5 * size.pixels}
     wall = {name: seconds / core_share for name, seconds in cpu.items()}
     return SceneTiming(index, size, wall, cpu, {"render": compile_render} if compile_render else {},
                        1000 + 3 * size.pixels, process_cpu_seconds=0.0)
 
 
-def measurement(calibrated=True, first_seconds=9.0, core_share=1.0):
+def measurement(steps=STEPS, first_seconds=9.0, core_share=1.0):
     warmup = replace(timing(0, SMALL, compile_render=4.0, core_share=core_share), process_cpu_seconds=first_seconds)
     scenes = tuple(timing(index, SMALL, core_share=core_share) for index in range(3))
-    calibration = timing(2, BIG, compile_render=2.0, core_share=core_share) if calibrated else None
-    return Measurement(warmup, scenes, 2 * first_seconds, calibration, "llvm_ad_spectral", 1, True, "cpu")
+    at = {name: timing(2, size, compile_render=2.0, core_share=core_share) for name, size in steps.items()}
+    return Measurement(warmup, scenes, 2 * first_seconds, at, "llvm_ad_spectral", 1, True, "cpu")
 
 
 def test_stage_kinds():
@@ -45,10 +51,11 @@ def test_growing_share_of_a_linear_law_and_its_clamps():
     assert growing_share(1.0, 2.0, 10, 10) == 0.0       # no step: nothing to measure
 
 
-def test_calibration_size_steps_towards_what_was_overridden():
-    assert calibration_size(FULL, FULL) is None
-    assert calibration_size(SMALL, FULL) == BIG
-    assert calibration_size(Size(640, 480, 4), FULL) == Size(640, 480, 16)
+def test_calibration_steps_follow_what_was_overridden():
+    assert calibration_steps(FULL, FULL) == {}
+    assert calibration_steps(SMALL, FULL) == STEPS
+    assert calibration_steps(Size(640, 480, 4), FULL) == {"samples": Size(640, 480, 16)}
+    assert calibration_steps(Size(320, 240, 64), FULL) == {"pixels": Size(640, 480, 64)}
 
 
 def test_at_the_measured_size_the_cost_is_the_steady_mean_without_compile():
@@ -61,10 +68,26 @@ def test_at_the_measured_size_the_cost_is_the_steady_mean_without_compile():
 def test_extrapolation_follows_the_laws_exactly():
     cost = scene_cost(measurement(), FULL)
     assert isclose(cost.seconds_of("fixed"), 0.3)
-    assert isclose(cost.seconds_of("per_sample"), 0.05 + 2e-4 * FULL.pixel_samples)   # compile taken out at BIG
+    assert isclose(cost.seconds_of("per_sample"), render_law(FULL))   # compile taken out of the steps
     assert isclose(cost.seconds_of("per_pixel"), 0.01 + 1e-5 * FULL.pixels)
     assert isclose(cost.bytes, 1000 + 3 * FULL.pixels)
     assert weak_growth(cost, measurement()) == []
+
+
+@pytest.mark.parametrize("target,steps", [(Size(640, 480, 2), ["pixels"]), (Size(32, 24, 64), ["samples"])])
+def test_one_step_is_enough_when_only_one_of_size_and_spp_changes(target, steps):
+    m = measurement(steps={name: STEPS[name] for name in steps})
+    assert isclose(scene_cost(m, target).seconds_of("per_sample"), render_law(target))
+    assert isclose(scene_cost(m, target).seconds_of("per_pixel"), 0.01 + 1e-5 * target.pixels)
+
+
+def test_a_per_pixel_stage_does_not_grow_with_spp():
+    """Ground truth took 100x as long at 4x the spp (noise, say): it still scales with pixels alone."""
+    m = measurement()
+    step = m.steps["samples"]
+    slow = {**step.cpu_seconds, "ground_truth": 100 * step.cpu_seconds["ground_truth"]}
+    m = replace(m, steps={**m.steps, "samples": replace(step, seconds=slow, cpu_seconds=slow)})
+    assert isclose(scene_cost(m, FULL).seconds_of("per_pixel"), 0.01 + 1e-5 * FULL.pixels)
 
 
 def test_the_growing_share_scales_the_mean_of_scenes_that_differ():
@@ -103,8 +126,8 @@ def test_cpu_seconds_count_and_a_busy_machine_does_not():
 
 def test_a_weak_growth_is_warned_about():
     m = measurement()
-    same = m.scenes[2]   # scene 2 took as long at BIG: nothing grew
-    flat = replace(m, calibration=replace(same, size=BIG))
+    same = m.scenes[2]   # scene 2 took as long at both steps: nothing grew
+    flat = replace(m, steps={name: replace(same, size=size) for name, size in STEPS.items()})
     warnings = weak_growth(scene_cost(flat, FULL), flat)
     assert len(warnings) == 1 and "render 0%" in warnings[0] and "--resolution" in warnings[0]
 
