@@ -72,6 +72,12 @@ def _mean(values) -> float:
     return sum(values) / len(values)
 
 
+def scene_seconds(measurement: Measurement) -> list[float]:
+    """Each measured scene's steady-state seconds: how far apart they lie says how far to trust their mean (a
+    tabletop scene of three packed items takes 2-3x one of a single item)."""
+    return [sum(s.steady(measurement.clock).values()) for s in measurement.scenes]
+
+
 def steady_seconds(measurement: Measurement) -> dict[str, float]:
     """Mean seconds per stage over the measured scenes (the warm-up left out), kernel making taken out."""
     steady = [s.steady(measurement.clock) for s in measurement.scenes]

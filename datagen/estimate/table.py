@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import asdict
 
 from datagen.estimate.measurement import Measurement
-from datagen.estimate.model import SceneCost
+from datagen.estimate.model import SceneCost, scene_seconds
 from datagen.estimate.plan import Projection
 
 ASSUMPTIONS = (
@@ -61,6 +61,7 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
     unit = "GPU" if gpu else "CPU"
     machine = f"{first.cores} GPU(s)" if gpu else f"{first.workers} worker(s) on {first.cores} core(s)"
     measured = measurement.scenes
+    each = scene_seconds(measurement)
     how = (f"scene 0 as the worker's first, then scenes 0-{len(measured) - 1} at {measured[0].size.label()}"
            + (f", scene {measured[-1].index} also at "
               + " and ".join(step.size.label() for step in measurement.steps.values()) if measurement.steps else "")
@@ -79,6 +80,7 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
     return "\n".join([
         f"{first.scenes} scenes of {recipe} on {machine}",
         f"measured: {how}",
+        f"the measured scenes took {min(each):.1f}-{max(each):.1f} s each: more --measure narrows their mean",
         "",
         _row(head, widths),
         *(_row(r, widths) for r in rows),
@@ -108,6 +110,7 @@ def as_json(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, 
             "first_scene_seconds": measurement.first_seconds,
             "clock": measurement.clock,
             "core_share": measurement.core_share,
+            "scene_seconds": scene_seconds(measurement),
             "threads": measurement.threads,
             "one_core": measurement.pinned,
         },
