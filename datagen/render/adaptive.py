@@ -97,7 +97,8 @@ def render_adaptive(scene, sensor, spp: int, target_error: float, max_spp: int, 
     noisy: a tile gets the samples that bring its predicted relMSE (relMSE falls as 1 / samples) to
     `target_error`, in passes of `spp`."""
     if mi.variant().startswith("scalar"):
-        raise RuntimeError(f"render.target_error: adaptive sampling needs a JIT variant (llvm or cuda), not {mi.variant()}")
+        raise RuntimeError(f"render.target_error: adaptive sampling needs a JIT variant (llvm or cuda), "
+                           f"not {mi.variant()}")
     width, height = (int(v) for v in sensor.film().crop_size())
     everything = np.arange(height * width)
     half = PILOT_SPP // 2
