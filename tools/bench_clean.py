@@ -89,7 +89,8 @@ def reference(spec, catalog, spp: int) -> tuple[np.ndarray, np.ndarray]:
     code = hashlib.sha256()
     for source in sorted((ROOT / "datagen" / "render").glob("*.py")):
         code.update(source.read_bytes())
-    key = hashlib.sha256(f"halves|{spec.to_json()}|{spp}|{mi.__version__}|{mi.variant()}|{code.hexdigest()}".encode()).hexdigest()
+    identity = f"halves|{spec.to_json()}|{spp}|{mi.__version__}|{mi.variant()}|{code.hexdigest()}"
+    key = hashlib.sha256(identity.encode()).hexdigest()
     cached = ROOT / ".cache" / "bench-references" / f"{key[:20]}.npz"
     if cached.is_file():
         data = np.load(cached)
@@ -117,7 +118,8 @@ def regions(gt) -> dict[str, np.ndarray]:
     depth = gt.depth
     edges = np.zeros_like(depth, dtype=bool)
     for axis in (0, 1):
-        step = np.abs(np.diff(depth, axis=axis)) > 0.02 * np.maximum(depth.take(range(1, depth.shape[axis]), axis), 1e-3)
+        nearer = np.maximum(depth.take(range(1, depth.shape[axis]), axis), 1e-3)
+        step = np.abs(np.diff(depth, axis=axis)) > 0.02 * nearer
         pad = [(0, 0), (0, 0)]
         pad[axis] = (0, 1)
         edges |= np.pad(step, pad)
@@ -210,19 +212,23 @@ def main() -> None:
             key = f"seconds_to_relmse_{str(target).replace('.', 'p')}_{name}"
             results[key] = seconds
             results[key + "_extrapolated"] = extrapolated
-    results["clean_speedup_vs_stock"] = results["seconds_to_relmse_0p002_stock"] / results["seconds_to_relmse_0p002_denoised"]
+    results["clean_speedup_vs_stock"] = (results["seconds_to_relmse_0p002_stock"]
+                                         / results["seconds_to_relmse_0p002_denoised"])
     if "barrier" in masks:
         results["barrier_relmse_denoised"] = results["clean_denoised_36"]["relmse"]["barrier"]
     clamp_image = images[("clamp", 64)]
     results["clamp_darkening"] = float(clamp_image.mean() / ref.mean() - 1)
-    results["clamp_darkening_barrier"] = float(clamp_image[masks["barrier"]].mean() / ref[masks["barrier"]].mean() - 1) \
-        if "barrier" in masks else None
+    barrier = masks.get("barrier")
+    results["clamp_darkening_barrier"] = (None if barrier is None
+                                          else float(clamp_image[barrier].mean() / ref[barrier].mean() - 1))
     print("\n".join(table))
     for target in TARGETS:
         tag = str(target).replace(".", "p")
-        print(f"seconds to relMSE {target}: " + ", ".join(
-            f"{n} {results[f'seconds_to_relmse_{tag}_{n}']:.0f}{'*' if results[f'seconds_to_relmse_{tag}_{n}_extrapolated'] else ''}"
-            for n in arms))
+        shown = []
+        for n in arms:
+            key = f"seconds_to_relmse_{tag}_{n}"
+            shown.append(f"{n} {results[key]:.0f}{'*' if results[key + '_extrapolated'] else ''}")
+        print(f"seconds to relMSE {target}: " + ", ".join(shown))
     print(f"clean speed-up vs stock at relMSE 0.002: {results['clean_speedup_vs_stock']:.1f}x; clamp 8.0 darkens "
           f"the image {100 * results['clamp_darkening']:.1f} % (* extrapolated)")
     out = ROOT / "bench" / "results.json"

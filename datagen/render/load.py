@@ -70,7 +70,8 @@ def render_views(loaded: LoadedScene, scene=None) -> RenderedViews:
         image, spp = _render_sensor(spec, scene, n)
         width = spec.cameras[0].width
         columns = [slice(k * width, (k + 1) * width) for k in range(n)]
-        return RenderedViews([image[:, c].copy() for c in columns], None if spp is None else [spp[:, c] for c in columns])
+        views = [image[:, c].copy() for c in columns]
+        return RenderedViews(views, None if spp is None else [spp[:, c] for c in columns])
     rendered = [_render_sensor(spec, scene, k) for k in range(n)]
     spp = None if spec.render.target_error is None else [s for _, s in rendered]
     return RenderedViews([image for image, _ in rendered], spp)
