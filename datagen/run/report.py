@@ -83,7 +83,8 @@ def format_summary(summary: dict) -> str:
     ]
     if summary.get("spp"):
         spp = summary["spp"]
-        lines.append(f"samples per pixel spent (scene means): {spp['mean']:.1f} mean, {spp['min']:.1f}-{spp['max']:.1f}")
+        lines.append(f"samples per pixel spent (scene means): {spp['mean']:.1f} mean, "
+                     f"{spp['min']:.1f}-{spp['max']:.1f}")
     if summary["stages"]:
         lines.append(f"{'stage':<14}{'mean s':>9}{'share':>8}")
         lines += [f"{name:<14}{s['mean_seconds']:>9.3f}{100 * s['share']:>7.1f}%"
