@@ -1,8 +1,8 @@
 """Render the estimate's scenes, all in one spawned worker process (a fresh one, as a run starts its workers) into
 a temp folder that is removed afterwards: scene 0 as the worker's first scene (its start-up falls in it), then
 scenes 0..k-1 at the estimate's size (scene 0 once more, so that the start-up is the difference of one scene
-rendered twice, not of two scenes), then the last of them at each calibration step's size (twice where the
-first time compiled that size's kernels: size and spp are constants of a kernel)."""
+rendered twice, not of two scenes), then the one closest to their mean at each calibration step's size (twice
+where the first time compiled that size's kernels: size and spp are constants of a kernel)."""
 from __future__ import annotations
 
 import multiprocessing
@@ -32,6 +32,14 @@ def _one_core() -> int | None:
 def _compiled(scene: SceneTiming) -> bool:
     """Kernel making was more than 2 % of the scene (loads from Dr.Jit's disk cache are far less)."""
     return scene.compile_total("wall") > 0.02 * sum(scene.seconds.values())
+
+
+def _closest_to_mean(scenes: list[SceneTiming], clock: str) -> int:
+    """The index of the scene whose steady seconds lie closest to the mean: its shares of time that grow are
+    applied to the mean (a tabletop scene of one bare item grows less than one of three packed items)."""
+    seconds = {s.index: sum(s.steady(clock).values()) for s in scenes}
+    mean = sum(seconds.values()) / len(seconds)
+    return min(seconds, key=lambda index: abs(seconds[index] - mean))
 
 
 def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | None, variant: str, gpu: bool,
@@ -64,10 +72,11 @@ def measure(recipe: Recipe, full: Size, count: int, seed: int, library: Path | N
             first_wall = time.perf_counter() - started   # the process's start and set-up included
             for index in range(count):
                 scene("measured", index)
-            for name in steps:   # the last measured scene: the same scene at two sizes
-                if _compiled(scene(name, count - 1)):
+            typical = _closest_to_mean(done["measured"], "wall" if gpu else "cpu")
+            for name in steps:   # the same scene at three sizes
+                if _compiled(scene(name, typical)):
                     done[name].pop()
-                    scene(name, count - 1, again=True)
+                    scene(name, typical, again=True)
     return Measurement(done["warmup"][0], tuple(done["measured"]), first_wall,
                        {name: done[name][0] for name in steps}, variant, threads, core is not None,
                        "wall" if gpu else "cpu")

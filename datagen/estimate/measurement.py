@@ -85,11 +85,17 @@ class Measurement:
     warmup: SceneTiming                 # scene 0 as the worker's first scene: its start-up fell in it
     scenes: tuple[SceneTiming, ...]     # then scenes 0..k-1 at the estimate's size, in order: the steady state
     first_wall_seconds: float           # from starting the worker process to the warm-up's result
-    steps: dict[str, SceneTiming]       # scenes[-1] again at each of calibration_steps, in the same worker
+    steps: dict[str, SceneTiming]       # one of `scenes` again at each of calibration_steps, in the same worker
     variant: str
     threads: int                        # the worker's renderer threads
     pinned: bool                        # the worker ran on one core
     clock: str                          # what the model counts: "cpu" (CPU variants) or "wall" (a GPU's time)
+
+    @property
+    def calibrated(self) -> SceneTiming | None:
+        """The measured scene that `steps` rendered again at other sizes."""
+        index = next((step.index for step in self.steps.values()), None)
+        return next((s for s in self.scenes if s.index == index), None)
 
     @property
     def first_seconds(self) -> float:

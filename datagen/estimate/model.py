@@ -7,7 +7,8 @@ Each pipeline stage is one of three kinds:
 - per-sample: render (path tracing): c + a P + b P spp. The per-pixel part is real: on the shelf, one pixel
   costs about as much as 10 of its samples.
 
-The last measured scene, rendered again with 4x the pixels and with 4x the spp, gives per stage the shares of
+The measured scene closest to their mean, rendered again with 4x the pixels and with 4x the spp, gives per stage
+the shares of
 its time at the measured size that are a P (pixel share) and b P spp (sample share). The mean steady-state time
 of the measured scenes is split by these shares, and each part scaled by its size ratio. The scene directory's
 bytes are split and scaled the same way, by pixels.
@@ -94,9 +95,11 @@ def one_off_seconds(measurement: Measurement) -> float:
 
 
 def _shares(measurement: Measurement) -> tuple[dict[str, tuple[float, float]], float]:
-    """Per stage (pixel share, sample share), and the pixel share of bytes, from the last measured scene and its
+    """Per stage (pixel share, sample share), and the pixel share of bytes, from the calibrated scene and its
     calibration steps. A step not taken is a ratio that stays 1, so its share cannot matter; it is 0 here."""
-    base, steps, clock = measurement.scenes[-1], measurement.steps, measurement.clock
+    base, steps, clock = measurement.calibrated, measurement.steps, measurement.clock
+    if base is None:
+        return {}, 0.0
     at_base = base.steady(clock)
     at = {name: step.steady(clock) for name, step in steps.items()}
 
@@ -146,6 +149,6 @@ def weak_growth(cost: SceneCost, measurement: Measurement) -> list[str]:
     if not weak or not measurement.steps:
         return []
     grew = ", ".join(f"{s.name} {100 * (s.pixel_share + s.sample_share):.0f}%" for s in weak)
-    return [f"at {measured.label()} little of the time grew with size ({grew}; scene {measurement.scenes[-1].index} "
+    return [f"at {measured.label()} little of the time grew with size ({grew}; scene {measurement.calibrated.index} "
             f"at {' and '.join(step.size.label() for step in measurement.steps.values())}), so the "
             f"{cost.size.label()} figures rest on small differences: measure at a larger --resolution or --spp"]

@@ -63,7 +63,7 @@ def text(recipe: str, measurement: Measurement, lines: list[tuple[SceneCost, Pro
     measured = measurement.scenes
     each = scene_seconds(measurement)
     how = (f"scene 0 as the worker's first, then scenes 0-{len(measured) - 1} at {measured[0].size.label()}"
-           + (f", scene {measured[-1].index} also at "
+           + (f", scene {measurement.calibrated.index} also at "
               + " and ".join(step.size.label() for step in measurement.steps.values()) if measurement.steps else "")
            + f"; 1 worker, {measurement.threads} thread(s){', one core' if measurement.pinned else ''}, "
              f"{measurement.variant}")

@@ -60,9 +60,10 @@ def test_json_has_its_keys(estimated):
                 "stages", "one_off_seconds_per_worker", "bytes_per_scene", "wall_seconds", "cpu_hours",
                 "scenes_per_hour", "disk_bytes"} <= set(line)
     assert [(e["resolution"], e["spp"]) for e in out["estimates"]] == [([32, 24], 2), ([96, 96], 8)]
-    steps = out["measured"]["steps"]       # scene 1 again with 4x the pixels and with 4x the spp
-    assert {name: (step["index"], step["size"]) for name, step in steps.items()} == {
-        "pixels": (1, {"width": 64, "height": 48, "spp": 2}), "samples": (1, {"width": 32, "height": 24, "spp": 8})}
+    steps = out["measured"]["steps"]       # one measured scene again with 4x the pixels and with 4x the spp
+    assert {name: step["size"] for name, step in steps.items()} == {
+        "pixels": {"width": 64, "height": 48, "spp": 2}, "samples": {"width": 32, "height": 24, "spp": 8}}
+    assert steps["pixels"]["index"] == steps["samples"]["index"] in (0, 1)
     assert {"pixel_share", "sample_share"} <= set(out["estimates"][1]["stages"]["render"])
 
 
