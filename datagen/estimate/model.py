@@ -113,9 +113,11 @@ def _shares(measurement: Measurement) -> tuple[dict[str, tuple[float, float]], f
         if kind(name) == "fixed":
             continue
         by_samples = grew("samples", name, lambda size: size.spp) if kind(name) == "per_sample" else None
-        sample = by_samples or 0.0
         by_pixels = grew("pixels", name, lambda size: size.pixels)   # both parts grow with pixels
-        shares[name] = (min(1.0 - sample, max(0.0, by_pixels - sample)) if by_pixels is not None else 0.0, sample)
+        sample = by_samples or 0.0
+        if by_pixels is not None:   # the per-sample part grows with pixels too: it cannot be more than grew
+            sample = min(sample, by_pixels) if by_samples is not None else 0.0
+        shares[name] = (by_pixels - sample if by_pixels is not None else 0.0, sample)
     pixels = steps.get("pixels")
     bytes_share = growing_share(base.bytes, pixels.bytes, base.size.pixels, pixels.size.pixels) if pixels else 0.0
     return shares, bytes_share

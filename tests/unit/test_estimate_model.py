@@ -81,6 +81,19 @@ def test_one_step_is_enough_when_only_one_of_size_and_spp_changes(target, steps)
     assert isclose(scene_cost(m, target).seconds_of("per_pixel"), 0.01 + 1e-5 * target.pixels)
 
 
+def test_render_cannot_grow_more_with_samples_than_with_pixels():
+    """Its per-sample part grows with pixels too. When 4x the spp grew render more than 4x the pixels did (cache
+    effects, noise), the sample share is what the pixel step grew."""
+    m = measurement()
+    step = m.steps["samples"]
+    fast = {**step.cpu_seconds, "render": 4 * m.scenes[2].cpu_seconds["render"]}   # all of it grew with spp
+    m = replace(m, steps={**m.steps, "samples": replace(step, seconds=fast, cpu_seconds=fast, compile_seconds={})})
+    render = next(s for s in scene_cost(m, FULL).stages if s.name == "render")
+    by_pixels = growing_share(m.scenes[2].cpu_seconds["render"], m.steps["pixels"].steady("cpu")["render"],
+                              SMALL.pixels, STEPS["pixels"].pixels)
+    assert render.pixel_share == 0.0 and isclose(render.sample_share, by_pixels)
+
+
 def test_a_per_pixel_stage_does_not_grow_with_spp():
     """Ground truth took 100x as long at 4x the spp (noise, say): it still scales with pixels alone."""
     m = measurement()
