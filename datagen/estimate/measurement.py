@@ -37,9 +37,8 @@ class Size:
 def calibration_steps(measured: Size, full: Size) -> dict[str, Size]:
     """The sizes one scene is rendered at besides the measured size: "pixels", twice the width and height, when
     the resolution was overridden, and "samples", 4x the spp, when the spp was; none at the recipe's own size.
-    Render time has a part that grows with pixels (film, per-pixel set-up: on the shelf about 10 samples' worth)
-    and one that grows with samples, so a step in each tells them apart. 4x: wide enough that timing noise on
-    a shared machine does not swamp the growth."""
+    Render time has a part that grows with pixels and one that grows with samples, so a step in each tells them
+    apart. 4x: wide enough that timing noise on a shared machine does not swamp the growth."""
     steps = {}
     if (measured.width, measured.height) != (full.width, full.height):
         steps["pixels"] = Size(2 * measured.width, 2 * measured.height, measured.spp)

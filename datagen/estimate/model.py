@@ -4,14 +4,14 @@ Each pipeline stage is one of three kinds:
 - fixed: sample, asset_load, physics, scene_build (and upload): the same at every resolution and spp;
 - per-pixel: ground_truth (one ray per pixel), denoise (with its guide pass at the recipe's own guide_spp),
   camera_noise, sensor_depth, write, and any stage not named here: c + a P (P pixels), not growing with spp;
-- per-sample: render (path tracing): c + a P + b P spp. The per-pixel part is real: on the shelf, one pixel
-  costs about as much as 10 of its samples.
+- per-sample: render (path tracing): c + a P + b P spp.
 
 The measured scene closest to their mean, rendered again with 4x the pixels and with 4x the spp, gives per stage
-the shares of
-its time at the measured size that are a P (pixel share) and b P spp (sample share). The mean steady-state time
-of the measured scenes is split by these shares, and each part scaled by its size ratio. The scene directory's
-bytes are split and scaled the same way, by pixels.
+the shares of its time at the measured size that are a P (pixel share) and b P spp (sample share); since b P spp
+grows with pixels too, the sample share is at most what grew with the pixels (on this CPU 4x the spp can cost
+more than 4x the pixels, the cost of a sample changing with the size of the wavefront). The mean steady-state
+time of the measured scenes is split by these shares, and each part scaled by its size ratio. The scene
+directory's bytes are split and scaled the same way, by pixels.
 """
 from __future__ import annotations
 
