@@ -37,9 +37,8 @@ class Size:
 def calibration_steps(measured: Size, full: Size) -> dict[str, Size]:
     """The sizes one scene is rendered at besides the measured size: "pixels", twice the width and height, when
     the resolution was overridden, and "samples", 4x the spp, when the spp was; none at the recipe's own size.
-    Render time has a part that grows with pixels (film, per-pixel set-up: on the shelf about 10 samples' worth)
-    and one that grows with samples, so a step in each tells them apart. 4x: wide enough that timing noise on
-    a shared machine does not swamp the growth."""
+    Render time has a part that grows with pixels and one that grows with samples, so a step in each tells them
+    apart. 4x: wide enough that timing noise on a shared machine does not swamp the growth."""
     steps = {}
     if (measured.width, measured.height) != (full.width, full.height):
         steps["pixels"] = Size(2 * measured.width, 2 * measured.height, measured.spp)
@@ -85,11 +84,17 @@ class Measurement:
     warmup: SceneTiming                 # scene 0 as the worker's first scene: its start-up fell in it
     scenes: tuple[SceneTiming, ...]     # then scenes 0..k-1 at the estimate's size, in order: the steady state
     first_wall_seconds: float           # from starting the worker process to the warm-up's result
-    steps: dict[str, SceneTiming]       # scenes[-1] again at each of calibration_steps, in the same worker
+    steps: dict[str, SceneTiming]       # one of `scenes` again at each of calibration_steps, in the same worker
     variant: str
     threads: int                        # the worker's renderer threads
     pinned: bool                        # the worker ran on one core
     clock: str                          # what the model counts: "cpu" (CPU variants) or "wall" (a GPU's time)
+
+    @property
+    def calibrated(self) -> SceneTiming | None:
+        """The measured scene that `steps` rendered again at other sizes."""
+        index = next((step.index for step in self.steps.values()), None)
+        return next((s for s in self.scenes if s.index == index), None)
 
     @property
     def first_seconds(self) -> float:

@@ -4,13 +4,14 @@ Each pipeline stage is one of three kinds:
 - fixed: sample, asset_load, physics, scene_build (and upload): the same at every resolution and spp;
 - per-pixel: ground_truth (one ray per pixel), denoise (with its guide pass at the recipe's own guide_spp),
   camera_noise, sensor_depth, write, and any stage not named here: c + a P (P pixels), not growing with spp;
-- per-sample: render (path tracing): c + a P + b P spp. The per-pixel part is real: on the shelf, one pixel
-  costs about as much as 10 of its samples.
+- per-sample: render (path tracing): c + a P + b P spp.
 
-The last measured scene, rendered again with 4x the pixels and with 4x the spp, gives per stage the shares of
-its time at the measured size that are a P (pixel share) and b P spp (sample share). The mean steady-state time
-of the measured scenes is split by these shares, and each part scaled by its size ratio. The scene directory's
-bytes are split and scaled the same way, by pixels.
+The measured scene closest to their mean, rendered again with 4x the pixels and with 4x the spp, gives per stage
+the shares of its time at the measured size that are a P (pixel share) and b P spp (sample share); since b P spp
+grows with pixels too, the sample share is at most what grew with the pixels (on this CPU 4x the spp can cost
+more than 4x the pixels, the cost of a sample changing with the size of the wavefront). The mean steady-state
+time of the measured scenes is split by these shares, and each part scaled by its size ratio. The scene
+directory's bytes are split and scaled the same way, by pixels.
 """
 from __future__ import annotations
 
@@ -94,9 +95,11 @@ def one_off_seconds(measurement: Measurement) -> float:
 
 
 def _shares(measurement: Measurement) -> tuple[dict[str, tuple[float, float]], float]:
-    """Per stage (pixel share, sample share), and the pixel share of bytes, from the last measured scene and its
+    """Per stage (pixel share, sample share), and the pixel share of bytes, from the calibrated scene and its
     calibration steps. A step not taken is a ratio that stays 1, so its share cannot matter; it is 0 here."""
-    base, steps, clock = measurement.scenes[-1], measurement.steps, measurement.clock
+    base, steps, clock = measurement.calibrated, measurement.steps, measurement.clock
+    if base is None:
+        return {}, 0.0
     at_base = base.steady(clock)
     at = {name: step.steady(clock) for name, step in steps.items()}
 
@@ -110,9 +113,11 @@ def _shares(measurement: Measurement) -> tuple[dict[str, tuple[float, float]], f
         if kind(name) == "fixed":
             continue
         by_samples = grew("samples", name, lambda size: size.spp) if kind(name) == "per_sample" else None
-        sample = by_samples or 0.0
         by_pixels = grew("pixels", name, lambda size: size.pixels)   # both parts grow with pixels
-        shares[name] = (min(1.0 - sample, max(0.0, by_pixels - sample)) if by_pixels is not None else 0.0, sample)
+        sample = by_samples or 0.0
+        if by_pixels is not None:   # the per-sample part grows with pixels too: it cannot be more than grew
+            sample = min(sample, by_pixels) if by_samples is not None else 0.0
+        shares[name] = (by_pixels - sample if by_pixels is not None else 0.0, sample)
     pixels = steps.get("pixels")
     bytes_share = growing_share(base.bytes, pixels.bytes, base.size.pixels, pixels.size.pixels) if pixels else 0.0
     return shares, bytes_share
@@ -146,6 +151,6 @@ def weak_growth(cost: SceneCost, measurement: Measurement) -> list[str]:
     if not weak or not measurement.steps:
         return []
     grew = ", ".join(f"{s.name} {100 * (s.pixel_share + s.sample_share):.0f}%" for s in weak)
-    return [f"at {measured.label()} little of the time grew with size ({grew}; scene {measurement.scenes[-1].index} "
+    return [f"at {measured.label()} little of the time grew with size ({grew}; scene {measurement.calibrated.index} "
             f"at {' and '.join(step.size.label() for step in measurement.steps.values())}), so the "
             f"{cost.size.label()} figures rest on small differences: measure at a larger --resolution or --spp"]
