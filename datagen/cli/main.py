@@ -11,6 +11,7 @@ from datagen.cli.check import preview, stats, verify
 from datagen.cli.estimate import estimate
 from datagen.cli.export import export
 from datagen.cli.materials import materials
+from datagen.cli.overlay import overlay
 from datagen.cli.render import render, rerender
 from datagen.cli.report import report
 from datagen.cli.shard import shard
@@ -35,3 +36,4 @@ main.add_command(verify)
 main.add_command(stats)
 main.add_command(report)
 main.add_command(estimate)
+main.add_command(overlay)

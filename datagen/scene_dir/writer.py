@@ -75,6 +75,8 @@ def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool)
         write_png(vdir / schema.SPP, np.minimum(view.spp, 65535).astype(np.uint16))
     if linear_exr:
         write_rgb_exr(vdir / schema.RGB_EXR, view.rgb)
+    if view.transmittance is not None:
+        write_rgb_exr(vdir / schema.TRANSMITTANCE, view.transmittance)
     write_depth(vdir / schema.DEPTH, view.gt.depth)
     if view.gt.depth_first is not None:
         write_depth(vdir / schema.DEPTH_FIRST, view.gt.depth_first)

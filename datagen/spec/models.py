@@ -6,7 +6,7 @@ import json
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic import BaseModel, ConfigDict, model_serializer, model_validator
 
 Vec3 = tuple[float, float, float]
 Matrix3 = tuple[Vec3, Vec3, Vec3]
@@ -256,6 +256,19 @@ class PhysicsRecord(Spec):
     rolling_friction: float = 1e-4
 
 
+class OverlayRecord(Spec):
+    """A scene made by `datagen overlay` (datagen/overlay/): rendered bands composited over a real photograph
+    rather than a rendered scene, so `objects` is empty and the floor a placeholder (half_extent 0)."""
+
+    photos: tuple[str, ...]             # per view, the photo's file name (as found in PHOTOS)
+    photo_sha256: tuple[str, ...]       # per view, of the photo file's bytes
+    depth: tuple[str | None, ...]       # per view, the aligned depth file used, or None (bands at a recipe distance)
+    recipe: str                         # the overlay recipe's file name
+    bands: dict[str, Any]               # per band instance id: placement and band hue / saturation / lightness draws
+    augment: dict[str, Any]             # whole-image augmentation draws ({} when the recipe turns them off)
+    haze: dict[str, Any]                # per band instance id: blurred share and angular spread of the hazy lobe
+
+
 class SceneSpec(Spec):
     code_version: str
     recipe_name: str
@@ -276,6 +289,15 @@ class SceneSpec(Spec):
     physics: PhysicsRecord | None = None
     sensor: SensorSpec | None = None        # sensor-like depth (depth_sensor.exr), off unless the recipe asks
     camera_noise: CameraNoiseSpec | None = None   # the colour camera's shot / read noise on rgb*.png
+    overlay: OverlayRecord | None = None    # `datagen overlay` scenes: the photo and the draws (absent otherwise)
+
+    @model_serializer(mode="wrap")
+    def _without_absent_overlay(self, handler):
+        # rendered scenes' scene.json stays byte for byte what it was before overlays existed
+        data = handler(self)
+        if isinstance(data, dict) and data.get("overlay") is None:
+            data.pop("overlay", None)
+        return data
 
     @model_validator(mode="after")
     def _consistent(self):

@@ -19,6 +19,7 @@ class ViewSample:
     noisy: dict[str, np.ndarray] = field(default_factory=dict)  # denoised scenes with render.keep_noisy: the
                                                                 # raw image of each of rgb / rgb_nobarrier / ...
     spp: np.ndarray | None = None    # H x W samples per pixel of rgb, when adaptively sampled
+    transmittance: np.ndarray | None = None   # H x W x 3 float32 RGB transmittance through the barriers (overlays)
 
 
 @dataclass(frozen=True)
