@@ -5,11 +5,13 @@ Behind the bands stands a backdrop: a camera-facing rectangle at `backdrop_z` (c
 with a black BSDF, so nothing behind the bands reflects light back at them (the photo's content is not in the
 scene: inter-reflection between band and items is left out, as are the bands' shadows on the items).
 
-- L pass: the backdrop emits nothing. Every pixel's radiance is light the bands reflect or scatter towards
-  the camera (Fresnel reflection of the lights and environment, the hazy lobe's sheen); 0 off the bands.
-- T pass: the backdrop emits radiance 1 (RGB white, upsampled to a flat spectrum on spectral variants), so a
-  pixel holds L plus the transmittance towards the camera, integrated over the spectrum into RGB by the same
-  film as any render: T = T pass - L pass. Both passes use one sampler seed, so their noise is correlated.
+- L pass: the lights and environment, the backdrop emitting nothing. Every pixel's radiance is light the bands
+  reflect or scatter towards the camera (Fresnel reflection of the lights and environment, the hazy lobe's
+  sheen); 0 off the bands.
+- T pass: no lights at all but the backdrop, which emits radiance 1 (RGB white, upsampled to a flat spectrum on
+  spectral variants): a pixel then holds exactly the transmittance towards the camera, through the thin and the
+  hazy lobe, integrated over the spectrum into RGB by the same film as any render (1 off the bands). Rendering it
+  alone rather than as (lights + white) - L keeps the lights' noise out of T.
 
 A hazy band's rough lobe spreads what lies behind it; T holds its energy, `haze_lobe` measures its angular spread
 by sampling the BSDF, and the compositor blurs the photo with it (datagen/overlay/composite.py)."""
@@ -56,27 +58,30 @@ def _backdrop(camera: CameraSpec, z: float, emitting: bool) -> dict:
     return node
 
 
-def sheets_dict(bands: tuple[BarrierSpec, ...], lights: LightsSpec, camera: CameraSpec, render: RenderSpec) -> dict:
-    """The Mitsuba dict of the bands and the lights seen by one camera, without a backdrop (plain data). The bands
-    are datagen's own band meshes (geometry/barriers.py) and BSDFs (render/materials.py)."""
+def sheets_dict(bands: tuple[BarrierSpec, ...], lights: LightsSpec | None, camera: CameraSpec,
+                render: RenderSpec) -> dict:
+    """The Mitsuba dict of the bands and the lights (None: no lights) seen by one camera, without a backdrop (plain
+    data). The bands are datagen's own band meshes (geometry/barriers.py) and BSDFs (render/materials.py)."""
     scene: dict = {"type": "scene", "sensor": sensor_dict(camera, render)}
-    environment = environment_dict(lights.environment)
-    if environment is not None:
-        scene["environment"] = environment
     for band in bands:
         part = band_part(band.params)
         scene[barrier_key(band.instance_id)] = mesh_dict(barrier_key(band.instance_id), part, np.eye(4),
                                                          to_mitsuba(band.material, part))
+    # the thin-barrier path tracer: light reaches the backdrop side through the sheets as in the scene renders
+    scene["integrator"] = {"type": register(), "max_depth": render.max_depth, "rr_depth": 8}
+    if render.clamp:
+        scene["integrator"]["clamp"] = render.clamp
+    if lights is None:
+        return scene
+    environment = environment_dict(lights.environment)
+    if environment is not None:
+        scene["environment"] = environment
     if lights.sphere is not None:
         s = lights.sphere
         scene["light"] = {"type": "sphere", "center": list(s.position), "radius": s.radius,
                           "emitter": {"type": "area", "radiance": emission_dict(s.emission)}}
     for k, panel in enumerate(lights.panels):
         scene[f"light_panel_{k}"] = panel_dict(panel)
-    # the thin-barrier path tracer: light reaches the backdrop side through the sheets as in the scene renders
-    scene["integrator"] = {"type": register(), "max_depth": render.max_depth, "rr_depth": 8}
-    if render.clamp:
-        scene["integrator"]["clamp"] = render.clamp
     return scene
 
 
@@ -85,16 +90,18 @@ def render_sheets(bands: tuple[BarrierSpec, ...], lights: LightsSpec, camera: Ca
     """L, T and the bands' first-surface depth and ids for one view (the variant must be active)."""
     import mitsuba as mi
 
-    plain = to_objects(sheets_dict(bands, lights, camera, render))     # band meshes made once, shared by both passes
+    lit = to_objects(sheets_dict(bands, lights, camera, render))
+    # the T pass shares the band meshes (and their BSDFs) of the L pass, only its emitters differ
+    dark = {k: v for k, v in lit.items() if k == "type" or k == "sensor" or k == "integrator" or k.startswith("barrier_")}
     passes = []
-    for emitting in (False, True):
+    for plain, emitting in ((lit, False), (dark, True)):
         scene = mi.load_dict({**plain, BACKDROP: to_objects(_backdrop(camera, backdrop_z, emitting))},
                              optimize=False, parallel=False)
         image = mi.render(scene, sensor=0, spp=render.spp, seed=render.seed)
         passes.append(np.array(image, dtype=np.float32)[..., :3])
-    light, lit = passes
+    light, through = passes
     band_z, band_id = cast_bands(scene, bands, camera)
-    transmittance = np.where(band_id[..., None] > 0, np.clip(lit - light, 0.0, None), 1.0).astype(np.float32)
+    transmittance = np.where(band_id[..., None] > 0, through, 1.0).astype(np.float32)
     return SheetPasses(np.where(band_id[..., None] > 0, light, 0.0).astype(np.float32), transmittance, band_z, band_id)
 
 
