@@ -70,3 +70,35 @@ def test_overlay_of_the_scenes_own_bands_matches_its_render(rendered):
     # per pixel, the error is mostly Monte Carlo noise (x0.7 from 64 to 256 spp); its bias is the part left out
     assert error < 0.4 * contrast
     assert abs(signed) < 0.2 * contrast
+
+
+def test_the_command_places_bands_before_a_rendered_photos_depth(rendered, tmp_path):
+    """`datagen overlay` on a folder holding a render as a photo, its depth (EXR, m) and its camera.json as K.json:
+    the bands hang their front gap before the nearest surface under them, depth.exr is the given depth."""
+    from click.testing import CliRunner
+
+    from datagen.cli.main import main
+
+    photos, depth_dir = tmp_path / "photos", tmp_path / "depth"
+    photos.mkdir()
+    depth_dir.mkdir()
+    view = rendered / "left"
+    (photos / "shelf.png").write_bytes((view / "rgb_nobarrier.png").read_bytes())
+    (depth_dir / "shelf.exr").write_bytes((view / "depth.exr").read_bytes())
+    recipe = yaml.safe_load((ROOT / "scenes" / "overlay.yaml").read_text())
+    recipe.update(recipe=str(ROOT / "scenes" / "shelf.yaml"), render={"spp": 4})
+    (tmp_path / "overlay.yaml").write_text(yaml.safe_dump(recipe))
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["overlay", str(photos), str(out), "--depth", str(depth_dir), "--intrinsics",
+                                       str(view / "camera.json"), "--recipe", str(tmp_path / "overlay.yaml")])
+    assert result.exit_code == 0, result.output
+    scene = out / "scenes" / "000000"
+    given = read_exr(view / "depth.exr")["Z"]
+    assert np.array_equal(read_exr(scene / "cam0" / "depth.exr")["Z"], given)
+    spec = json.loads((scene / "scene.json").read_text())
+    assert spec["overlay"]["depth"] == ["shelf.exr"]
+    for band in spec["overlay"]["bands"].values():
+        assert band["nearest"] is not None and band["distance"] == pytest.approx(band["nearest"] - band["front_gap"])
+    mask = read_png(scene / "cam0" / "barrier_mask.png").astype(bool)
+    first = read_exr(scene / "cam0" / "depth_first.exr")["Z"]
+    assert mask.sum() > 50 and (first[mask] < given[mask]).all() and np.array_equal(first[~mask], given[~mask])
