@@ -125,6 +125,9 @@ def rerender(scene_json, out, variant, library):
         spec = SceneSpec.from_json(scene_json.read_text())
     except ValidationError as e:
         raise click.ClickException(format_errors(scene_json, e, SceneSpec)) from None
+    if spec.overlay is not None:
+        raise click.ClickException(f"{scene_json}: overlay: bands over a photo ({spec.overlay.photos[0]}), not a "
+                                   "rendered scene; run datagen overlay on the photo with the same --seed")
     env = spec.lights.environment
     if env.type == "hdri" and not resolve(env.path).is_file():
         raise click.ClickException(f"{scene_json}: lights.environment.path: no HDRI at {describe(env.path)}")
