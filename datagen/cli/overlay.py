@@ -7,9 +7,13 @@ from pathlib import Path
 
 import click
 
+from datagen.assets import load_catalog
 from datagen.overlay.config import load_overlay
 from datagen.overlay.photos import PhotoError, find_shots, read_intrinsics, read_photo
+from datagen.overlay.pipeline import overlay_shot
 from datagen.recipe.models import RecipeError
+from datagen.render.backend import activate
+from datagen.scene_dir.writer import is_complete, remove_stale_temps, write_scene
 
 DEFAULT_RECIPE = Path(__file__).resolve().parents[2] / "scenes" / "overlay.yaml"
 
@@ -44,15 +48,11 @@ def overlay(photos, out, depth_dir, intrinsics, fov, baseline, recipe, per_photo
     shots = find_shots(photos)
     if not shots:
         raise click.ClickException(f"{photos}: no PNG or JPEG photos")
-    from datagen.assets import load_catalog
-    from datagen.overlay.pipeline import overlay_shot
-    from datagen.render.backend import activate
-    from datagen.scene_dir.writer import is_complete, remove_stale_temps, write_scene
-
     activate(variant)
     catalog = load_catalog()
     recipe_hash = hashlib.sha256(Path(recipe).read_bytes() + base.digest().encode()).hexdigest()
-    remove_stale_temps(out) if Path(out).is_dir() else None
+    if Path(out).is_dir():     # temp dirs a killed run left
+        remove_stale_temps(out)
     failed, written, seconds = 0, 0, []
     for i, shot in enumerate(shots):
         indices = [i * per_photo + k for k in range(per_photo)]

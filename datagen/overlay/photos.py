@@ -13,6 +13,7 @@ import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from datagen.geometry.cameras import intrinsics
+from datagen.scene_dir.imageio import read_exr
 
 PHOTO_SUFFIXES = (".png", ".jpg", ".jpeg")
 DEPTH_SUFFIXES = (".png", ".exr", ".npy")       # png: 16-bit millimetres; exr, npy: metres
@@ -104,8 +105,6 @@ def read_depth(path: Path) -> np.ndarray:
         if suffix == ".npy":
             depth = np.load(path, allow_pickle=False).astype(np.float64)
         elif suffix == ".exr":
-            from datagen.scene_dir.imageio import read_exr
-
             channels = read_exr(path)
             depth = np.asarray(channels.get("Z", next(iter(channels.values()))), dtype=np.float64)
         else:

@@ -135,8 +135,10 @@ ALLOWED = {
     "checks": {"recipe", "spec", "assets", "geometry", "physics", "scene_dir", "materials"},
     "run": {"recipe", "spec", "assets", "geometry", "materials", "layouts", "physics", "render", "scene_dir"},
     "estimate": {"recipe", "render", "run", "scene_dir"},   # measures through run's pipeline, models the figures
+    # `datagen overlay`: bands drawn as the shelf layout draws them, rendered alone, written as a scene directory
+    "overlay": {"recipe", "spec", "assets", "geometry", "materials", "layouts", "render", "scene_dir"},
     "cli": {"recipe", "spec", "assets", "geometry", "materials", "layouts", "physics", "render", "scene_dir", "run",
-            "checks", "exporters", "shards", "estimate"},
+            "checks", "exporters", "shards", "estimate", "overlay"},
 }
 
 
