@@ -141,49 +141,46 @@ def haze_lobe(material: MaterialSpec) -> HazeLobe:
     blend = to_mitsuba(material)
     while blend.get("type") != "blendbsdf":    # a bump map wraps it
         blend = blend["bsdf"]
-    weights = []
-    deviations = None
-    for node in (blend["bsdf_0"], blend["bsdf_1"]):
-        bsdf = mi.load_dict(to_objects(node))
-        transmitted, angle = _sample_transmission(mi, bsdf)
-        weights.append(transmitted)
-        deviations = angle
+    thin, _ = _sample_transmission(mi, mi.load_dict(to_objects(blend["bsdf_0"])))
+    rough, deviations = _sample_transmission(mi, mi.load_dict(to_objects(blend["bsdf_1"])))
     w = float(blend["weight"])
-    thin, rough = (1 - w) * weights[0], w * weights[1]
+    thin, rough = (1 - w) * thin, w * rough
     share = rough / (thin + rough) if thin + rough > 0 else 0.0
     sigma = float(np.median(deviations)) / np.sqrt(2 * np.log(2)) if deviations.size else 0.0
-    return HazeLobe(float(share), sigma)
+    return HazeLobe(float(share), float(sigma))
 
 
 def _sample_transmission(mi, bsdf) -> tuple[float, np.ndarray]:
-    """(mean transmitted weight, deviation angles of the transmitted samples) of a BSDF lit along its normal."""
+    """(mean transmitted weight, deviation angles of the transmitted samples) of a BSDF lit along its normal:
+    HAZE_SAMPLES samples in one vectorised call on JIT variants, one at a time on scalar ones."""
     rng = np.random.default_rng(0)      # a fixed quadrature: the measurement is a property of the material
-    u1, u2 = rng.random(HAZE_SAMPLES), rng.random((HAZE_SAMPLES, 2))
-    ctx = mi.BSDFContext()
-    spectral = "spectral" in mi.variant()
+    u1, u2 = rng.random(HAZE_SAMPLES).astype(np.float32), rng.random((HAZE_SAMPLES, 2)).astype(np.float32)
+    scalar = mi.variant().startswith("scalar")
+    batches = [(float(u1[k]), mi.Point2f(*u2[k]), 1) for k in range(HAZE_SAMPLES)] if scalar else \
+        [(mi.Float(u1), mi.Point2f(*u2.T), HAZE_SAMPLES)]
     wz, weight = [], []
-    # one sample at a time: small, and the same code on scalar and JIT variants
-    for k in range(HAZE_SAMPLES if mi.variant().startswith("scalar") else 1):
-        si = mi.SurfaceInteraction3f()
-        si.wi = mi.Vector3f(0, 0, 1)
-        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
-        n = 1 if mi.variant().startswith("scalar") else HAZE_SAMPLES
-        if spectral:
-            si.wavelengths = mi.Spectrum(*HAZE_WAVELENGTHS)
-        if n > 1:
-            import drjit as dr
-
-            si = dr.zeros(mi.SurfaceInteraction3f, n)
-            si.wi = mi.Vector3f(0, 0, 1)
-            si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
-            if spectral:
-                si.wavelengths = mi.Spectrum(*HAZE_WAVELENGTHS)
-            sample1, sample2 = mi.Float(u1.astype(np.float32)), mi.Point2f(*u2.T.astype(np.float32))
-        else:
-            sample1, sample2 = float(u1[k]), mi.Point2f(*u2[k])
-        bs, w = bsdf.sample(ctx, si, sample1, sample2)
-        wz.append(np.atleast_1d(np.array(bs.wo.z, dtype=np.float64)))
-        weight.append(np.atleast_1d(np.mean(np.array(mi.unpolarized_spectrum(w), dtype=np.float64).reshape(4 if spectral else 3, -1), axis=0)))
+    for sample1, sample2, n in batches:
+        bs, w = bsdf.sample(mi.BSDFContext(), _normal_incidence(mi, n), sample1, sample2)
+        # a value the samples do not change (a clear sheet's weight) comes back once, not n times
+        wz.append(np.broadcast_to(np.array(bs.wo.z, dtype=np.float64).reshape(-1), (n,)))
+        channels = np.array(mi.unpolarized_spectrum(w), dtype=np.float64)
+        channels = channels.reshape(len(channels), -1) if channels.ndim > 1 else channels.reshape(-1, 1)
+        weight.append(np.broadcast_to(channels.mean(axis=0), (n,)))
     wz, weight = np.concatenate(wz), np.concatenate(weight)
     through = wz < 0
     return float(np.mean(np.where(through, weight, 0.0))), np.arccos(np.clip(-wz[through], -1.0, 1.0))
+
+
+def _normal_incidence(mi, n: int):
+    """n surface interactions seen along their normal (+z, the local frame), at HAZE_WAVELENGTHS when spectral."""
+    if n == 1:
+        si = mi.SurfaceInteraction3f()
+    else:
+        import drjit as dr
+
+        si = dr.zeros(mi.SurfaceInteraction3f, n)
+    si.wi = mi.Vector3f(0, 0, 1)
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    if "spectral" in mi.variant():
+        si.wavelengths = mi.Spectrum(*HAZE_WAVELENGTHS)
+    return si
