@@ -16,3 +16,12 @@ def tiny_recipe(**changes):
 
     recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=4, resolution=(48, 48))
     return recipe.model_copy(update=changes) if changes else recipe
+
+
+def render_recipes() -> list[Path]:
+    """The render recipes in scenes/: every YAML there except overlay configs (`datagen overlay --recipe`), which
+    name a render recipe under their top-level `recipe` key instead of being one."""
+    import yaml
+
+    return [p for p in sorted((ROOT / "scenes").glob("*.yaml"))
+            if "recipe" not in (yaml.safe_load(p.read_text()) or {})]

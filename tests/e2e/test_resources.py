@@ -16,7 +16,7 @@ from datagen.run.pipeline import generate_scene
 from datagen.recipe.models import RecipeError, load_recipe, parse_recipe
 from datagen.recipe.resources import BUNDLED_HDRI_DIR, HDRI_LIBRARY_ENV, ResourceError, hdri_files, resolve
 
-from helpers import ROOT, tiny_recipe
+from helpers import ROOT, render_recipes, tiny_recipe
 
 BUNDLED = sorted(p.name for p in BUNDLED_HDRI_DIR.glob("*.hdr"))
 
@@ -99,7 +99,7 @@ def test_every_shipped_recipe_validates_anywhere(monkeypatch, tmp_path):
     """From another working directory, with no HDRI library: nothing a recipe names lies outside the clone."""
     monkeypatch.delenv(HDRI_LIBRARY_ENV, raising=False)
     monkeypatch.chdir(tmp_path)
-    for path in sorted((ROOT / "scenes").glob("*.yaml")):
+    for path in render_recipes():
         load_recipe(path)
 
 

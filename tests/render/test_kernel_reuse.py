@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers import ROOT
+from helpers import ROOT, render_recipes
 
-RECIPES = sorted(p for p in (ROOT / "scenes").glob("*.yaml") if p.stem != "tote_scans")   # tote_scans needs a library
+RECIPES = [p for p in render_recipes() if p.stem != "tote_scans"]   # tote_scans needs a library
 
 
 @pytest.fixture(scope="module")

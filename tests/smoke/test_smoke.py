@@ -18,9 +18,9 @@ from datagen.render.recast import scene_recaster
 from datagen.run.local import run_local
 from datagen.scene_dir.writer import scene_dir
 
-from helpers import GTCHECK, ROOT
+from helpers import GTCHECK, ROOT, render_recipes
 
-RECIPES = sorted((ROOT / "scenes").glob("*.yaml"))
+RECIPES = render_recipes()
 
 
 @pytest.fixture(scope="module")

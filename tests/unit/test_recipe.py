@@ -7,7 +7,7 @@ import yaml
 from datagen.assets import AssetError, load_catalog
 from datagen.recipe.models import RecipeError, load_recipe
 
-from helpers import ROOT
+from helpers import ROOT, render_recipes
 
 GOOD = yaml.safe_load((ROOT / "scenes" / "tote.yaml").read_text())
 
@@ -89,7 +89,7 @@ def test_missing_hdri_is_reported_before_rendering(tmp_path):
 
 def test_every_shipped_recipe_is_valid():
     catalog = load_catalog()
-    for path in sorted((ROOT / "scenes").glob("*.yaml")):
+    for path in render_recipes():
         recipe = load_recipe(path)
         if recipe.objects.pool == ("origin:library",):   # needs imported assets; test_real_assets.py renders it
             continue
