@@ -9,8 +9,18 @@ for up to `max_crossings` sheets. For this to stay unbiased, a BSDF-sampled path
 (straight-through) lobe is not a new vertex for multiple importance sampling: an emitter it then hits is
 weighted against the light sampling done at the last real vertex, which saw the same light through the same
 sheets. Everything else (rough and thick dielectrics, reflection off the sheet, every other BSDF) is exactly
-`path`. A hazy film (a blend of a thin and a rough dielectric) passes shadow rays in proportion to its thin
-lobe only: its rough lobe keeps stock behaviour.
+`path`.
+
+Depth: a null crossing counts as one vertex, as it does in `path` (which traces it as a bounce). Light that
+next-event estimation at a vertex of depth d brings through k sheets is counted only if d + k + 2 <= max_depth:
+exactly the paths `path` can reach by sampling through the same sheets. A BSDF-sampled path through more than
+`max_crossings` sheets (which a shadow ray does not pass) keeps its full weight. Russian roulette is `path`'s
+(from rr_depth on, survival min(max(throughput) * eta^2, 0.95)), crossings counted in the depth.
+
+A hazy film (a blend of a thin and a rough dielectric) is not a sheet here: it stops shadow rays and its
+straight-through lobe is a vertex, exactly as in `path`. Mitsuba 3.9's blendbsdf samples that lobe with an
+expected throughput (0.38 at 18 degrees, haze 0.3, IOR 1.45) other than its eval_null_transmission (0.65), so
+light sampled through the film converged 11-37 % away from `path` (tests/render/test_integrator.py).
 
 `clamp` (render.clamp, off by default) is the one biased option: each light contribution found after the
 first bounce (not the light a camera ray's first surface receives or shows) is scaled so that its largest
@@ -29,6 +39,12 @@ import mitsuba as mi
 NAME = "datagen_path"
 # what a sheet's transmittance needs: its shading frame (the angle) and uv (a textured tint)
 SHEET_FLAGS = mi.RayFlags.Minimal | mi.RayFlags.UV | mi.RayFlags.ShadingFrame
+
+
+def is_sheet(bsdf) -> "mi.Bool":
+    """A thin barrier shadow rays may cross: a null (straight-through) lobe and no rough or diffuse one."""
+    flags = bsdf.flags()
+    return mi.has_flag(flags, mi.BSDFFlags.Null) & ~mi.has_flag(flags, mi.BSDFFlags.Smooth)
 
 
 def _mis(pdf_a, pdf_b):
@@ -55,18 +71,19 @@ def _make_class():
             return contribution * scale
 
         @dr.syntax
-        def shadow_transmittance(self, scene, si, ds, active):
+        def shadow_transmittance(self, scene, si, ds, limit, active):
             """Transmittance from si to the sampled emitter point: product over null (thin) surfaces crossed,
-            0 at anything else or after max_crossings sheets."""
+            0 at anything else or at a sheet past the `limit`-th (per lane: max_crossings, or fewer near
+            max_depth)."""
             transmittance = mi.Spectrum(1.0)
             ray = si.spawn_ray_to(ds.p)
-            crossings = mi.UInt32(0)
+            crossings = mi.Int32(0)
             pending = mi.Bool(active)
             while pending:
                 hit = scene.ray_intersect(ray, ray_flags=SHEET_FLAGS, coherent=False, active=pending)
                 blocked = pending & hit.is_valid()
                 bsdf = hit.bsdf(ray)
-                passable = blocked & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Null) & (crossings < self.max_crossings)
+                passable = blocked & is_sheet(bsdf) & (crossings < limit)
                 if passable:
                     transmittance *= bsdf.eval_null_transmission(hit, passable)
                     ray = hit.spawn_ray_to(ds.p)
@@ -90,13 +107,15 @@ def _make_class():
             prev_si = dr.zeros(mi.SurfaceInteraction3f)
             prev_pdf = mi.Float(1.0)
             prev_delta = mi.Bool(True)
+            crossed = mi.UInt32(0)     # null crossings sampled since prev_si
 
             while active:
                 si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=(depth == 0), active=active)
                 # emitter hit by a BSDF-sampled ray (or seen directly), weighted against light sampling at prev_si
                 ds = mi.DirectionSample3f(scene, si=si, ref=prev_si)
                 em_pdf = scene.pdf_emitter_direction(prev_si, ds, active & ~prev_delta)
-                weight = dr.select(prev_delta, 1.0, _mis(prev_pdf, em_pdf))
+                # light sampling at prev_si reached this emitter only within max_crossings sheets
+                weight = dr.select(prev_delta | (crossed > self.max_crossings), 1.0, _mis(prev_pdf, em_pdf))
                 L += self.capped(beta * weight * ds.emitter.eval(si, active), depth)
 
                 active_next = active & si.is_valid() & (depth + 1 < self.max_depth)
@@ -107,7 +126,9 @@ def _make_class():
                 active_em = active_next & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
                 ds_em, em_weight = scene.sample_emitter_direction(si, sampler.next_2d(), False, active_em)
                 active_em &= ds_em.pdf != 0.0
-                transmittance = self.shadow_transmittance(scene, si, ds_em, active_em)
+                # a null crossing is a vertex: k sheets between this vertex (depth d) and the light need d+k+2 <= max_depth
+                limit = dr.minimum(mi.Int32(self.max_depth) - mi.Int32(depth) - 2, self.max_crossings)
+                transmittance = self.shadow_transmittance(scene, si, ds_em, limit, active_em)
                 wo = si.to_local(ds_em.d)
                 bsdf_val, bsdf_pdf = bsdf.eval_pdf(ctx, si, wo, active_em)
                 em_mis = dr.select(ds_em.delta, 1.0, _mis(ds_em.pdf, bsdf_pdf))
@@ -115,17 +136,18 @@ def _make_class():
 
                 # BSDF sampling
                 bs, bsdf_weight = bsdf.sample(ctx, si, sampler.next_1d(), sampler.next_2d(), active_next)
-                null = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Null)
+                null = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Null) & is_sheet(bsdf)
                 ray = si.spawn_ray(si.to_world(bs.wo))
                 beta *= bsdf_weight
                 eta *= bs.eta
                 prev_si = dr.select(null, prev_si, si)
                 prev_pdf = dr.select(null, prev_pdf, bs.pdf)
                 prev_delta = dr.select(null, prev_delta, mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta))
+                crossed = dr.select(null, crossed + 1, 0)
 
-                # Russian roulette, as in `path`
+                # Russian roulette, as in `path`: once depth (sheets crossed included) reaches rr_depth
                 depth[si.is_valid()] += 1
-                q = dr.minimum(dr.max(beta) * eta * eta, 0.99)
+                q = dr.minimum(dr.max(mi.unpolarized_spectrum(beta)) * eta * eta, 0.95)
                 roulette = depth >= self.rr_depth
                 survive = sampler.next_1d() < q
                 beta[roulette] *= dr.rcp(q)
