@@ -1,88 +1,61 @@
-"""datagen_path converges to the same image as stock `path` (a Z-test per pixel block at a family-wise false-positive
-rate fixed in advance), can fail that test, and is far less noisy behind a thin sheet."""
-import math
-from statistics import NormalDist
-
+"""datagen_path converges to the same image as stock `path` (paired Student t tests per region and channel at a
+family-wise false-positive rate fixed in advance: tests/integrator_equality.py), the test has the power to see a
+3 % change of light, truncation and Russian roulette are `path`'s at equal max_depth, and behind a thin sheet
+datagen_path is far less noisy."""
 import numpy as np
 import pytest
 
-RUNS, SPP, SIZE, BLOCK = 16, 256, 32, 4
-ALPHA = 1e-3            # family-wise false-positive rate of the equality test, fixed before looking at data
+import integrator_equality as eq
+
+MAX_DETECTABLE_BIAS = 0.03     # every region of every case must detect a 3 % bias 9 times in 10
 
 
-def barrier_scene(integrator: str, sheet_ior: float = 1.5, light_size: float = 0.15):
-    """A diffuse floor and box under a tinted thin sheet, lit by a rectangle light and a dim sky."""
-    import mitsuba as mi
-
-    from datagen.render.integrator import register
-
-    register()
-    T = mi.ScalarTransform4f
-    return mi.load_dict({
-        "type": "scene", "integrator": {"type": integrator, "max_depth": 12, "rr_depth": 8},
-        "floor": {"type": "rectangle", "to_world": T().scale(0.6),
-                  "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.6, 0.55, 0.5]}}},
-        "box": {"type": "cube", "to_world": T().translate([0.05, 0.0, 0.04]).scale(0.04),
-                "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.2, 0.5, 0.7]}}},
-        "sheet": {"type": "rectangle", "to_world": T().translate([0, 0, 0.15]).scale(0.25),
-                  "bsdf": {"type": "thindielectric", "int_ior": sheet_ior,
-                           "specular_transmittance": {"type": "rgb", "value": [0.9, 0.95, 0.85]}}},
-        "light": {"type": "rectangle", "to_world": T().translate([0.1, 0.1, 0.8]).rotate([1, 0, 0], 180).scale(light_size),
-                  "emitter": {"type": "area", "radiance": {"type": "rgb", "value": 20.0 * (0.15 / light_size) ** 2}}},
-        "sky": {"type": "constant", "radiance": {"type": "rgb", "value": 0.1}},
-        "sensor": {"type": "perspective", "fov": 45,
-                   "to_world": T().look_at(origin=[0, -0.5, 0.6], target=[0, 0, 0.03], up=[0, 0, 1]),
-                   "film": {"type": "hdrfilm", "width": SIZE, "height": SIZE, "pixel_format": "rgb"}},
-    })
+@pytest.mark.parametrize("case", list(eq.CASES))
+def test_datagen_path_converges_to_stock_path(backend, case):
+    result = eq.compare(case, seed=100 + list(eq.CASES).index(case))
+    assert not result.failures(), result.failures()
+    # ... and not because the case is too noisy to see a bias (hazy films are `path` itself: no noise to see)
+    assert result.detectable_bias().max() <= MAX_DETECTABLE_BIAS, np.round(result.detectable_bias(), 3)
 
 
-def runs(scene, seed0: int) -> np.ndarray:
-    """RUNS independent renders (distinct seeds), as block means: RUNS x B x B x 3."""
-    import mitsuba as mi
-
-    images = np.array([np.array(mi.render(scene, spp=SPP, seed=seed0 + k), dtype=np.float64)[..., :3]
-                       for k in range(RUNS)])
-    b = SIZE // BLOCK
-    return images.reshape(RUNS, b, BLOCK, b, BLOCK, 3).mean(axis=(2, 4))
+def test_the_equality_test_rejects_3_percent_more_light(backend):
+    """Power check: datagen_path with every emitter 3 % brighter fails in every region and channel."""
+    result = eq.compare("one_sheet", seed=100, light_scale=1.03)
+    assert len(result.failures()) == eq.TESTS_PER_CASE, result.failures()
 
 
-def block_z(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Welch z of the block means of two sets of independent runs."""
-    se = np.sqrt(a.var(0, ddof=1) / len(a) + b.var(0, ddof=1) / len(b))
-    return (a.mean(0) - b.mean(0)) / np.maximum(se, 1e-12)
+@pytest.mark.parametrize("max_depth", [2, 3, 6])
+def test_without_sheets_datagen_path_is_path_sample_for_sample(backend, max_depth):
+    """Same seed, same random numbers: truncation and Russian roulette (from the first bounce, past a glass ball
+    whose throughput reaches the 0.95 survival cap) take the same decisions on every path."""
+    case = eq.Case("no_sheet", max_depth=max_depth, rr_depth=1, spp=16)
+    stock, ours = (eq.render("no_sheet", name, 5, case, size=16) for name in ("path", "datagen_path"))
+    assert np.abs(ours - stock).max() <= 1e-5 * stock.max()
 
 
-def critical_z(n_tests: int) -> float:
-    """Bonferroni: P(any |z| > z_crit) <= ALPHA under the null that both integrators have the same mean."""
-    return NormalDist().inv_cdf(1 - ALPHA / (2 * n_tests))
-
-
-@pytest.fixture(scope="module")
-def stock(backend):
-    return runs(barrier_scene("path"), 1000)
-
-
-def test_datagen_path_converges_to_stock_path(stock):
-    z = block_z(runs(barrier_scene("datagen_path"), 2000), stock)
-    assert np.abs(z).max() < critical_z(z.size), (np.abs(z).max(), critical_z(z.size))
-
-
-def test_the_equality_test_catches_a_2_percent_darker_sheet(stock):
-    """Power check: a sheet of IOR 1.7 transmits about 2 % less than one of 1.5; the same test must reject it."""
-    z = block_z(runs(barrier_scene("datagen_path", sheet_ior=1.7), 3000), stock)
-    assert np.abs(z).max() > critical_z(z.size)
+@pytest.mark.parametrize("scene,max_depth", [("one_sheet", 2), ("one_sheet", 3), ("two_sheets", 4)])
+def test_a_null_crossing_counts_one_depth_as_in_path(backend, scene, max_depth):
+    """At these depths `path` cannot reach the light from the floor through the sheets (a crossing is a
+    vertex), so light sampling through them must not either: same seed, same image."""
+    case = eq.Case(scene, max_depth=max_depth, rr_depth=1, spp=16)
+    stock, ours = (eq.render(scene, name, 6, case, size=16) for name in ("path", "datagen_path"))
+    assert np.abs(ours - stock).max() <= 1e-5 * stock.max()
+    # the floor (depth k + 1 under k sheets) sees the light through them from max_depth 2k + 2 on: the limit
+    # above is what kept it dark
+    lit = 4 if scene == "one_sheet" else 6
+    deeper = eq.render(scene, "datagen_path", 6, eq.Case(scene, max_depth=lit, rr_depth=1, spp=16), size=16)
+    assert deeper.mean() > 1.2 * ours.mean()
 
 
 def test_light_behind_the_sheet_is_far_less_noisy(backend):
-    import mitsuba as mi
-
-    def variance(integrator):
-        scene = barrier_scene(integrator, light_size=0.04)     # a small, bright bulb: the hard case for `path`
-        images = np.array([np.array(mi.render(scene, spp=16, seed=k), dtype=np.float64)[..., :3] for k in range(8)])
-        centre = images[:, 10:22, 10:22]          # floor and box seen through the sheet
-        return centre.var(axis=0, ddof=1).mean()
-
-    assert variance("datagen_path") * 5 < variance("path")
+    # a small, bright bulb: the hard case for `path`
+    stacks = {name: np.array([eq.render("one_sheet", name, k, spp=16, size=24, light_half=0.04) for k in range(6)])
+              for name in ("path", "datagen_path")}
+    # the floor and box seen through the sheet: not the few pixels showing the bulb's reflection in it
+    seen = stacks["datagen_path"].mean(axis=(0, -1))
+    floor = seen < 3 * np.median(seen)
+    variance = {name: images.var(axis=0, ddof=1).mean(axis=-1)[floor].mean() for name, images in stacks.items()}
+    assert variance["datagen_path"] * 5 < variance["path"], variance
 
 
 def test_auto_picks_datagen_path_only_for_scenes_with_thin_sheets(backend, catalog):
@@ -100,4 +73,12 @@ def test_auto_picks_datagen_path_only_for_scenes_with_thin_sheets(backend, catal
     assert build_scene_dict(wrapped, catalog)[0]["integrator"]["type"] == "datagen_path"
     forced = plain.model_copy(update={"render": plain.render.model_copy(update={"integrator": "datagen_path"})})
     assert build_scene_dict(forced, catalog)[0]["integrator"]["type"] == "datagen_path"
-    assert math.isfinite(critical_z(192)) and 4.4 < critical_z(192) < 4.7
+
+
+def test_critical_value_is_students_t_not_the_normal():
+    """Bonferroni over the family, two-sided, n - 1 = 255 degrees of freedom (scipy's t quantile)."""
+    from scipy import stats
+
+    crit = eq.critical_t(255)
+    assert stats.t.sf(crit, 255) * 2 * eq.FAMILY == pytest.approx(eq.ALPHA)
+    assert crit > stats.norm.isf(eq.ALPHA / (2 * eq.FAMILY))
