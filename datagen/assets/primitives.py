@@ -10,6 +10,7 @@ from datagen.assets.errors import AssetError
 from datagen.assets.parts import Part
 
 CREASE_DEG = 30.0   # edges sharper than this get split normals (box edges, cylinder rims)
+BOX_UV_METRES = 0.25  # m of surface per unit of metric uv (static scenery: shelf bins, frames, shelf models)
 
 
 def primitive_part(primitive: str, size: tuple[float, float, float]) -> Part:
@@ -44,11 +45,12 @@ def _unit_mesh(primitive: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return arrays
 
 
-def box_uv(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+def box_uv(vertices: np.ndarray, normals: np.ndarray, unit: float | None = None) -> np.ndarray:
     """Box-projected texture coordinates: each vertex takes the two axes across its normal's dominant axis, in
-    units of the largest extent, so procedural textures and bump maps land on primitives without stretching."""
+    units of the largest extent (or of `unit` metres: metric uv, one texel size whatever the object's size), so
+    procedural textures and bump maps land on primitives without stretching."""
     axis = np.argmax(np.abs(normals), axis=1)
     across = np.array([[1, 2], [0, 2], [0, 1]])[axis]
-    extent = float(np.ptp(vertices, axis=0).max()) or 1.0
+    extent = unit or float(np.ptp(vertices, axis=0).max()) or 1.0
     rows = np.arange(len(vertices))[:, None]
     return ((vertices[rows, across] - vertices.min(axis=0)[across]) / extent).astype(np.float64)

@@ -17,16 +17,52 @@ PACKAGING_KINDS = ("soft_wrap", "hard_shell", "card")   # shapes made around an 
 BAND_SEGMENTS = 64          # quads along a band: smooth sag and twist at 2448 px across a bay
 
 
+def band_front(params: dict, x: np.ndarray) -> np.ndarray:
+    """World y of a band's centre line at x: its bow curve (towards the camera, -y, by `bow` at the middle), and
+    where its `contacts` (points it is pushed in front of: band_drape.py) lie further forward, the taut string
+    over them: the -y side of their convex hull with the anchors."""
+    x0, x1, y0 = params["start"][0], params["end"][0], params["start"][1]
+    t = np.clip((np.asarray(x, dtype=np.float64) - x0) / (x1 - x0), 0.0, 1.0)
+    front = y0 - 4 * t * (1 - t) * params["bow"]
+    contacts = params.get("contacts") or []
+    if contacts:
+        chain = front_chain([(x0, y0), (x1, y0), *[tuple(c) for c in contacts]])
+        front = np.minimum(front, np.interp(x, chain[:, 0], chain[:, 1]))
+    return front
+
+
+def front_chain(points) -> np.ndarray:
+    """The -y chain of the convex hull of 2-D (x, y) points, from the smallest x to the largest (Andrew's
+    monotone chain): a string pulled taut in front of all of them."""
+    pts = sorted(set((float(x), float(y)) for x, y in points))
+    chain: list[tuple[float, float]] = []
+    for p in pts:
+        while len(chain) >= 2:
+            (ax, ay), (bx, by) = chain[-2], chain[-1]
+            if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) <= 0:   # b is not in front of a-p: drop it
+                chain.pop()
+            else:
+                break
+        chain.append(p)
+    return np.array(chain)
+
+
 def band_part(params: dict) -> Part:
     """An elastic band stretched from `start` to `end` (world, its anchors at the container's sides): a ribbon
-    `width` tall whose middle sags by `sag` (down, -z) and bows by `bow` (towards the camera, -y), and whose
-    cross-section twists about its length by up to `twist_deg` at the middle. Rendered as one thin sheet: the
-    soft-plastic thin-dielectric BSDF models both faces of a slab this thin, so no second surface is needed."""
+    `width` tall whose middle sags by `sag` (down, -z), which bows towards the camera (band_front: by `bow`, and
+    over the items it touches), and whose cross-section twists about its length by up to `twist_deg` at the
+    middle. uv: u along the band, v across it, both in band widths (printed stripes keep their shape). Rendered as
+    one thin sheet: the thin-dielectric BSDF models both faces of a slab this thin, so no second surface."""
     start, end = np.asarray(params["start"], dtype=np.float64), np.asarray(params["end"], dtype=np.float64)
     t = np.linspace(0.0, 1.0, BAND_SEGMENTS + 1)
+    contacts = params.get("contacts") or []
+    if contacts:   # a vertex at every kink of the taut string, so no straight segment cuts a corner it wraps
+        chain = front_chain([tuple(start[:2]), tuple(end[:2]), *[tuple(c) for c in contacts]])
+        t = np.unique(np.concatenate([t, np.clip((chain[:, 0] - start[0]) / (end[0] - start[0]), 0.0, 1.0)]))
     hump = 4 * t * (1 - t)                                   # 0 at the anchors, 1 at the middle
     centre = start + t[:, None] * (end - start)
-    centre -= np.outer(hump * params["sag"], [0.0, 0.0, 1.0]) + np.outer(hump * params["bow"], [0.0, 1.0, 0.0])
+    centre[:, 2] -= hump * params["sag"]
+    centre[:, 1] = band_front(params, centre[:, 0])
     tangent = np.gradient(centre, axis=0)
     tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
     up = np.array([0.0, 0.0, 1.0]) - tangent[:, 2:3] * tangent          # world up, made normal to the band's length
@@ -38,11 +74,13 @@ def band_part(params: dict) -> Part:
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     half = params["width"] / 2
     vertices = np.concatenate([centre - half * across, centre + half * across])
-    n = BAND_SEGMENTS + 1
-    k = np.arange(BAND_SEGMENTS)
+    n = len(t)
+    k = np.arange(n - 1)
     faces = np.concatenate([np.stack([k, k + 1, n + k + 1], 1), np.stack([k, n + k + 1, n + k], 1)])
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(centre, axis=0), axis=1))]) / params["width"]
+    uv = np.concatenate([np.c_[along, np.zeros(n)], np.c_[along, np.ones(n)]])
     return Part(name="band", vertices=vertices, faces=faces.astype(np.int64),
-                normals=np.concatenate([normal, normal]).astype(np.float32))
+                normals=np.concatenate([normal, normal]).astype(np.float32), uv=uv)
 
 
 def packaging_local(barrier: BarrierSpec, spec: SceneSpec, catalog) -> trimesh.Trimesh:

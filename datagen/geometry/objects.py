@@ -11,7 +11,7 @@ import trimesh
 from datagen.assets import AssetError, Catalog, Part, primitive_part
 from datagen.assets.collision import reduced_hull
 from datagen.assets.inertia import MassProperties, mass_properties
-from datagen.assets.primitives import box_uv
+from datagen.assets.primitives import BOX_UV_METRES, box_uv
 from datagen.geometry.box import Box
 from datagen.geometry.sdf import read_sdf
 from datagen.spec.models import ObjectSpec, Primitive
@@ -45,14 +45,15 @@ def tote_boxes(inner: tuple[float, float, float], t: float) -> tuple[Box, ...]:
     )
 
 
-def boxes_part(boxes: tuple[Box, ...]) -> Part:
-    """One mesh of several boxes, box-projected uv over the whole (one texel density on every box)."""
+def boxes_part(boxes: tuple[Box, ...], uv_unit: float | None = None) -> Part:
+    """One mesh of several boxes, box-projected uv over the whole (one texel density on every box), in units of
+    the largest extent or of `uv_unit` metres."""
     parts = [primitive_part("box", tuple(2 * np.asarray(b.half))) for b in boxes]
     offsets = np.cumsum([0] + [len(p.vertices) for p in parts[:-1]])
     vertices = np.vstack([p.vertices + b.centre for p, b in zip(parts, boxes)])
     normals = np.vstack([p.normals for p in parts])
     return Part(name="boxes", vertices=vertices, faces=np.vstack([p.faces + o for p, o in zip(parts, offsets)]),
-                normals=normals, uv=box_uv(vertices, normals))
+                normals=normals, uv=box_uv(vertices, normals, uv_unit))
 
 
 def _solid(part: Part, **kw) -> ObjectGeometry:
@@ -81,7 +82,8 @@ def _primitive_geometry(p: Primitive) -> ObjectGeometry:
         return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)
     if p.type == "boxes":
         boxes = tuple(Box(tuple(c), tuple(h)) for c, h in p.boxes)
-        return ObjectGeometry((boxes_part(boxes),), (None,), boxes=boxes)
+        # metric uv: a pod's fabric weave keeps its thread size on any shelf (materials/pod_textures.py)
+        return ObjectGeometry((boxes_part(boxes, BOX_UV_METRES),), (None,), boxes=boxes)
     if p.type == "sdf":
         model = read_sdf(p.path)
         return ObjectGeometry(model.parts, (None,) * len(model.parts), boxes=model.boxes)

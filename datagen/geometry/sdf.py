@@ -16,7 +16,7 @@ import numpy as np
 import trimesh
 
 from datagen.assets import Part
-from datagen.assets.primitives import CREASE_DEG, box_uv
+from datagen.assets.primitives import BOX_UV_METRES, CREASE_DEG, box_uv
 from datagen.geometry.box import Box
 from datagen.recipe.resources import resolve
 
@@ -177,7 +177,7 @@ def _visual_part(vis: ET.Element, matrix: np.ndarray, color: tuple[float, float,
     faces = np.array(mesh.faces, dtype=np.int64)
     for a in (vertices, faces, normals):   # shared through the cache: nobody may edit them in place
         a.flags.writeable = False
-    uv = box_uv(vertices, normals)   # box-projected, so procedural textures land on the model without stretching
+    uv = box_uv(vertices, normals, BOX_UV_METRES)   # box-projected, metric: textures land at their own scale
     for a in (uv,):
         a.flags.writeable = False
     return Part(name=name, vertices=vertices, faces=faces, normals=normals, uv=uv, base_color=color)

@@ -17,17 +17,22 @@ from datagen.geometry.transforms import quat_to_matrix, random_quaternion, rigid
 from datagen.layouts.base import Layout, register
 from datagen.layouts.cameras import single_or_stereo
 from datagen.layouts.crops import shelf_crops
+from datagen.assets.primitives import BOX_UV_METRES
+from datagen.geometry.band_drape import drape_bands
+from datagen.layouts.bands import cell_bands
 from datagen.layouts.items import half_extents, item_material, item_shape, item_volume, pick
-from datagen.materials.looks import diffuse
+from datagen.materials.pod_looks import bin_surface, frame_material, label_material
 from datagen.recipe.models import BinsCfg, Recipe, RecipeError
-from datagen.spec.models import BarrierSpec, CameraSpec, ContainerSpec, MaterialSpec, ObjectSpec, Primitive, matrix
+from datagen.spec.models import CameraSpec, ContainerSpec, MaterialSpec, ObjectSpec, Primitive, matrix
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
-REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint
 UPRIGHT_TILT_DEG = 12.0     # standing items start tilted by up to this, so some end up leaning
 FRAME_GAP = 0.006           # m between the bins and the frame around them
 FRAME_POST = 0.04           # m: posts and top beam
 PLINTH_RECESS = 0.03        # m the plinth stands back from the shelf face
+LABEL_THICKNESS = 0.0005    # m of label stock stuck on a lip
+LABEL_FILL = 0.75           # share of the lip's height a label covers, at most
+LABEL_MAX_HEIGHT = 0.035    # m
 
 
 @dataclass(frozen=True)
@@ -35,6 +40,7 @@ class Cell:
     lo: np.ndarray          # world, axis-aligned free space of one compartment; opening at lo[1]
     hi: np.ndarray
     object_id: int          # the object whose walls enclose it
+    front: float = 0.0      # world y of the most forward scenery surface at the opening (its lip and label)
 
 
 def _scenery(instance_id: int, asset_id: str, semantic_id: int, pose: np.ndarray, material: MaterialSpec,
@@ -44,18 +50,34 @@ def _scenery(instance_id: int, asset_id: str, semantic_id: int, pose: np.ndarray
                       material=material, primitive=primitive)
 
 
-def _wall_material(recipe: Recipe, families: dict[str, float], rng: np.random.Generator) -> MaterialSpec:
-    return item_material(recipe, pick(families, rng), np.random.default_rng(int(rng.integers(2**63 - 1))), False, 1)
+def _child(rng: np.random.Generator) -> np.random.Generator:
+    return np.random.default_rng(int(rng.integers(2**63 - 1)))
 
 
-def bin_boxes(lo: np.ndarray, hi: np.ndarray, t: float) -> list[tuple[tuple, tuple]]:
-    """(centre, half) of the floor, top, sides and back of a compartment with free space lo..hi, open at lo[1]."""
+def bin_boxes(lo: np.ndarray, hi: np.ndarray, t: float, lip: float = 0.0) -> list[tuple[tuple, tuple]]:
+    """(centre, half) of the floor, top, sides and back of a compartment with free space lo..hi, open at lo[1], and
+    of its front lip (`lip` m above the floor, t thick, in front of the opening plane) when lip > 0."""
     (x0, y0, z0), (x1, y1, z1) = lo, hi
     xc, yc, zc = (x0 + x1) / 2, (y0 + y1 + t) / 2, (z0 + z1) / 2
     wide, deep, tall = (x1 - x0) / 2 + t, (y1 - y0 + t) / 2, (z1 - z0) / 2
-    return [((xc, yc, z0 - t / 2), (wide, deep, t / 2)), ((xc, yc, z1 + t / 2), (wide, deep, t / 2)),
-            ((x0 - t / 2, yc, zc), (t / 2, deep, tall)), ((x1 + t / 2, yc, zc), (t / 2, deep, tall)),
-            ((xc, y1 + t / 2, zc), ((x1 - x0) / 2, t / 2, tall))]
+    boxes = [((xc, yc, z0 - t / 2), (wide, deep, t / 2)), ((xc, yc, z1 + t / 2), (wide, deep, t / 2)),
+             ((x0 - t / 2, yc, zc), (t / 2, deep, tall)), ((x1 + t / 2, yc, zc), (t / 2, deep, tall)),
+             ((xc, y1 + t / 2, zc), ((x1 - x0) / 2, t / 2, tall))]
+    if lip > 0:
+        boxes.append(((xc, y0 - t / 2, z0 + (lip - t) / 2), (wide, t / 2, (lip + t) / 2)))
+    return boxes
+
+
+def bin_label(instance_id: int, semantic: int, x: float, front: float, z_lo: float, z_hi: float,
+              width: float, rng: np.random.Generator) -> ObjectSpec:
+    """A label stuck on a lip's front face (y = front) between z_lo and z_hi, centred at x: a thin box whose front
+    face reads its box-projected uv as u across, v = 0..height/width up (the label texture fills that band)."""
+    height = min(LABEL_FILL * (z_hi - z_lo), LABEL_MAX_HEIGHT)
+    width = min(width, 4 * height)
+    centre = np.array([x, front - LABEL_THICKNESS / 2, (z_lo + z_hi) / 2])
+    material = label_material(height / width, rng)
+    return _scenery(instance_id, "bin_label", semantic, rigid(None, centre), material,
+                    Primitive(type="box", size=(width, LABEL_THICKNESS, height)))
 
 
 def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
@@ -71,8 +93,9 @@ def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generat
     depth = float(cfg.depth.sample(layout))
     base = float(cfg.base_height.sample(layout))
     t = float((cfg.fabric_wall if kind == "fabric" else cfg.hard_wall).sample(layout))
-    walls = _wall_material(recipe, cfg.fabric_materials if kind == "fabric" else cfg.hard_materials, mats)
-    frame = diffuse(cfg.frame_color.sample(mats))
+    lip = float(cfg.lip_height.sample(layout)) if kind == "fabric" else 0.0      # a hard shelf's lip: its board
+    walls, _ = bin_surface(kind, BOX_UV_METRES, _child(mats), float(cfg.wear.sample(mats)), float(cfg.stains.sample(mats)))
+    frame = frame_material(cfg.frame_kinds, _child(mats))
 
     total_w = sum(w + 2 * t for w in widths)
     total_h = sum(h + 2 * t for h in heights)
@@ -82,12 +105,15 @@ def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generat
         x = -total_w / 2
         for w in widths:
             lo, hi = np.array([x + t, 0.0, z + t]), np.array([x + t + w, depth, z + t + h])
-            boxes += bin_boxes(lo, hi, t)
+            boxes += bin_boxes(lo, hi, t, lip)
             lows.append((lo, hi))
             x += w + 2 * t
         z += h + 2 * t
     shelf = _scenery(first_id, "shelf_bins", semantic, np.eye(4), walls, Primitive(type="boxes", boxes=tuple(boxes)))
-    cells = [Cell(lo, hi, first_id) for lo, hi in lows]
+    lip_front = -t if lip > 0 else 0.0
+    labels = [bin_label(first_id + 2 + k, semantic, (lo[0] + hi[0]) / 2, lip_front, lo[2] - t, lo[2] + lip,
+                        float(cfg.label_width.sample(layout)), _child(mats)) for k, (lo, hi) in enumerate(lows)]
+    cells = [Cell(lo, hi, first_id, lip_front - LABEL_THICKNESS) for lo, hi in lows]
 
     g, post, outer_d, top = FRAME_GAP, FRAME_POST, depth + t, base + total_h
     half_w = total_w / 2 + g + post
@@ -101,21 +127,54 @@ def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generat
     frame_boxes = tuple(b for b in frame_boxes if min(b[1]) > 0)
     frame_obj = _scenery(first_id + 1, "shelf_frame", semantic, np.eye(4), frame,
                          Primitive(type="boxes", boxes=frame_boxes))
-    return [shelf, frame_obj], cells
+    return [shelf, frame_obj, *labels], cells
 
 
-def model_shelf(recipe: Recipe, catalog: Catalog, mats: np.random.Generator, first_id: int):
-    """A static shelf model (SDF): its boxes collide, its mesh renders, its compartments come from its boards."""
+def _board_under(model, vertices: np.ndarray, lo: np.ndarray, hi: np.ndarray, x: float, width: float
+                 ) -> tuple[float, float, float]:
+    """(front y, z bottom, z top) of the board a model compartment stands on, at its front: the collision box
+    whose top meets the compartment's floor, and in front of it the rendered mesh near the label's place (the
+    pod's rendered boards reach past their boxes)."""
+    under = [b for b in model.boxes if abs(b.centre[2] + b.half[2] - lo[2]) < 0.004
+             and b.centre[0] - b.half[0] <= x <= b.centre[0] + b.half[0] and b.centre[1] - b.half[1] <= lo[1] + 0.02]
+    if not under:
+        return float(lo[1]), float(lo[2] - 0.02), float(lo[2])
+    z_lo = max(b.centre[2] - b.half[2] for b in under)
+    front = min(b.centre[1] - b.half[1] for b in under)
+    near = (np.abs(vertices[:, 0] - x) < width) & (vertices[:, 2] > z_lo - 0.01) & (vertices[:, 2] < lo[2] + 0.01) \
+        & (vertices[:, 1] < lo[1] + 0.05)
+    if near.any():
+        front = min(front, float(vertices[near, 1].min()))
+    return float(front), float(z_lo), float(lo[2])
+
+
+def model_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, mats: np.random.Generator,
+                first_id: int):
+    """A static shelf model (SDF): its boxes collide, its mesh renders in a pod look (the bins' palette colour,
+    fabric or laminate), its compartments come from its boards, and each gets a label on its board's front."""
+    cfg = recipe.shelf.bins
     model = read_sdf(recipe.shelf.model)
     lo = np.min([np.asarray(b.centre) - b.half for b in model.boxes], axis=0)
     offset = np.array([0.0, -lo[1], 0.0])          # its face on y = 0, standing where the model stands
-    material = _wall_material(recipe, recipe.shelf.bins.hard_materials, mats)
-    pod = _scenery(first_id, "shelf_model", catalog.semantic_id("shelf"), rigid(None, offset), material,
+    kind = pick(cfg.kinds, layout)
+    material, _ = bin_surface(kind, BOX_UV_METRES, _child(mats), float(cfg.wear.sample(mats)),
+                              float(cfg.stains.sample(mats)))
+    semantic = catalog.semantic_id("shelf")
+    pod = _scenery(first_id, "shelf_model", semantic, rigid(None, offset), material,
                    Primitive(type="sdf", path=recipe.shelf.model))
-    cells = [Cell(np.asarray(c.lo) + offset, np.asarray(c.hi) + offset, first_id) for c in shelf_cells(model, "-y")]
+    vertices = np.vstack([p.vertices for p in model.parts])
+    objects, cells = [pod], []
+    for c in shelf_cells(model, "-y"):
+        clo, chi = np.asarray(c.lo), np.asarray(c.hi)
+        x, width = float(clo[0] + chi[0]) / 2, float(cfg.label_width.sample(layout))
+        front, z_lo, z_hi = _board_under(model, vertices, clo, chi, x, width)
+        label = bin_label(first_id + 1 + len(cells), semantic, x, front + offset[1], z_lo, z_hi, width, _child(mats))
+        objects.append(label)
+        cells.append(Cell(clo + offset, chi + offset, first_id, min(front + offset[1], float(clo[1] + offset[1]))
+                          - LABEL_THICKNESS))
     if not cells:
         raise ValueError(f"{recipe.shelf.model}: no compartment found on the shelf model's -y face")
-    return [pod], cells
+    return objects, cells
 
 
 def _rotation(upright: bool, rng: np.random.Generator) -> np.ndarray:
@@ -173,37 +232,6 @@ def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, l
     return items, volume / float(width * depth * height)
 
 
-def band_material(recipe: Recipe, thickness: float, rng: np.random.Generator) -> MaterialSpec:
-    """A soft-plastic band material; a tint is the transmittance of REF_THICKNESS of band (Beer-Lambert)."""
-    material = item_material(recipe, pick(recipe.shelf.bands.materials, rng), rng, False, 4)
-    tint = material.bsdf.get("specular_transmittance")
-    if isinstance(tint, list):
-        bsdf = dict(material.bsdf, specular_transmittance=[float(c) ** (thickness / REF_THICKNESS) for c in tint])
-        material = material.model_copy(update={"bsdf": bsdf})
-    return material
-
-
-def cell_bands(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, layout: np.random.Generator,
-               mats: np.random.Generator, first_id: int) -> list[BarrierSpec]:
-    """Bands stretched across the cell's opening, in front of it, at random heights; anchored at its sides."""
-    cfg = recipe.shelf.bands
-    bands = []
-    for _ in range(int(cfg.count.sample(layout))):
-        width, thickness = float(cfg.width.sample(layout)), float(cfg.thickness.sample(layout))
-        sag, bow, twist = float(cfg.sag.sample(layout)), float(cfg.bow.sample(layout)), float(cfg.twist_deg.sample(layout))
-        low, high = cell.lo[2] + width / 2 + sag + 0.005, cell.hi[2] - width / 2 - 0.005
-        if high <= low:
-            continue
-        z, y = layout.uniform(low, high), min(cell.lo[1], 0.0) - cfg.front_gap   # before the shelf face (y = 0)
-        material = band_material(recipe, thickness, np.random.default_rng(int(mats.integers(0, 2**63 - 1))))
-        bands.append(BarrierSpec(
-            instance_id=first_id + len(bands), kind="elastic_band", ignored=True, container_id=container_id,
-            semantic_id=catalog.semantic_id("elastic_band"), material_class=material.material_class, material=material,
-            params={"start": [float(cell.lo[0]), float(y), float(z)], "end": [float(cell.hi[0]), float(y), float(z)],
-                    "width": width, "thickness": thickness, "sag": sag, "bow": bow, "twist_deg": twist}))
-    return bands
-
-
 def shelf_cameras(recipe: Recipe, cells: list[Cell], rng: np.random.Generator) -> tuple[CameraSpec, ...]:
     """The camera (or stereo pair) in front of a random compartment, looking into the shelf."""
     view = recipe.shelf.view
@@ -230,7 +258,7 @@ def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
     if recipe.shelf.model == "procedural":
         scenery, cells = procedural_shelf(recipe, catalog, layout, mats, first_id=1)
     else:
-        scenery, cells = model_shelf(recipe, catalog, mats, first_id=1)
+        scenery, cells = model_shelf(recipe, catalog, layout, mats, first_id=1)
     objects, containers = list(scenery), []
     next_id = len(scenery) + 1
     for k, cell in enumerate(cells):
@@ -241,9 +269,10 @@ def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
                                         hi=tuple(map(float, cell.hi)), occupancy=occupancy))
     barriers = []
     for k, cell in enumerate(cells):
-        bands = cell_bands(recipe, catalog, cell, k + 1, layout, mats, next_id)
+        bands = cell_bands(recipe, catalog, cell.lo, cell.hi, cell.front, k + 1, layout, mats, next_id)
         barriers += bands
         next_id += len(bands)
+    barriers = drape_bands(barriers, objects, catalog)     # at the items' spawn poses; again once they settle
     cameras = shelf_cameras(recipe, cells, cams)
     crop = recipe.shelf.crops
     crops = shelf_crops(cameras[0], tuple(containers), tuple(objects), tuple(barriers), crop.margin, crop.min_size,

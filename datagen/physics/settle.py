@@ -12,6 +12,7 @@ import trimesh
 from datagen import durable
 from datagen.assets import Catalog, cache_dir
 from datagen.assets.collision import reduced_hull
+from datagen.geometry.band_drape import drape_bands
 from datagen.geometry.barriers import PACKAGING_KINDS, barrier_part, packaging_local
 from datagen.geometry.objects import ObjectGeometry, object_geometry, primitive_geometry
 from datagen.geometry.transforms import apply, matrix_to_quat, quat_to_matrix, rigid
@@ -178,7 +179,8 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
     objects = tuple(o.model_copy(update={"pose": matrix(poses[o.instance_id])}) if o.instance_id in poses else o
                     for o in spec.objects)
     objects = lift_packages(spec.model_copy(update={"objects": objects}), catalog)
-    settled_spec = spec.model_copy(update={"objects": objects, "physics": PhysicsRecord(
+    barriers = drape_bands(spec.barriers, objects, catalog)     # bands wrap the items where they came to rest
+    settled_spec = spec.model_copy(update={"objects": objects, "barriers": barriers, "physics": PhysicsRecord(
         steps=step, settled=True, require_inside=cfg.require_inside, time_step=cfg.time_step, friction=cfg.friction,
         rolling_friction=cfg.rolling_friction)})
     if cfg.require_inside and any(o.role == "container" for o in spec.objects):

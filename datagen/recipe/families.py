@@ -44,6 +44,7 @@ BSDF_PARAMS: dict[str, dict[str, tuple]] = {
 }
 COLOUR_KEY = {"diffuse": "reflectance", "plastic": "diffuse_reflectance", "roughplastic": "diffuse_reflectance"}
 DIELECTRICS = ("dielectric", "roughdielectric", "thindielectric")
+HAZE_BSDFS = ("thindielectric", "roughplastic")   # a film's rough-dielectric lobe; a glossy plastic's rougher one
 TEXTURELESS_ALBEDO = (0.6, 0.6, 0.6)     # linear; the one colour of every non-transparent textureless object
 EXT_IOR = 1.000277                       # air
 
@@ -120,7 +121,7 @@ class VariantCfg(Frozen):
     colour: ColourCfg | None = None
     texture: TextureCfg = TextureCfg()
     tint: TintCfg | None = None
-    haze: Param | None = None            # thindielectric only: weight of a rough-dielectric lobe (0..1)
+    haze: Param | None = None            # HAZE_BSDFS only: weight of a rough lobe blended in (0..1)
     haze_alpha: Param | None = None
     bump: BumpCfg = BumpCfg()
 
@@ -144,8 +145,8 @@ class VariantCfg(Frozen):
             raise ValueError(f"{self.bsdf} needs a `colour` block (asset / random / procedural weights)")
         if self.tint is not None and self.bsdf not in DIELECTRICS:
             raise ValueError(f"`tint` is for dielectrics ({', '.join(DIELECTRICS)}), not {self.bsdf}")
-        if (self.haze is not None or self.haze_alpha is not None) and self.bsdf != "thindielectric":
-            raise ValueError("`haze` is for thindielectric films only")
+        if (self.haze is not None or self.haze_alpha is not None) and self.bsdf not in HAZE_BSDFS:
+            raise ValueError(f"`haze` (a rough lobe blended in) is for {', '.join(HAZE_BSDFS)} only")
         for key in ("haze", "haze_alpha"):
             value = getattr(self, key)
             if value is not None:

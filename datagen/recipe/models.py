@@ -286,7 +286,9 @@ FamilyWeights = Annotated[dict[str, float], Field(min_length=1), AfterValidator(
 
 
 class BinsCfg(Frozen):
-    """The procedural shelf: a grid of open-front compartments (bays across, rows up), a back panel and a frame."""
+    """The procedural shelf: a grid of open-front compartments (bays across, rows up), a back panel and a frame.
+    Bins, shelves and frames take their colours from the pod palette (materials/pod_palette.py); `kinds`, `wear`,
+    `stains` and `label_width` also dress a shelf model (the Kiva pod)."""
 
     bays: D(lo=1) = Choice(choice=[2, 3])
     rows: D(lo=1) = Choice(choice=[2, 3])
@@ -298,10 +300,13 @@ class BinsCfg(Frozen):
                                                             description="weights of fabric bins and hard shelves")
     fabric_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.003, 0.006))
     hard_wall: D(lo=0, strict_lo=True) = Uniform(uniform=(0.012, 0.02))
-    fabric_materials: FamilyWeights = Field(default_factory=lambda: {"fabric": 1.0})
-    hard_materials: FamilyWeights = Field(default_factory=lambda: {"diffuse": 2.0, "specular": 1.0},
-                                          description="hard shelves, and a shelf model's surfaces")
-    frame_color: D(lo=0, hi=1, size=3) = Uniform(uniform=((0.05, 0.05, 0.05), (0.5, 0.5, 0.5)))
+    lip_height: D(lo=0) = Uniform(uniform=(0.03, 0.06))            # m: a fabric bin's front lip, above its floor
+    frame_kinds: dict[Literal["metal", "painted"], float] = Field(
+        default_factory=lambda: {"metal": 1.0, "painted": 2.0}, min_length=1,
+        description="weights of bare and powder-coated steel frames (colours: materials/pod_palette.py)")
+    wear: D(lo=0, hi=1) = Uniform(uniform=(0.05, 0.4))             # share of the bins' surface worn pale
+    stains: D(lo=0, hi=1) = Uniform(uniform=(0.0, 0.25))           # share stained darker (about)
+    label_width: D(lo=0.02) = Uniform(uniform=(0.06, 0.09))        # m, a bin label across; its height fits the lip
 
     @field_validator("bays", "rows")
     @classmethod
@@ -310,16 +315,18 @@ class BinsCfg(Frozen):
 
 
 class BandsCfg(Frozen):
-    """Translucent elastic bands across each compartment's opening, anchored at its sides."""
+    """Elastic bands across each compartment's opening, anchored at its sides: translucent or opaque rubber and
+    woven straps (layouts/bands.py), stretched at constant volume, draped over the items they would cut."""
 
     count: D(lo=0) = Choice(choice=[0, 1, 2, 2, 3])
-    width: D(lo=0, strict_lo=True) = Uniform(uniform=(0.01, 0.03))
-    thickness: D(lo=0, strict_lo=True) = Uniform(uniform=(0.0005, 0.002))
+    relaxed_width: D(lo=0, strict_lo=True) = Uniform(uniform=(0.012, 0.04))          # m, before it is stretched
+    relaxed_thickness: D(lo=0, strict_lo=True) = Uniform(uniform=(0.0008, 0.003))
+    stretch: D(lo=1) = Uniform(uniform=(1.2, 2.2))     # stretched / relaxed length: width and thickness / sqrt
     sag: D(lo=0) = Uniform(uniform=(0.0, 0.012))                 # m the middle hangs down
     bow: D(lo=0) = Uniform(uniform=(0.0, 0.008))                 # m the middle bulges towards the camera
     twist_deg: D() = Uniform(uniform=(-25.0, 25.0))              # cross-section turn at the middle
     front_gap: float = Field(0.006, ge=0, description="m in front of the compartment's opening plane")
-    materials: FamilyWeights = Field(default_factory=lambda: {"soft_plastic/hazy": 3.0, "soft_plastic/clear": 1.0})
+    materials: FamilyWeights = Field(default_factory=lambda: {"elastic_translucent": 3.0, "elastic_opaque": 2.0})
 
     @field_validator("count")
     @classmethod
@@ -474,8 +481,6 @@ def _material_keys(recipe: Recipe) -> list[tuple[str, str]]:
     keys = [(f"objects.materials.{k}", k) for k in recipe.objects.materials]
     if recipe.layout == "shelf":
         shelf = recipe.shelf
-        keys += [(f"shelf.bins.fabric_materials.{k}", k) for k in shelf.bins.fabric_materials]
-        keys += [(f"shelf.bins.hard_materials.{k}", k) for k in shelf.bins.hard_materials]
         keys += [(f"shelf.bands.materials.{k}", k) for k in shelf.bands.materials]
     if recipe.layout == "tabletop":
         top = recipe.tabletop

@@ -26,6 +26,7 @@ import numpy as np
 from datagen.assets import Catalog, Part
 from datagen.assets.storage import read_entry
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE, diffuse
+from datagen.materials.pod_looks import pod_forms
 from datagen.recipe.families import COLOUR_KEY, DIELECTRICS, EXT_IOR, FamilyCfg, VariantCfg, values_of
 from datagen.recipe.models import Recipe
 from datagen.render.materials import to_mitsuba
@@ -112,7 +113,7 @@ def variant_forms(family: FamilyCfg, name: str, cfg: VariantCfg, looks: tuple[Lo
 
 
 def _builtin_forms(looks: tuple[Look, ...]) -> Iterator[tuple[MaterialSpec, Look]]:
-    """Looks no family draws: plain colours (floors, totes, frames), the "asset" family, fixed-class parts."""
+    """Looks no family draws: plain colours (floors, totes), the "asset" family, fixed-class parts, pods."""
     yield diffuse(GREY), Look()
     for bsdf_type, key in (("diffuse", "reflectance"), ("roughplastic", "diffuse_reflectance")):
         extra = {"alpha": 0.1, "int_ior": 1.49} if bsdf_type == "roughplastic" else {}
@@ -122,6 +123,8 @@ def _builtin_forms(looks: tuple[Look, ...]) -> Iterator[tuple[MaterialSpec, Look
                 yield material, look
     for material_class, bsdf in CLASS_PRESETS.items():
         yield MaterialSpec(family=ASSET, material_class=material_class, bsdf=dict(bsdf)), Look()
+    for material in pod_forms():      # shelf bins, frames and labels (materials/pod_looks.py)
+        yield material, Look()
 
 
 def forms(recipe: Recipe, catalog: Catalog) -> list[dict]:

@@ -14,6 +14,7 @@ import numpy as np
 from datagen.assets import Part
 from datagen.materials import spectra
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE
+from datagen.materials.pod_textures import POD_TEXTURE_KINDS, pod_texture
 from datagen.materials.textures import height_map, normal_map, srgb_to_linear, texture_image
 from datagen.render.bsdfs import plugin_name
 from datagen.render.emitters import is_spectral
@@ -40,6 +41,8 @@ def _bitmap(pixels: np.ndarray, raw: bool) -> dict:
 
 def texture_dict(texture: TextureSpec) -> dict:
     # float pixels are linear already; raw=False lets spectral variants upsample them to reflectance spectra
+    if texture.kind in POD_TEXTURE_KINDS:   # bins and labels: drawn for metric uv, no tiling (pod_textures.py)
+        return _bitmap(pod_texture(texture.kind, texture.params, texture.seed, texture.resolution), raw=False)
     return _bitmap(texture_image(texture.kind, texture.params, texture.seed, texture.resolution, texture.uv_scale),
                    raw=False)
 
@@ -97,8 +100,10 @@ def _bsdf_dict(material: MaterialSpec, part: Part | None, texture: Path | None) 
         elif key in bsdf and isinstance(bsdf[key], (list, tuple)):
             bsdf[key] = {"type": "rgb", "value": list(bsdf[key])}
     if material.haze:
+        # a film's rough-dielectric lobe, or a glossy plastic's rougher coating (elastic bands: glossy + rough)
         rough = {k: v for k, v in bsdf.items() if k != "type"}
-        rough.update(type="roughdielectric", distribution="ggx", alpha=material.haze_alpha)
+        rough_type = "roughplastic" if bsdf["type"] == "roughplastic" else "roughdielectric"
+        rough.update(type=rough_type, distribution="ggx", alpha=material.haze_alpha)
         bsdf = {"type": "blendbsdf", "weight": material.haze, "bsdf_0": bsdf, "bsdf_1": rough}
     if material.bump is not None:
         bsdf = bump_dict(material.bump, bsdf)
