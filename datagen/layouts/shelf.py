@@ -130,19 +130,18 @@ def procedural_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generat
     return [shelf, frame_obj, *labels], cells
 
 
-def _board_under(model, vertices: np.ndarray, lo: np.ndarray, hi: np.ndarray, x: float, width: float
-                 ) -> tuple[float, float, float]:
+def _board_under(model, vertices: np.ndarray, lo: np.ndarray, x: float, width: float) -> tuple[float, float, float]:
     """(front y, z bottom, z top) of the board a model compartment stands on, at its front: the collision box
-    whose top meets the compartment's floor, and in front of it the rendered mesh near the label's place (the
-    pod's rendered boards reach past their boxes)."""
+    whose top meets the compartment's floor, and in front of it any rendered mesh near the label's place (the
+    pod's rendered boards reach past their boxes in places)."""
     under = [b for b in model.boxes if abs(b.centre[2] + b.half[2] - lo[2]) < 0.004
-             and b.centre[0] - b.half[0] <= x <= b.centre[0] + b.half[0] and b.centre[1] - b.half[1] <= lo[1] + 0.02]
+             and b.centre[0] - b.half[0] <= x <= b.centre[0] + b.half[0]]
     if not under:
         return float(lo[1]), float(lo[2] - 0.02), float(lo[2])
     z_lo = max(b.centre[2] - b.half[2] for b in under)
     front = min(b.centre[1] - b.half[1] for b in under)
-    near = (np.abs(vertices[:, 0] - x) < width) & (vertices[:, 2] > z_lo - 0.01) & (vertices[:, 2] < lo[2] + 0.01) \
-        & (vertices[:, 1] < lo[1] + 0.05)
+    near = (np.abs(vertices[:, 0] - x) < width) & (vertices[:, 2] > z_lo - 0.005) & (vertices[:, 2] < lo[2] + 0.005) \
+        & (vertices[:, 1] < front + 0.02)
     if near.any():
         front = min(front, float(vertices[near, 1].min()))
     return float(front), float(z_lo), float(lo[2])
@@ -167,7 +166,7 @@ def model_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, m
     for c in shelf_cells(model, "-y"):
         clo, chi = np.asarray(c.lo), np.asarray(c.hi)
         x, width = float(clo[0] + chi[0]) / 2, float(cfg.label_width.sample(layout))
-        front, z_lo, z_hi = _board_under(model, vertices, clo, chi, x, width)
+        front, z_lo, z_hi = _board_under(model, vertices, clo, x, width)
         label = bin_label(first_id + 1 + len(cells), semantic, x, front + offset[1], z_lo, z_hi, width, _child(mats))
         objects.append(label)
         cells.append(Cell(clo + offset, chi + offset, first_id, min(front + offset[1], float(clo[1] + offset[1]))

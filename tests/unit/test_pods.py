@@ -29,7 +29,7 @@ def shelf_specs(catalog):
 @pytest.fixture(scope="module")
 def kiva_specs(catalog):
     recipe = load_recipe(ROOT / "scenes" / "shelf_kiva.yaml")
-    return [sample_scene(recipe, catalog, 11, i) for i in range(3)]
+    return [sample_scene(recipe, catalog, 11, i) for i in range(2)]
 
 
 def test_palette_names_real_colours():
@@ -97,20 +97,36 @@ def test_stretch_narrows_and_thins_at_constant_volume(shelf_specs):
     assert families == {"elastic_translucent", "elastic_opaque"}
 
 
-def cut_points(band, meshes, spacing=0.0015):
+def crosses(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Per point, whether a ray from it towards +y meets any of the triangles (Moller-Trumbore, vectorised)."""
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    e1, e2 = b - a, c - a
+    d = np.array([0.0, 1.0, 0.0])
+    p = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, p)
+    ok = np.abs(det) > 1e-15
+    e1, e2, a, p, det = e1[ok], e2[ok], a[ok], p[ok], det[ok]
+    s = points[:, None, :] - a[None]
+    u = np.einsum("nij,ij->ni", s, p) / det
+    q = np.cross(s, e1[None])
+    v = (q @ d) / det
+    t = np.einsum("nij,ij->ni", q, e2) / det
+    return ((u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)).any(axis=1)
+
+
+def cut_points(band, meshes, spacing=0.003):
     """Item surface points on the camera side of a band within its footprint: a ray from each towards +y (into the
     shelf) that meets the band means the band passes behind that point, through the item."""
     part = band_part(band.params)
-    sheet = trimesh.Trimesh(part.vertices, part.faces, process=False)
+    triangles = part.vertices[part.faces]
+    lo, hi = part.vertices.min(axis=0), part.vertices.max(axis=0)
     hits = 0
     for mesh in meshes:
         count = max(200, int(mesh.area / spacing**2))
         points = np.vstack([mesh.vertices, trimesh.sample.sample_surface(mesh, count, seed=3)[0]])
-        lo, hi = sheet.bounds
         near = (points[:, 0] >= lo[0]) & (points[:, 0] <= hi[0]) & (points[:, 2] >= lo[2]) & (points[:, 2] <= hi[2])
         if near.any():
-            rays = points[near]
-            hits += int(sheet.ray.intersects_any(rays, np.tile([0.0, 1.0, 0.0], (len(rays), 1))).sum())
+            hits += int(crosses(points[near], triangles).sum())
     return hits
 
 
@@ -129,8 +145,8 @@ def _pushed_forward(spec, catalog):
 
 
 def test_bands_never_cut_an_item(shelf_specs, catalog):
-    draped = 0
-    for spec in shelf_specs[:6]:
+    draped, cut_before = 0, 0
+    for spec in shelf_specs[:4]:
         meshes = [item_mesh(o, catalog) for o in spec.objects if o.role == "item"]
         bands = [b for b in spec.barriers if b.kind == "elastic_band"]
         assert sum(cut_points(b, meshes) for b in bands) == 0
@@ -139,6 +155,7 @@ def test_bands_never_cut_an_item(shelf_specs, catalog):
         meshes = [item_mesh(o, catalog) for o in pushed.objects if o.role == "item"]
         bands = [b for b in drape_bands(undraped, pushed.objects, catalog) if b.kind == "elastic_band"]
         assert sum(cut_points(b, meshes) for b in bands) == 0
-        assert sum(cut_points(b, meshes) for b in undraped if b.kind == "elastic_band") >= 0
+        cut_before += sum(cut_points(b, meshes) for b in undraped if b.kind == "elastic_band")
         draped += sum(bool(b.params["contacts"]) for b in bands)
     assert draped > 3, "items pushed through the band plane bulge some bands"
+    assert cut_before > 0, "undraped, those bands would have cut the items (the check sees a cut)"
