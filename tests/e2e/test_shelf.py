@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
+from datagen.geometry.barriers import band_part
 from datagen.geometry.cameras import backproject, intrinsics, look_at, sample_depth, stereo_right
 from datagen.layouts.crops import opening_corners, project
 from datagen.layouts.scene import sample_scene
@@ -56,12 +57,13 @@ def test_bands_are_ignored_by_depth_and_seen_by_depth_first(shelf_sample):
         assert np.array_equal(gt.depth[~inside], gt.depth_first[~inside])
         behind = inside & (gt.depth > 0)
         assert behind.any() and (gt.depth[behind] > gt.depth_first[behind]).all()
-        # depth_first on the mask lies on the bands: in front of the openings by front_gap .. front_gap + bow
+        # depth_first on the mask lies on the bands, in front of the openings
         points, v, u = backproject(np.where(inside, gt.depth_first, 0), np.asarray(view.camera.K),
                                    np.asarray(view.camera.world_to_camera))
         bands = spec.barriers
-        y0 = min(b.params["start"][1] - b.params["bow"] for b in bands) - max(b.params["width"] for b in bands)
-        y1 = max(b.params["start"][1] for b in bands) + max(b.params["width"] for b in bands)
+        sheets = [band_part(b.params).vertices for b in bands]      # bowed, and draped over any item they touch
+        y0 = min(v[:, 1].min() for v in sheets) - 1e-4
+        y1 = max(v[:, 1].max() for v in sheets) + 1e-4
         assert (points[:, 1] >= y0).all() and (points[:, 1] <= y1).all()
         assert (points[:, 1] < 0).all(), "bands hang in front of the shelf face (y = 0)"
         # the band surface is never labelled: ids describe the surface behind it
@@ -194,10 +196,12 @@ def test_written_shelf_scene_has_pairs_crops_and_passes_gtcheck(backend, catalog
 
 
 def test_bad_shelf_keys_name_the_key():
-    with pytest.raises(RecipeError, match=r"shelf\.bands\.width"):
-        shelf_recipe(bands={"width": -0.01})
-    with pytest.raises(RecipeError, match=r"shelf\.bins\.hard_materials\.glitter"):
-        shelf_recipe(bins={"hard_materials": {"glitter": 1}})
+    with pytest.raises(RecipeError, match=r"shelf\.bands\.relaxed_width"):
+        shelf_recipe(bands={"relaxed_width": -0.01})
+    with pytest.raises(RecipeError, match=r"shelf\.bands\.materials\.glitter"):
+        shelf_recipe(bands={"materials": {"glitter": 1}})
+    with pytest.raises(RecipeError, match=r"shelf\.bins\.frame_kinds"):
+        shelf_recipe(bins={"frame_kinds": {"gold": 1}})
     data = yaml.safe_load((ROOT / "scenes" / "shelf.yaml").read_text())
     data["shelf"]["model"] = "no/such/shelf.sdf"
     path = ROOT / ".cache" / "bad-shelf.yaml"
