@@ -1,4 +1,5 @@
-# Woven fabric (the walls of fabric shelf bins): Lambertian, always a fine procedural weave of noise, stripes or
+# Woven fabric for any recipe that names it (the shelf's own bins take the pod palette's woven look instead,
+# datagen/materials/pod_looks.py): Lambertian, always a fine procedural weave of noise, stripes or
 # checks at 8-24 tiles per metre, with a bump. Its texture is what stereo matchers lock onto on real pods.
 name: fabric
 material_class: diffuse

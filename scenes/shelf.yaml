@@ -20,10 +20,14 @@ shelf:
     width: {uniform: [0.22, 0.34]}
     height: {uniform: [0.17, 0.25]}
     depth: {uniform: [0.24, 0.34]}
+    kinds: {fabric: 3, hard: 1}       # pods are mostly fabric bins; colours from materials/pod_palette.py
+    frame_kinds: {metal: 1, painted: 2}
   fill: {uniform: [0.2, 1.2]}         # summed item footprints / compartment floor
   empty_probability: 0.1
   bands:
     count: {choice: [0, 1, 2, 2, 3]}
+    stretch: {uniform: [1.2, 2.2]}     # stretched / relaxed length; width and thickness shrink by 1/sqrt
+    materials: {elastic_translucent: 3, elastic_opaque: 2}
   view:
     distance: {uniform: [0.75, 1.0]}
 floor:

@@ -1,6 +1,6 @@
 # The shelf recipe on the real Amazon Kiva pod (kiva_shelf from the pybullet wheel's own data): its boards
 # and dividers collide as the SDF's 21 boxes, its mesh renders, and its 14 front compartments (found from the
-# boards, datagen/sdf_model.py) are filled and banded like the procedural bins.
+# boards, datagen/sdf_model.py) are filled, labelled and banded like the procedural bins.
 name: shelf_kiva
 layout: shelf
 render:
@@ -12,6 +12,10 @@ camera:
   stereo: {baseline: {uniform: [0.06, 0.1]}}
 shelf:
   model: pybullet_data:kiva_shelf/model.sdf
+  bins:
+    kinds: {fabric: 1, hard: 1}       # the pod's mesh in a palette colour, woven or laminate; a label per board
+  bands:
+    materials: {elastic_translucent: 3, elastic_opaque: 2}
   fill: {uniform: [0.2, 1.0]}
   view:
     distance: {uniform: [0.8, 1.1]}

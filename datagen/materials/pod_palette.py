@@ -4,8 +4,8 @@ Mobile-robot pods (the Amazon/Kiva kind) hold fabric bins in a few muted colours
 blue and black), one colour per pod; hard shelving is grey, blue or black laminate or painted steel; frames are
 bare (galvanised) steel or powder-coated steel. Which shades: chosen by eye from published photographs of such
 pods and of warehouse racking. The numbers: the sRGB renderings of the named RAL Classic cards as listed in
-Wikipedia's "List of RAL colours" (approximations of physical paint cards made for screens, not measurements of
-any pod). Fabric fades, so bins draw their colour from the card and then a little towards grey (`FADE`).
+Wikipedia's "List of RAL colours" (the same numbers as other published RAL-to-sRGB tables, e.g. RAL 5014 #606E8C,
+RAL 5010 #0E294B; approximations of physical paint cards made for screens, not measurements of any pod). Fabric fades, so bins draw their colour from the card and then a little towards grey (`FADE`).
 """
 from __future__ import annotations
 
