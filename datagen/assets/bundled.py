@@ -13,7 +13,8 @@ from pathlib import Path
 from datagen.assets.catalog_item import PRIMITIVES, CatalogItem
 from datagen.assets.entry import ImportOptions
 from datagen.assets.errors import AssetError
-from datagen.assets.generators.items import DEFAULT_ITEMS, GENERATORS, VERSION, generate
+from datagen.assets.generators.products import product_params
+from datagen.assets.generators.registry import CONVEX_KINDS, DEFAULT_ITEMS, GENERATORS, VERSION, generate
 from datagen.assets.importer import import_file, import_source
 from datagen.assets.storage import cache_dir
 
@@ -29,7 +30,7 @@ def _pybullet_file(rel: str) -> Path:
 
 def _options(asset_id: str, e: dict, where: str, **defaults) -> ImportOptions:
     known = {"category", "size", "up", "tags", "material_class", "collision", "collision_quality", "density"}
-    unknown = set(e) - known - {"source", "path", "primitive", "kind", "params", "item"}
+    unknown = set(e) - known - {"source", "path", "primitive", "kind", "params", "item", "products"}
     if unknown:
         raise AssetError(f"{where}: assets.{asset_id}: unknown key(s) {sorted(unknown)}; known: {sorted(known)}")
     fields = {k: e[k] for k in ("category", "up", "material_class", "collision", "collision_quality", "density") if k in e}
@@ -46,8 +47,15 @@ def _build_pybullet(asset_id: str, rel: str, options: ImportOptions) -> None:
     import_file(path, options, cache_dir() / "bundled", asset_id=asset_id)
 
 
-def _build_generated(asset_id: str, kind: str, params: dict, options: ImportOptions) -> None:
-    seed = int(hashlib.sha256(asset_id.encode()).hexdigest()[:8], 16)   # stable per id, independent of order
+def _seed(asset_id: str) -> int:
+    return int(hashlib.sha256(asset_id.encode()).hexdigest()[:8], 16)   # stable per id, independent of order
+
+
+def _build_generated(asset_id: str, kind: str, params: dict | None, options: ImportOptions) -> None:
+    """Import one generated item; params None: a product of a product line, its sizes drawn from its seed."""
+    seed = _seed(asset_id)
+    if params is None:
+        params = product_params(kind, seed)
     description = json.dumps([kind, params, seed, VERSION], sort_keys=True)
     sha = hashlib.sha256(description.encode()).hexdigest()
 
@@ -82,6 +90,8 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
             build = _once(functools.partial(_build_pybullet, asset_id, e["path"], opts))
             items[asset_id] = CatalogItem(asset_id, e["category"], tags, "bundled", folder=folder / asset_id,
                                           materialise=build)
+        elif source == "generated" and "products" in e:
+            items.update(_product_line(asset_id, e, str(where), tags, folder))
         elif source == "generated":
             if "item" in e:
                 if e["item"] not in DEFAULT_ITEMS:
@@ -100,3 +110,25 @@ def bundled_items(data: dict, where: Path) -> dict[str, CatalogItem]:
                              f"got {source!r}")
     return items
 
+
+def _product_line(line_id: str, e: dict, where: str, tags: tuple[str, ...], folder: Path) -> dict[str, CatalogItem]:
+    """`products: N` products of one generator kind, ids LINE_00..: each its own sizes (from the retail size
+    table, datagen/assets/generators/products.py) and print, both from a seed derived from its id."""
+    kind, count = e.get("kind"), e["products"]
+    if kind not in GENERATORS:
+        raise AssetError(f"{where}: assets.{line_id}.kind: expected one of {sorted(GENERATORS)}")
+    if not isinstance(count, int) or isinstance(count, bool) or not 1 <= count <= 1000:
+        raise AssetError(f"{where}: assets.{line_id}.products: expected a whole number 1-1000, got {count!r}")
+    if "params" in e or "item" in e:
+        raise AssetError(f"{where}: assets.{line_id}: a product line draws its own params; drop params/item")
+    collision = "hull" if kind in CONVEX_KINDS else "coacd"
+    opts = _options(line_id, {"collision": collision, **e}, where, license=GENERATED_LICENSE, units="m",
+                    collision_quality="fast")
+    opts = opts.model_copy(update={"tags": opts.tags + ("product",)})
+    items = {}
+    for k in range(count):
+        asset_id = f"{line_id}_{k:02d}"
+        build = _once(functools.partial(_build_generated, asset_id, kind, None, opts))
+        items[asset_id] = CatalogItem(asset_id, e["category"], tags + ("product",), "bundled",
+                                      folder=folder / asset_id, materialise=build)
+    return items

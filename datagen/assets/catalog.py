@@ -1,5 +1,6 @@
 """The catalog: bundled defaults (assets/catalog.yaml, generated on first use into the cache) plus the user's
-asset library. Recipes pick assets by id, 'category:NAME', 'tag:NAME' or '*'."""
+asset library. Recipes pick assets by id, 'category:NAME', 'tag:NAME', 'origin:NAME' or '*' (every entry not tagged `by_name`:
+the products, bundled and scanned; pybullet's blobs and the analytic shapes are picked by name)."""
 from __future__ import annotations
 
 import logging
@@ -19,6 +20,9 @@ log = logging.getLogger("datagen.assets")
 BUNDLED_CATALOG = Path(__file__).resolve().parent.parent.parent / "assets" / "catalog.yaml"
 SCENERY_CLASSES = ("background", "floor", "tote", "light", "shelf", "elastic_band", "table", "soft_packaging",
                    "hard_packaging")   # semantic ids 0..8; asset categories follow
+BY_NAME = "by_name"      # tag of entries "*" leaves out
+
+
 @dataclass(frozen=True)
 class Catalog:
     entries: dict[str, CatalogItem]
@@ -29,7 +33,7 @@ class Catalog:
         ids: list[str] = []
         for k, name in enumerate(pool):
             if name == "*":
-                found = list(self.entries)
+                found = [a for a, e in self.entries.items() if BY_NAME not in e.tags]
             elif name.startswith("category:"):
                 found = [a for a, e in self.entries.items() if e.category == name.split(":", 1)[1]]
             elif name.startswith("tag:"):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from datagen.assets.generators.items import DEFAULT_CATEGORIES, DEFAULT_ITEMS, GENERATORS, PARAMETERS, generate
+from datagen.assets.generators.registry import DEFAULT_CATEGORIES, DEFAULT_ITEMS, GENERATORS, PARAMETERS, generate
 from datagen.assets.generators.labels import TEXTURE_SIZE
 
 SEED = 7
@@ -52,7 +52,8 @@ def union(item) -> trimesh.Trimesh:
 
 
 def test_registry_is_consistent():
-    assert set(GENERATORS) == set(PARAMETERS) == {"carton", "can", "bottle", "pouch", "blister", "tube"}
+    assert set(GENERATORS) == set(PARAMETERS) == {"carton", "can", "bottle", "pouch", "blister", "tube", "jar", "book",
+                                                  "folded", "polybag"}
     assert set(DEFAULT_CATEGORIES) == set(DEFAULT_ITEMS) and len(DEFAULT_ITEMS) >= 12
     for item_id, (kind, params) in DEFAULT_ITEMS.items():
         assert DEFAULT_CATEGORIES[item_id] == kind

@@ -1,4 +1,5 @@
-"""Procedural warehouse items (cartons, cans, bottles, pouches, blister cards, tubes) as textured Parts.
+"""Procedural warehouse items (cartons, cans, bottles, pouches, blister cards, tubes) as textured Parts; more
+kinds in goods.py, the registry of kinds and parameters in registry.py.
 
 Every generator is a pure function of its parameters and seed: geometry comes from the parameters, the printed
 label texture from `numpy.random.default_rng(seed)`; nothing touches global random state. Meshes are metres, z up,
@@ -7,13 +8,10 @@ so merging them by position gives a watertight surface. UVs follow the OBJ conve
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from types import MappingProxyType
-from typing import Any, Callable, Mapping
-
 import numpy as np
 
-from datagen.assets.generators.labels import _GROUNDS, TEXTURE_SIZE, _palette, _Panel, _split_wrap, _srgb, _texture
+from datagen.assets.generators.base import GeneratedItem, GeneratorParams
+from datagen.assets.generators.labels import _GROUNDS, _palette, _Panel, _split_wrap, _srgb, _texture
 from datagen.assets.generators.meshes import (
     _angles,
     _arc,
@@ -25,49 +23,9 @@ from datagen.assets.generators.meshes import (
     _Piece,
     _ring_piece,
 )
-from datagen.assets.parts import Part
 
-VERSION = "1"          # bump when any generator's output changes, so cached imports are rebuilt
+VERSION = "2"          # bump when any generator's output changes, so cached imports are rebuilt
 BLISTER_BUBBLE_CLASS = 5   # material class "hard plastic" (datagen.materials)
-
-Number = float | tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class GeneratedItem:
-    """What a generator makes: its Parts (one material each), centred on their joint bounding box."""
-
-    parts: tuple[Part, ...]
-    convex: bool          # the union is (nearly) convex: its convex hull is a faithful collider
-    description: str
-
-    @property
-    def triangles(self) -> int:
-        return sum(p.triangles for p in self.parts)
-
-    @property
-    def bounds(self) -> np.ndarray:
-        """(2, 3) min / max corner of the union of the parts."""
-        v = np.concatenate([p.vertices for p in self.parts])
-        return np.stack([v.min(axis=0), v.max(axis=0)])
-
-
-@dataclass(frozen=True)
-class GeneratorParams:
-    """Validated parameters of one generator call (defaults filled in) and the seed for its texture."""
-
-    kind: str
-    values: Mapping[str, Number]
-    seed: int
-
-    def __getitem__(self, name: str) -> Any:
-        return self.values[name]
-
-    def error(self, name: str, why: str) -> ValueError:
-        return ValueError(f"generator {self.kind!r}: parameter {name!r} {why}")
-
-    def rng(self) -> np.random.Generator:
-        return np.random.default_rng(self.seed)
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -157,7 +115,7 @@ def _panel_rect(lo, hi) -> tuple[float, float, float, float]:
     return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
 
 
-_CARTON_ROLES = {"front": "front", "back": "back", "left": "side", "right": "side", "top": "end",
+_CARTON_ROLES = {"front": "front", "back": "back", "left": "glued_side", "right": "side", "top": "flap_end",
                  "bottom": "barcode_end"}
 
 
@@ -354,10 +312,22 @@ def _close_stack(rings: np.ndarray, uv: np.ndarray, breaks: list[int], folded: l
 _FILM_SEAL = 0.0006            # two layers of film welded together (m)
 
 
-def pouch(p: GeneratorParams) -> GeneratedItem:
-    width, height, thick = p["width"], p["height"], p["thickness"]
-    if thick > 0.6 * width:
-        raise p.error("thickness", f"must be at most 0.6 * width for a pillow pouch, got {thick:g}")
+def _wrinkle(rings: np.ndarray, envelope: np.ndarray, amplitude: float, phase: float) -> np.ndarray:
+    """Film creases: the thickness (y) of each ring scaled by 1 + amplitude * a sum of waves around and along the
+    bag, faded out by `envelope` (0 at the seals). Waves around use whole turns, so the UV seam closes; factors stay
+    positive, so each ring stays star-shaped and the surface cannot fold through itself."""
+    k, m = rings.shape[:2]
+    theta = np.linspace(0.0, 2 * np.pi, m)
+    t = np.linspace(0.0, 1.0, k)[:, None]
+    waves = (0.5 * np.sin(3 * theta + 7.0 * t * np.pi + phase) + 0.3 * np.sin(5 * theta - 11.0 * t * np.pi + 2 * phase)
+             + 0.2 * np.sin(2 * theta + 17.0 * t * np.pi + 3 * phase))
+    out = rings.copy()
+    out[..., 1] *= 1.0 + amplitude * envelope[:, None] * waves
+    return out
+
+
+def _pillow(width: float, height: float, thick: float, wrinkle: float = 0.0, phase: float = 0.0):
+    """A pillow bag sealed at both ends: its pieces and the seal length."""
     segments = 48
     seal = min(0.012, 0.06 * height)
     pitch = 0.0024
@@ -379,16 +349,30 @@ def pouch(p: GeneratorParams) -> GeneratedItem:
     b = np.concatenate([crimp[::-1], b_body[1:-1], crimp])
     pinch = np.full_like(z, 0.5)
     rings = _lens_rings(a, b, pinch, z, segments)
+    if wrinkle > 0:
+        envelope = np.concatenate([np.zeros(n_seal), puff[1:-1], np.zeros(n_seal)])
+        rings = _wrinkle(rings, envelope, wrinkle, phase)
     pieces = _close_stack(rings, _stack_uv(z, segments), breaks=[n_seal - 1, len(z) - n_seal],
                           folded=[True, True, True])
+    return pieces, seal
 
+
+def _pillow_panels(width: float, height: float, seal: float, back_role: str = "back") -> list[_Panel]:
+    s = seal / height
+    back, front = _split_wrap((0.0, 0.0, 1.0, 1.0), (2 * width, height), (s, 1 - s))
+    return [_Panel(back.rect, back.size, back_role), front,
+            _Panel((0.0, 0.0, 1.0, s), (2 * width, seal), "seal"),
+            _Panel((0.0, 1 - s, 1.0, 1.0), (2 * width, seal), "seal")]
+
+
+def pouch(p: GeneratorParams) -> GeneratedItem:
+    width, height, thick = p["width"], p["height"], p["thickness"]
+    if thick > 0.6 * width:
+        raise p.error("thickness", f"must be at most 0.6 * width for a pillow pouch, got {thick:g}")
+    pieces, seal = _pillow(width, height, thick)
     rng = p.rng()
     pal = _palette(rng)
-    s = seal / height
-    panels = [*_split_wrap((0.0, 0.0, 1.0, 1.0), (2 * width, height), (s, 1 - s)),
-              _Panel((0.0, 0.0, 1.0, s), (2 * width, seal), "seal"),
-              _Panel((0.0, 1 - s, 1.0, 1.0), (2 * width, seal), "seal")]
-    part = _part("pouch", pieces, _texture(rng, (pal, panels)), _srgb(pal.ground))
+    part = _part("pouch", pieces, _texture(rng, (pal, _pillow_panels(width, height, seal))), _srgb(pal.ground))
     return GeneratedItem(_centre([part]), convex=False,
                          description=f"pillow pouch {width * 1e3:.0f} x {height * 1e3:.0f} mm, "
                                      f"{thick * 1e3:.0f} mm thick")
@@ -448,12 +432,12 @@ def tube(p: GeneratorParams) -> GeneratedItem:
 
 
 def _ribbed_cap(name: str, profile, bottom_end: int, top_start: int, cap_r: float, segments: int,
-                sharp: tuple[int, ...], rng) -> Part:
+                sharp: tuple[int, ...], rng, colours: np.ndarray = _CAP_COLOURS) -> Part:
     """A screw cap from its lathe profile: ribbed side, plain lids, its own cap colour."""
     side = float(np.linalg.norm(np.diff(profile[bottom_end:top_start + 1], axis=0), axis=1).sum())
     layout = _lathe_layout(cap_r, side, cap_r)
     pieces = _lathe_part_pieces(profile, bottom_end, top_start, layout, segments, sharp=sharp)
-    pal = _palette(rng, _CAP_COLOURS)
+    pal = _palette(rng, colours)
     tex = _texture(rng, (pal, [_Panel(layout.side, layout.side_size, "ribs"),
                                _Panel(layout.bottom, layout.lid_size, "plain"),
                                _Panel(layout.top, layout.lid_size, "plain")]))
@@ -528,89 +512,3 @@ def blister(p: GeneratorParams) -> GeneratedItem:
     return GeneratedItem(_centre([card, bubble]), convex=False,
                          description=f"blister card {cw * 1e3:.0f} x {ch * 1e3:.0f} mm, bubble "
                                      f"{bw * 1e3:.0f} x {bh * 1e3:.0f} x {bd * 1e3:.0f} mm")
-
-
-# ----------------------------------------------------------------------------------------------------------------
-# registry
-
-GENERATORS: dict[str, Callable[[GeneratorParams], GeneratedItem]] = {
-    "carton": carton, "can": can, "bottle": bottle, "pouch": pouch, "blister": blister, "tube": tube,
-}
-
-# every parameter of each kind with its default; a tuple default means a vector of that length
-PARAMETERS: Mapping[str, Mapping[str, Number]] = MappingProxyType({
-    "carton": {"size": (0.2, 0.15, 0.1), "bevel": 0.002},
-    "can": {"radius": 0.033, "height": 0.122, "rim_radius": 0.004},
-    "bottle": {"radius": 0.0325, "height": 0.205, "neck_radius": 0.0135, "neck_height": 0.02, "cap_height": 0.012},
-    "pouch": {"width": 0.22, "height": 0.3, "thickness": 0.07},
-    "blister": {"card_width": 0.12, "card_height": 0.2, "card_thickness": 0.0008, "bubble_width": 0.07,
-                "bubble_height": 0.11, "bubble_depth": 0.025},
-    "tube": {"radius": 0.0175, "length": 0.19},
-})
-
-DEFAULT_ITEMS: dict[str, tuple[str, dict[str, Number]]] = {
-    "carton_small": ("carton", {"size": (0.12, 0.08, 0.05), "bevel": 0.0015}),
-    "carton_cereal": ("carton", {"size": (0.19, 0.07, 0.27), "bevel": 0.002}),
-    "carton_flat": ("carton", {"size": (0.2, 0.14, 0.03), "bevel": 0.0015}),
-    "can_soda": ("can", {"radius": 0.033, "height": 0.122, "rim_radius": 0.004}),
-    "can_food": ("can", {"radius": 0.0365, "height": 0.11, "rim_radius": 0.003}),
-    "can_tall": ("can", {"radius": 0.033, "height": 0.168, "rim_radius": 0.004}),
-    "bottle_water": ("bottle", {"radius": 0.0325, "height": 0.205, "neck_radius": 0.0135, "neck_height": 0.022,
-                                "cap_height": 0.012}),
-    "bottle_detergent": ("bottle", {"radius": 0.045, "height": 0.26, "neck_radius": 0.017, "neck_height": 0.03,
-                                    "cap_height": 0.03}),
-    "pouch_snack": ("pouch", {"width": 0.22, "height": 0.3, "thickness": 0.07}),
-    "pouch_small": ("pouch", {"width": 0.13, "height": 0.18, "thickness": 0.035}),
-    "blister_card": ("blister", {"card_width": 0.12, "card_height": 0.2, "card_thickness": 0.0008,
-                                 "bubble_width": 0.07, "bubble_height": 0.11, "bubble_depth": 0.025}),
-    "tube_toothpaste": ("tube", {"radius": 0.0175, "length": 0.19}),
-}
-
-DEFAULT_CATEGORIES: dict[str, str] = {item: kind for item, (kind, _) in DEFAULT_ITEMS.items()}
-
-
-def _coerce(kind: str, name: str, value: Any, default: Number) -> Number:
-    """One parameter as float (or tuple of floats shaped like its default), finite and positive."""
-    shape = (len(default),) if isinstance(default, tuple) else ()
-    bad = ValueError(f"generator {kind!r}: parameter {name!r} must be "
-                     f"{f'{shape[0]} positive numbers' if shape else 'a positive number'} (metres), got {value!r}")
-    if isinstance(value, (str, bytes, bool)):
-        raise bad
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise bad from None
-    if arr.shape != shape or not np.all(np.isfinite(arr)) or not np.all(arr > 0):
-        raise bad
-    return tuple(float(x) for x in arr) if shape else float(arr)
-
-
-def make_params(kind: str, params: Mapping[str, Any] | None, seed: int) -> GeneratorParams:
-    """Validate a kind's parameters against its defaults; ValueError names the unknown kind or parameter."""
-    if kind not in GENERATORS:
-        raise ValueError(f"unknown generator kind {kind!r}; known: {', '.join(sorted(GENERATORS))}")
-    defaults = PARAMETERS[kind]
-    params = dict(params or {})
-    unknown = sorted(set(params) - set(defaults))
-    if unknown:
-        raise ValueError(f"generator {kind!r}: unknown parameter {unknown[0]!r}; known: {', '.join(defaults)}")
-    values = {name: _coerce(kind, name, params.get(name, default), default) for name, default in defaults.items()}
-    return GeneratorParams(kind, MappingProxyType(values), int(seed))
-
-
-def generate(kind: str, params: Mapping[str, Any] | None, seed: int) -> GeneratedItem:
-    """Build one item of `kind` (see GENERATORS / PARAMETERS); the same arguments give identical arrays."""
-    p = make_params(kind, params, seed)
-    return GENERATORS[kind](p)
-
-
-def generate_default(item_id: str, seed: int = 0) -> GeneratedItem:
-    """One of DEFAULT_ITEMS by id."""
-    if item_id not in DEFAULT_ITEMS:
-        raise ValueError(f"unknown default item {item_id!r}; known: {', '.join(sorted(DEFAULT_ITEMS))}")
-    kind, params = DEFAULT_ITEMS[item_id]
-    return generate(kind, params, seed)
-
-
-__all__ = ["DEFAULT_CATEGORIES", "DEFAULT_ITEMS", "GENERATORS", "PARAMETERS", "TEXTURE_SIZE", "VERSION",
-           "GeneratedItem", "GeneratorParams", "generate", "generate_default", "make_params"]

@@ -78,10 +78,30 @@ def _luma(c: np.ndarray) -> float:
     return float(np.dot(c, (0.299, 0.587, 0.114)) / 255.0)
 
 
+def _hsv(h: float, s: float, v: float) -> np.ndarray:
+    i, f = int(h * 6) % 6, h * 6 - int(h * 6)
+    p, q, t = v * (1 - s), v * (1 - f * s), v * (1 - (1 - f) * s)
+    rgb = [(v, t, p), (q, v, p), (p, v, t), (p, q, v), (t, p, v), (v, p, q)][i]
+    return np.round(np.array(rgb) * 255).astype(np.uint8)
+
+
+def _random_colours(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Brand colours off any fixed table: any hue, mostly saturated, some pastel or dark."""
+    return np.stack([_hsv(rng.random(), rng.choice([rng.uniform(0.55, 1.0), rng.uniform(0.1, 0.4)]),
+                          rng.choice([rng.uniform(0.6, 1.0), rng.uniform(0.15, 0.4)])) for _ in range(n)])
+
+
 def _palette(rng: np.random.Generator, grounds: np.ndarray = _GROUNDS) -> _Palette:
+    """A ground from `grounds`, or (for the full table, half of the time) a colour of any hue; two accents that
+    stand out from it, from the accent table or drawn freely, so no two products share a palette by rule."""
     ground = grounds[rng.integers(len(grounds))]
+    if grounds is _GROUNDS and rng.random() < 0.5:
+        ground = _random_colours(rng, 1)[0]
+    accents = np.concatenate([_ACCENTS, _random_colours(rng, 6)])
     # accents must stand out from the ground, or bands vanish
-    far = [a for a in _ACCENTS if np.abs(a.astype(int) - ground.astype(int)).sum() > 160]
+    far = [a for a in accents if np.abs(a.astype(int) - ground.astype(int)).sum() > 160]
+    if len(far) < 2:
+        far = [np.array((20, 20, 20), np.uint8), np.array((250, 250, 250), np.uint8)]
     a1, a2 = (far[i] for i in rng.choice(len(far), 2, replace=False))
     ink = np.array((20, 20, 24) if _luma(ground) > 0.55 else (245, 245, 245), np.uint8)
     return _Palette(ground, a1, a2, ink)
@@ -143,9 +163,9 @@ def _brand_block(cv: _Canvas, rng: np.random.Generator, pal: _Palette, x0: float
     _wordmark(cv, rng, (x0 + 0.06 * (x1 - x0), y, x1 - 0.06 * (x1 - x0), y + height), _on(pal.accent), pal.accent)
 
 
-def _paint_front(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+def _front_classic(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Colour bands, a brand block, the 'product photo' below it, small print at the foot."""
     w, h = cv.w, cv.h
-    cv.fill(pal.ground)
     for _ in range(rng.integers(1, 4)):                        # full-width colour bands
         y, bh = rng.uniform(0.0, 0.9) * h, rng.uniform(0.02, 0.12) * h
         cv.rect(0.0, y, w, y + bh, pal.accent2 if rng.random() < 0.5 else pal.accent)
@@ -154,8 +174,61 @@ def _paint_front(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
     cx, cy, r = rng.uniform(0.35, 0.65) * w, rng.uniform(0.3, 0.45) * h, min(0.22 * w, 0.16 * h)
     cv.ellipse(cx, cy, r, r, pal.accent2)                      # the 'product photo'
     cv.ellipse(cx + 0.3 * r, cy + 0.3 * r, 0.35 * r, 0.35 * r, (250, 250, 250))
+
+
+def _front_split(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A colour block over one side, the brand across the other, a badge in a corner."""
+    w, h = cv.w, cv.h
+    k = rng.uniform(0.3, 0.5)
+    left = rng.random() < 0.5
+    cv.rect(0.0 if left else (1 - k) * w, 0.0, k * w if left else w, h, pal.accent)
+    x0, x1 = (k * w, w) if left else (0.0, (1 - k) * w)
+    _wordmark(cv, rng, (x0 + 0.08 * (x1 - x0), 0.55 * h, x1 - 0.08 * (x1 - x0), 0.55 * h + min(0.1 * h, 0.2 * (x1 - x0))),
+              pal.ink, pal.ground)
+    r = min(0.12 * w, 0.1 * h)
+    bx = (k * w / 2) if left else ((1 - k / 2) * w)
+    cv.ellipse(bx, 0.3 * h, r, r, pal.accent2)                  # a round badge ('new', 'x% more')
+    cv.ellipse(bx, 0.3 * h, 0.6 * r, 0.6 * r, _on(pal.accent2))
+
+
+def _front_window(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Full-bleed accent with a large framed panel in the middle (a 'window' on the product) and the brand above."""
+    w, h = cv.w, cv.h
+    cv.fill(pal.accent)
+    m = rng.uniform(0.08, 0.16)
+    cv.rect(m * w, 0.15 * h, (1 - m) * w, 0.65 * h, pal.ground)
+    cv.rect((m + 0.05) * w, 0.2 * h, (0.95 - m) * w, 0.6 * h, pal.accent2)
+    for _ in range(rng.integers(2, 6)):                        # shapes of the 'photo'
+        cv.ellipse(rng.uniform(0.3, 0.7) * w, rng.uniform(0.28, 0.52) * h, rng.uniform(0.04, 0.14) * w,
+                   rng.uniform(0.03, 0.1) * h, _random_colours(rng, 1)[0])
+    _wordmark(cv, rng, (0.1 * w, 0.72 * h, 0.9 * w, 0.72 * h + min(0.12 * h, 0.18 * w)), _on(pal.accent), pal.accent)
+
+
+def _front_stripes(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Diagonal stripes (stepped), the brand on a plain bar, a price-flash rectangle."""
+    w, h = cv.w, cv.h
+    pitch, steps = rng.uniform(0.08, 0.2) * max(w, h), 32
+    for j in range(steps):                                     # rows of sheared stripe pieces
+        y = j * h / steps
+        for k in range(-int(h / pitch) - 1, int(w / pitch) + 1):
+            x = k * pitch + y
+            cv.rect(x, y, x + pitch / 2, y + h / steps, pal.accent)
+    cv.rect(0.0, 0.58 * h, w, 0.78 * h, pal.ground)
+    _wordmark(cv, rng, (0.1 * w, 0.62 * h, 0.9 * w, 0.74 * h), pal.accent2, pal.ground)
+    cv.rect(0.55 * w, 0.2 * h, 0.92 * w, 0.36 * h, pal.accent2)
+    _text(cv, rng, (0.58 * w, 0.23 * h, 0.9 * w, 0.33 * h), 0.035 * h, _on(pal.accent2), max_lines=2)
+
+
+_FRONT_LAYOUTS = (_front_classic, _front_split, _front_window, _front_stripes)
+
+
+def _paint_front(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """One of several layouts (drawn per product), with small print at the foot."""
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    _FRONT_LAYOUTS[int(rng.integers(len(_FRONT_LAYOUTS)))](cv, rng, pal)
     char = float(np.clip(0.02 * h, 0.0015, 0.004))
-    _text(cv, rng, (0.08 * w, 0.04 * h, 0.7 * w, 0.16 * h), char, pal.ink, max_lines=4)
+    _text(cv, rng, (0.08 * w, 0.04 * h, 0.7 * w, 0.12 * h), char, pal.ink, max_lines=3)
 
 
 def _paint_blister_front(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
@@ -250,10 +323,104 @@ def _paint_seal(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
         cv.rect(0.0, i * pitch, cv.w, i * pitch + 0.35 * pitch, dark)
 
 
+def _paint_flap_end(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A carton's tuck end: the end print, with the tuck flap's fold line, its side cuts and a thumb notch."""
+    _paint_end(cv, rng, pal)
+    w, h, crease = cv.w, cv.h, (pal.ground.astype(float) * 0.55).astype(np.uint8)
+    line = max(0.004 * min(w, h), 0.0004)
+    cv.rect(0.0, 0.08 * h, w, 0.08 * h + line, crease)              # fold of the dust flap under the tuck
+    cv.rect(0.02 * w, 0.92 * h, 0.98 * w, 0.92 * h + line, crease)   # the tuck flap's cut along the far edge
+    for x in (0.02 * w, 0.98 * w - line):
+        cv.rect(x, 0.08 * h, x + line, 0.92 * h, crease)
+    cv.ellipse(0.5 * w, 0.95 * h, 0.06 * w, 0.04 * h, crease)        # thumb notch
+
+
+def _paint_glued_side(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A carton side with the manufacturer's glue flap: a seam line near one edge."""
+    _paint_side(cv, rng, pal)
+    seam = (pal.ground.astype(float) * 0.7).astype(np.uint8)
+    cv.rect(0.06 * cv.w, 0.0, 0.06 * cv.w + max(0.004 * cv.w, 0.0004), cv.h, seam)
+
+
+def _paint_cover(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A book's front cover: full-bleed art (blocks and discs), title and author."""
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    for _ in range(rng.integers(2, 7)):
+        c = _random_colours(rng, 1)[0]
+        if rng.random() < 0.5:
+            cv.ellipse(rng.uniform(0, w), rng.uniform(0.2, 0.7) * h, rng.uniform(0.1, 0.4) * w,
+                       rng.uniform(0.1, 0.3) * h, c)
+        else:
+            x, y = rng.uniform(0, w), rng.uniform(0.1, 0.6) * h
+            cv.rect(x, y, x + rng.uniform(0.1, 0.6) * w, y + rng.uniform(0.05, 0.3) * h, c)
+    cv.rect(0.0, 0.72 * h, w, 0.92 * h, pal.accent)
+    _wordmark(cv, rng, (0.08 * w, 0.76 * h, 0.92 * w, 0.88 * h), _on(pal.accent), pal.accent)
+    _wordmark(cv, rng, (0.25 * w, 0.04 * h, 0.75 * w, 0.09 * h), pal.ink, pal.ground)
+
+
+def _paint_spine(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A book's spine: title running along it, publisher's mark at the foot."""
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    cv.rect(0.0, 0.86 * h, w, 0.9 * h, pal.accent)
+    for _ in range(rng.integers(6, 14)):                       # title letters stacked along the spine
+        y = rng.uniform(0.2, 0.82) * h
+        cv.rect(0.25 * w, y, 0.75 * w, y + rng.uniform(0.01, 0.025) * h, pal.ink)
+    cv.ellipse(0.5 * w, 0.08 * h, 0.25 * w, 0.25 * w, pal.accent2)
+
+
+def _paint_pages(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A book's page edges: cream paper with fine lines of the leaves."""
+    cream = np.array((236, 230, 212), np.uint8)
+    cv.fill(cream)
+    dark = (cream.astype(float) * 0.9).astype(np.uint8)
+    across = cv.w < cv.h                                        # leaves run along the longer side
+    n = int((cv.w if across else cv.h) / 0.0009)
+    for i in range(n):
+        t = (i + rng.random()) * 0.0009
+        if across:
+            cv.rect(t, 0.0, t + 0.0002, cv.h, dark)
+        else:
+            cv.rect(0.0, t, cv.w, t + 0.0002, dark)
+
+
+def _paint_fabric(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """Folded cloth: the ground colour with a woven check of faint threads, sometimes stripes, shaded fold lines
+    (the stacked layers of a folded garment or towel) and a small sewn-in label."""
+    w, h = cv.w, cv.h
+    cv.fill(pal.ground)
+    thread = 0.0015
+    light = np.clip(pal.ground.astype(int) + 14, 0, 255).astype(np.uint8)
+    for i in range(int(w / thread)):
+        cv.rect(i * thread, 0.0, i * thread + 0.4 * thread, h, light)
+    if rng.random() < 0.4:                                     # stripes of a towel or shirt
+        pitch = rng.uniform(0.008, 0.03)
+        for i in range(int(h / pitch)):
+            cv.rect(0.0, i * pitch, w, i * pitch + 0.35 * pitch, pal.accent)
+    fold = (pal.ground.astype(float) * 0.6).astype(np.uint8)
+    for _ in range(rng.integers(1, 4)):
+        y = rng.uniform(0.15, 0.85) * h
+        cv.rect(0.0, y, w, y + max(0.004 * h, 0.0006), fold)
+    if rng.random() < 0.5:
+        x, y = rng.uniform(0.1, 0.7) * w, rng.uniform(0.1, 0.7) * h
+        cv.rect(x, y, x + 0.02, y + 0.012, (245, 245, 240))
+        _text(cv, rng, (x + 0.002, y + 0.002, x + 0.018, y + 0.01), 0.002, (30, 30, 30), max_lines=2)
+
+
+def _paint_fin_seam(cv: _Canvas, rng: np.random.Generator, pal: _Palette) -> None:
+    """A poly bag's back: the back print with the long fin seam down the middle."""
+    _paint_back(cv, rng, pal)
+    seam = (pal.ground.astype(float) * 0.7).astype(np.uint8)
+    cv.rect(0.48 * cv.w, 0.0, 0.52 * cv.w, cv.h, seam)
+
+
 _ROLES: dict[str, Callable[[_Canvas, np.random.Generator, _Palette], None]] = {
     "front": _paint_front, "blister_front": _paint_blister_front, "back": _paint_back, "side": _paint_side,
     "end": _paint_end, "barcode_end": _paint_barcode_end, "lid": _paint_lid, "metal": _paint_metal,
-    "plain": _paint_plain, "ribs": _paint_ribs, "seal": _paint_seal,
+    "plain": _paint_plain, "ribs": _paint_ribs, "seal": _paint_seal, "flap_end": _paint_flap_end,
+    "glued_side": _paint_glued_side, "cover": _paint_cover, "spine": _paint_spine, "pages": _paint_pages,
+    "fabric": _paint_fabric, "fin_seam": _paint_fin_seam,
 }
 
 
