@@ -20,8 +20,12 @@ shelf:
     width: {uniform: [0.22, 0.34]}
     height: {uniform: [0.17, 0.25]}
     depth: {uniform: [0.24, 0.34]}
-  fill: {uniform: [0.2, 1.2]}         # summed item footprints / compartment floor
-  empty_probability: 0.1
+  fill: {uniform: [0.5, 1.2]}         # summed item footprints / compartment floor, as in a stocked pod
+  empty_probability: 0.05
+  max_items: 16
+  repeat: {uniform: [0.0, 0.7]}       # chance an item is the same product as the one before it in its bin
+  front_probability: 0.5              # share of bins whose front row reaches the bands (the bands touch it)
+  upright_probability: 0.6            # standing as sold (bottles, books, cartons on end), else lying on a face
   bands:
     count: {choice: [0, 1, 2, 2, 3]}
   view:
@@ -29,9 +33,9 @@ shelf:
 floor:
   color: {uniform: [[0.2, 0.2, 0.2], [0.45, 0.45, 0.45]]}
 objects:
-  pool: ["*"]
-  size: {uniform: [0.07, 0.14]}          # largest extent of the primitives (m); scans keep their size
-  materials: {diffuse: 2, specular: 1, transparent: 1}
+  pool: ["*"]                            # the products (generated product lines and library scans)
+  size: {uniform: [0.07, 0.14]}          # largest extent of primitives, if a pool names them (m)
+  materials: {asset: 6, specular: 1, transparent: 1}   # mostly their own print; some glossy or see-through
 lighting:
   environment: {type: studio, radiance: {uniform: [0.6, 1.2]}, rotation_deg: {uniform: [0, 360]}}
   sphere:

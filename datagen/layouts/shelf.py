@@ -24,7 +24,9 @@ from datagen.spec.models import BarrierSpec, CameraSpec, ContainerSpec, Material
 
 GAP = 0.004                 # m between packed items, and between items and walls, when they are dropped
 REF_THICKNESS = 0.001       # m of band at which a tinted band transmits exactly its sampled tint
-UPRIGHT_TILT_DEG = 12.0     # standing items start tilted by up to this, so some end up leaning
+UPRIGHT_TILT_DEG = 10.0     # standing items start tilted by up to this, so some end up leaning
+YAW_JITTER_DEG = 10.0       # items start turned off the shelf's axes by up to this
+LYING_TILT_DEG = 6.0        # and tipped by up to this, so they settle against each other
 FRAME_GAP = 0.006           # m between the bins and the frame around them
 FRAME_POST = 0.04           # m: posts and top beam
 PLINTH_RECESS = 0.03        # m the plinth stands back from the shelf face
@@ -119,51 +121,105 @@ def model_shelf(recipe: Recipe, catalog: Catalog, mats: np.random.Generator, fir
 
 
 def _rotation(upright: bool, rng: np.random.Generator) -> np.ndarray:
-    if not upright:
-        return quat_to_matrix(random_quaternion(rng))
-    tilt = math.radians(UPRIGHT_TILT_DEG) * rng.uniform(-1, 1)
+    """Standing as made (tilted a little, so some lean on their neighbours), or lying on one of its faces, turned
+    about z and tipped a little: stocked goods rest on a face, not at random angles."""
+    # faces to the front, back or sides, a little off square (boxed stock is shelved square)
+    yaw = float(rng.choice([0.0, 0.5, 1.0, 1.5])) * math.pi + math.radians(YAW_JITTER_DEG) * rng.uniform(-1, 1)
+    if upright:
+        tilt = math.radians(UPRIGHT_TILT_DEG) * rng.uniform(-1, 1)
+        c, s = math.cos(tilt), math.sin(tilt)
+        return rot_z(yaw) @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    face = _FACE_DOWN[int(rng.integers(len(_FACE_DOWN)))]
+    return rot_z(yaw) @ _small_tip(rng) @ face
+
+
+def _small_tip(rng: np.random.Generator) -> np.ndarray:
+    tilt = math.radians(LYING_TILT_DEG) * rng.uniform(-1, 1)
     c, s = math.cos(tilt), math.sin(tilt)
-    return rot_z(rng.uniform(0, 2 * math.pi)) @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+# the six ways a box can lie: which of its axes points up
+_FACE_DOWN = (np.eye(3), np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]), np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]]),
+              np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]]), np.array([[0.0, 0, 1], [0, 1, 0], [-1, 0, 0]]),
+              np.array([[0.0, 0, -1], [0, 1, 0], [1, 0, 0]]))
+
+
+@dataclass
+class _Packer:
+    """Rows of items across the compartment (x), rows from the front backwards (y), layers up (z): each item's
+    rotated bounding box goes where the last one ended, so no two start overlapping."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+    front: float            # y of the first row's front faces
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    row: float = 0.0        # depth of the current row
+    top: float = 0.0        # highest top so far: the next layer's floor
+
+    def __post_init__(self):
+        self.x, self.y, self.z, self.top = self.lo[0] + GAP, self.front, self.lo[2] + GAP, self.lo[2] + GAP
+
+    def place(self, extent: np.ndarray, spacing: float) -> np.ndarray | None:
+        """The centre of a box of `extent` at the next free spot, or None when the compartment is full."""
+        if (extent > self.hi - self.lo - 2 * GAP).any():
+            return None
+        if self.x + extent[0] > self.hi[0] - GAP:                 # the row is full: start one behind it
+            self.x, self.y, self.row = self.lo[0] + GAP, self.y + self.row + GAP, 0.0
+        if self.y + extent[1] > self.hi[1] - GAP:                 # the floor is full: start a layer on top
+            self.x, self.y, self.z, self.row = self.lo[0] + GAP, self.front, self.top + GAP, 0.0
+        if self.z + extent[2] > self.hi[2] - GAP:
+            return None
+        spot = np.array([self.x, self.y, self.z]) + extent / 2
+        self.x += extent[0] + spacing
+        self.row, self.top = max(self.row, extent[1]), max(self.top, self.z + extent[2])
+        return spot
 
 
 def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, layout: np.random.Generator,
               mats: np.random.Generator, first_id: int) -> tuple[list[ObjectSpec], float]:
-    """Items packed in strips until their summed footprints reach the drawn fill of the compartment's floor:
-    left to right along the front, then the next strip behind, then a layer on top. Each starts GAP above what it
-    rests on, for physics to drop. Returns the items and their volume share of the compartment."""
+    """Items packed as stock is: rows across the compartment from the front backwards, then a layer on top, until
+    their summed footprints reach the drawn fill of the floor (above 1: stacked). Each item is, with the
+    compartment's drawn repeat probability, the same product as the one before it (same asset, scale and
+    material), else a new draw from the pool. In a share of compartments (front_probability) the first row's
+    fronts reach the bands' plane, so those items touch the bands from behind. Each item starts GAP clear of what
+    it rests on, for physics to drop. Returns the items and their volume share of the compartment."""
     cfg = recipe.shelf
     pool = catalog.resolve_pool(recipe.objects.pool)
     lo, hi = cell.lo, cell.hi
     width, depth, height = hi - lo
     target = 0.0 if layout.uniform() < cfg.empty_probability else float(cfg.fill.sample(layout)) * width * depth
-    x, y, z = lo + GAP
-    strip, top, covered, volume = 0.0, z, 0.0, 0.0          # strip: depth of the current strip
+    repeat = float(cfg.repeat.sample(layout))
+    band_plane = min(lo[1], 0.0) - cfg.bands.front_gap           # where cell_bands stretches the bands
+    front = band_plane if layout.uniform() < cfg.front_probability else lo[1] + GAP
+    packer = _Packer(lo, hi, front)
+    covered, volume = 0.0, 0.0
     items: list[ObjectSpec] = []
+    last = None                                                 # (asset_id, scale, prim, centre, stored, material)
     for _ in range(3 * cfg.max_items):
         if covered >= target or len(items) >= cfg.max_items:
             break
-        asset_id = pool[int(layout.integers(len(pool)))]
-        scale, prim, centre, _, stored = item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
-                                                    float(recipe.objects.scale.sample(layout)), layout)
+        if last is not None and layout.uniform() < repeat:
+            asset_id, scale, prim, centre, stored, material = last
+        else:
+            asset_id = pool[int(layout.integers(len(pool)))]
+            scale, prim, centre, _, stored = item_shape(catalog, asset_id, float(recipe.objects.size.sample(layout)),
+                                                        float(recipe.objects.scale.sample(layout)), layout)
+            has_look = stored is not None and any(r.texture or r.vertex_colors for r in stored.entry.parts)
+            item_rng = np.random.default_rng(int(mats.integers(0, 2**63 - 1)))
+            material = item_material(recipe, pick(recipe.objects.materials, mats), item_rng, has_look,
+                                     stored.entry.default_material_class if stored else 1)
         rotation = _rotation(layout.uniform() < cfg.upright_probability, layout)
         extent = 2 * np.abs(rotation) @ half_extents(prim, stored, scale)     # world AABB of the rotated box
-        spacing = GAP + layout.uniform(0, 0.25) * extent[0]
-        if (extent > hi - lo - 2 * GAP).any():
+        spot = packer.place(extent, GAP + layout.uniform(0, 0.08) * extent[0])
+        if spot is None:
+            last = None                                         # this product does not fit: try another
             continue
-        if x + extent[0] > hi[0] - GAP:                        # the strip is full: start one behind it
-            x, y, strip = lo[0] + GAP, y + strip + GAP, 0.0
-        if y + extent[1] > hi[1] - GAP:                        # the floor is full: start a layer on top
-            x, y, z, strip = lo[0] + GAP, lo[1] + GAP, top + GAP, 0.0
-        if z + extent[2] > hi[2] - GAP:
-            continue
-        spot = np.array([x, y, z]) + extent / 2
-        x, strip, top = x + extent[0] + spacing, max(strip, extent[1]), max(top, z + extent[2])
+        last = (asset_id, scale, prim, centre, stored, material)
         covered += extent[0] * extent[1]
         item = catalog.item(asset_id)
-        has_look = stored is not None and any(r.texture or r.vertex_colors for r in stored.entry.parts)
-        item_rng = np.random.default_rng(int(mats.integers(0, 2**63 - 1)))
-        material = item_material(recipe, pick(recipe.objects.materials, mats), item_rng, has_look,
-                                 stored.entry.default_material_class if stored else 1)
         items.append(ObjectSpec(instance_id=first_id + len(items), asset_id=asset_id, category=item.category,
                                 semantic_id=catalog.semantic_id(item.category), material_class=material.material_class,
                                 scale=scale, asset_key=stored.entry.import_key if stored else None,

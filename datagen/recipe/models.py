@@ -349,8 +349,12 @@ class ShelfCfg(Frozen):
     bins: BinsCfg = BinsCfg()
     fill: D(lo=0, hi=3) = Uniform(uniform=(0.2, 1.2))     # items' summed footprints / compartment floor (> 1 stacks)
     empty_probability: float = Field(0.1, ge=0, le=1, description="share of compartments left empty")
-    upright_probability: float = Field(0.4, ge=0, le=1, description="share of items dropped standing (else any way)")
+    upright_probability: float = Field(0.4, ge=0, le=1, description="share of items dropped standing (else lying "
+                                                                     "on a face)")
     max_items: int = Field(8, ge=1, description="items per compartment at most")
+    repeat: D(lo=0, hi=1) = Uniform(uniform=(0.0, 0.6))   # per compartment: chance an item repeats the one before
+    front_probability: float = Field(0.5, ge=0, le=1, description="share of compartments whose front row reaches "
+                                                                   "the bands' plane (items touch the bands)")
     bands: BandsCfg = BandsCfg()
     view: ShelfViewCfg = ShelfViewCfg()
     crops: CropsCfg = CropsCfg()
