@@ -17,6 +17,7 @@ from datagen.scene_dir.reader import checked_scene_json, complete_scenes
 from datagen.spec.models import MATERIAL_CLASSES
 
 DEPTH_BINS = np.linspace(0.0, 3.0, 31)      # m
+OCCUPANCY_BINS = np.linspace(0.0, 1.0, 11)  # volume share of a compartment
 BRIGHTNESS_BINS = np.linspace(0, 256, 33)   # 8-bit luminance
 
 
@@ -28,8 +29,12 @@ def dataset_stats(root: Path) -> dict:
     bright_hist = np.zeros(len(BRIGHTNESS_BINS) - 1, dtype=np.int64)
     barrier_px = total_px = valid_px = views = 0
     depth_min, depth_max = np.inf, 0.0
+    per_compartment, occupancy = [], []
     for scene in scenes:
         spec = checked_scene_json(scene)
+        counts, occ = _compartments(spec)
+        per_compartment += counts
+        occupancy += occ
         for obj in spec["objects"]:
             if obj.get("role", "item") == "item":
                 categories[obj["category"]] += 1
@@ -59,6 +64,7 @@ def dataset_stats(root: Path) -> dict:
         "items_per_material_class": dict(sorted(materials.items())),
         "items_per_material_family": dict(sorted(families.items())),
         "barriers_per_type": dict(sorted(barriers.items())),
+        "compartments": _compartment_stats(per_compartment, occupancy),
         "pixel_share_per_material_class": {MATERIAL_CLASSES[k]: float(pixel_material[k] / max(total_px, 1))
                                            for k in range(6)},
         "pixel_share_transparent": float(pixel_material[3] / max(total_px, 1)),
@@ -67,6 +73,30 @@ def dataset_stats(root: Path) -> dict:
         "depth_range_m": [float(depth_min) if valid_px else 0.0, float(depth_max)],
         "depth_histogram": {"bins_m": DEPTH_BINS.tolist(), "counts": depth_hist.tolist()},
         "brightness_histogram": {"bins": BRIGHTNESS_BINS.tolist(), "counts": bright_hist.tolist()},
+    }
+
+
+def _compartments(spec: dict) -> tuple[list[int], list[float]]:
+    """Items in each container of a scene (shelf compartments, totes) and each one's recorded occupancy."""
+    containers = spec.get("containers", [])
+    items = Counter(o.get("container_id") for o in spec["objects"] if o.get("role", "item") == "item")
+    return [items.get(c["container_id"], 0) for c in containers], [float(c["occupancy"]) for c in containers]
+
+
+def _compartment_stats(counts: list[int], occupancy: list[float]) -> dict:
+    """Items per compartment (distribution, mean over the non-empty ones, empty share) and occupancy."""
+    n = np.asarray(counts, dtype=np.int64)
+    occ = np.asarray(occupancy, dtype=np.float64)
+    filled = n[n > 0]
+    return {
+        "count": int(n.size),
+        "empty_share": float((n == 0).mean()) if n.size else 0.0,
+        "items_per_compartment_histogram": np.bincount(n).tolist() if n.size else [],
+        "mean_items_per_nonempty": float(filled.mean()) if filled.size else 0.0,
+        "mean_items": float(n.mean()) if n.size else 0.0,
+        "mean_occupancy": float(occ.mean()) if occ.size else 0.0,
+        "occupancy_histogram": {"bins": OCCUPANCY_BINS.tolist(),
+                                "counts": np.histogram(np.clip(occ, 0, 1), bins=OCCUPANCY_BINS)[0].tolist()},
     }
 
 
@@ -89,7 +119,7 @@ def _bars(draw: ImageDraw.ImageDraw, box, title: str, labels: list[str], values:
 
 
 def stats_png(stats: dict) -> Image.Image:
-    image = Image.new("RGB", (960, 560), (255, 255, 255))
+    image = Image.new("RGB", (960, 830), (255, 255, 255))
     draw = ImageDraw.Draw(image)
     shares = stats["pixel_share_per_material_class"]
     _bars(draw, (10, 10, 470, 270), "pixel share per material class", list(shares), list(shares.values()), (60, 120, 200))
@@ -102,6 +132,14 @@ def stats_png(stats: dict) -> Image.Image:
     b = stats["brightness_histogram"]
     _bars(draw, (490, 290, 950, 550), "rgb.png brightness histogram (0-255)", [str(int(x)) for x in b["bins"][:-1]],
           b["counts"], (120, 120, 120))
+    c = stats["compartments"]
+    hist = c["items_per_compartment_histogram"]
+    _bars(draw, (10, 560, 470, 820), f"items per compartment ({c['count']}; empty {100 * c['empty_share']:.0f} %, "
+          f"mean of non-empty {c['mean_items_per_nonempty']:.1f})", [str(k) for k in range(len(hist))], hist,
+          (150, 90, 160))
+    o = c["occupancy_histogram"]
+    _bars(draw, (490, 560, 950, 820), f"compartment occupancy (volume share; mean {c['mean_occupancy']:.2f})",
+          [f"{x:.1f}" for x in o["bins"][:-1]], o["counts"], (90, 150, 150))
     return image
 
 

@@ -153,6 +153,7 @@ class _Packer:
     lo: np.ndarray
     hi: np.ndarray
     front: float            # y of the first row's front faces
+    reserve: float = 0.0    # depth kept free at the back (so the rows may later move back by this much)
     x: float = 0.0
     y: float = 0.0
     z: float = 0.0
@@ -168,7 +169,7 @@ class _Packer:
             return None
         if self.x + extent[0] > self.hi[0] - GAP:                 # the row is full: start one behind it
             self.x, self.y, self.row = self.lo[0] + GAP, self.y + self.row + GAP, 0.0
-        if self.y + extent[1] > self.hi[1] - GAP:                 # the floor is full: start a layer on top
+        if self.y + extent[1] > self.hi[1] - GAP - self.reserve:  # the floor is full: start a layer on top
             self.x, self.y, self.z, self.row = self.lo[0] + GAP, self.front, self.top + GAP, 0.0
         if self.z + extent[2] > self.hi[2] - GAP:
             return None
@@ -179,13 +180,15 @@ class _Packer:
 
 
 def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, layout: np.random.Generator,
-              mats: np.random.Generator, first_id: int) -> tuple[list[ObjectSpec], float]:
+              mats: np.random.Generator, first_id: int) -> tuple[list[ObjectSpec], float, float]:
     """Items packed as stock is: rows across the compartment from the front backwards, then a layer on top, until
     their summed footprints reach the drawn fill of the floor (above 1: stacked). Each item is, with the
     compartment's drawn repeat probability, the same product as the one before it (same asset, scale and
     material), else a new draw from the pool. In a share of compartments (front_probability) the first row's
     fronts reach the bands' plane, so those items touch the bands from behind. Each item starts GAP clear of what
-    it rests on, for physics to drop. Returns the items and their volume share of the compartment."""
+    it rests on, for physics to drop. Returns the items, their volume share of the compartment and how far back
+    (m, +y) they may be moved as one: in a bin whose front row reaches the bands' plane, the distance back to
+    the opening (for a bin that then gets no bands; _without_bands), else 0."""
     cfg = recipe.shelf
     pool = catalog.resolve_pool(recipe.objects.pool)
     lo, hi = cell.lo, cell.hi
@@ -193,8 +196,9 @@ def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, l
     target = 0.0 if layout.uniform() < cfg.empty_probability else float(cfg.fill.sample(layout)) * width * depth
     repeat = float(cfg.repeat.sample(layout))
     band_plane = min(lo[1], 0.0) - cfg.bands.front_gap           # where cell_bands stretches the bands
-    front = band_plane if layout.uniform() < cfg.front_probability else lo[1] + GAP
-    packer = _Packer(lo, hi, front)
+    at_bands = layout.uniform() < cfg.front_probability
+    back_off = lo[1] + GAP - band_plane if at_bands else 0.0
+    packer = _Packer(lo, hi, band_plane if at_bands else lo[1] + GAP, reserve=back_off)
     covered, volume = 0.0, 0.0
     items: list[ObjectSpec] = []
     last = None                                                 # (asset_id, scale, prim, centre, stored, material)
@@ -226,7 +230,18 @@ def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, l
                                 pose=matrix(rigid(rotation, spot - rotation @ centre)), material=material,
                                 primitive=prim, container_id=container_id))
         volume += item_volume(prim, stored, scale)
-    return items, volume / float(width * depth * height)
+    return items, volume / float(width * depth * height), back_off
+
+
+def _moved_back(items: list[ObjectSpec], dy: float) -> list[ObjectSpec]:
+    """Items moved back (+y) together: a bin stocked up to the bands' plane that got no band, so nothing holds
+    its front row out there; physics closes such an opening at the shelf face."""
+    moved = []
+    for item in items:
+        pose = np.asarray(item.pose).copy()
+        pose[1, 3] += dy
+        moved.append(item.model_copy(update={"pose": matrix(pose)}))
+    return moved
 
 
 def band_material(recipe: Recipe, thickness: float, rng: np.random.Generator) -> MaterialSpec:
@@ -289,9 +304,10 @@ def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
         scenery, cells = model_shelf(recipe, catalog, mats, first_id=1)
     objects, containers = list(scenery), []
     next_id = len(scenery) + 1
+    stocked = []
     for k, cell in enumerate(cells):
-        items, occupancy = fill_cell(recipe, catalog, cell, k + 1, layout, mats, next_id)
-        objects += items
+        items, occupancy, back_off = fill_cell(recipe, catalog, cell, k + 1, layout, mats, next_id)
+        stocked.append((items, back_off))
         next_id += len(items)
         containers.append(ContainerSpec(container_id=k + 1, object_id=cell.object_id, lo=tuple(map(float, cell.lo)),
                                         hi=tuple(map(float, cell.hi)), occupancy=occupancy))
@@ -300,6 +316,8 @@ def sample_shelf(recipe: Recipe, catalog: Catalog, layout: np.random.Generator, 
         bands = cell_bands(recipe, catalog, cell, k + 1, layout, mats, next_id)
         barriers += bands
         next_id += len(bands)
+        items, back_off = stocked[k]
+        objects += _moved_back(items, back_off) if back_off and not bands else items
     cameras = shelf_cameras(recipe, cells, cams)
     crop = recipe.shelf.crops
     crops = shelf_crops(cameras[0], tuple(containers), tuple(objects), tuple(barriers), crop.margin, crop.min_size,

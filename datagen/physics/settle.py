@@ -106,7 +106,7 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
             p.createMultiBody(0, shape, basePosition=apply(pose, np.array([box.centre]))[0].tolist(),
                               baseOrientation=matrix_to_quat(pose[:3, :3]).tolist(), physicsClientId=client)
     for container in spec.containers:
-        _front_plate(container, client)
+        _front_plate(container, front_plane(spec, container.container_id), client)
     bodies = {}
     for obj in spec.items():
         c = packaged(collider(object_geometry(obj, catalog)), obj, spec, catalog)
@@ -122,12 +122,20 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
 FRONT_PLATE = 0.02      # m thick collision-only plate over a compartment's opening while items settle
 
 
-def _front_plate(container, client: int) -> None:
-    """Close a shelf compartment's open front for physics only (its bands hold items in the real thing), so
-    nothing settles protruding through the front plane."""
+def front_plane(spec: SceneSpec, container_id: int) -> float:
+    """y of what holds a shelf compartment's items in at the front: its elastic bands' plane when it has bands
+    (items stocked up to them touch them), else its opening."""
+    container = next(c for c in spec.containers if c.container_id == container_id)
+    bands = [b.params["start"][1] for b in spec.barriers if b.kind == "elastic_band" and b.container_id == container_id]
+    return float(min([container.lo[1], *bands]))
+
+
+def _front_plate(container, front: float, client: int) -> None:
+    """Close a shelf compartment's open front at `front` for physics only (its bands hold items in the real
+    thing), so nothing settles protruding through it."""
     lo, hi = np.asarray(container.lo), np.asarray(container.hi)
     half = [(hi[0] - lo[0]) / 2, FRONT_PLATE / 2, (hi[2] - lo[2]) / 2]
-    centre = [(hi[0] + lo[0]) / 2, lo[1] - FRONT_PLATE / 2, (hi[2] + lo[2]) / 2]
+    centre = [(hi[0] + lo[0]) / 2, front - FRONT_PLATE / 2, (hi[2] + lo[2]) / 2]
     shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
     p.createMultiBody(0, shape, basePosition=centre, physicsClientId=client)
 
@@ -279,8 +287,13 @@ def items_outside(spec: SceneSpec, catalog: Catalog, tolerance: float) -> list[i
 
 
 def outside_compartment(spec: SceneSpec, catalog: Catalog, tolerance: float) -> list[int]:
-    """Items of a shelf scene whose hull reaches outside their compartment's free space (front plane included)."""
-    boxes = {c.container_id: (np.asarray(c.lo) - tolerance, np.asarray(c.hi) + tolerance) for c in spec.containers}
+    """Items of a shelf scene whose hull reaches outside their compartment's free space (up to the plane that
+    holds them at the front: its bands, else its opening)."""
+    boxes = {}
+    for c in spec.containers:          # the front bound is the plane that held the items in (front_plane)
+        lo = np.asarray(c.lo, dtype=np.float64).copy()
+        lo[1] = front_plane(spec, c.container_id)
+        boxes[c.container_id] = (lo - tolerance, np.asarray(c.hi) + tolerance)
     bad = []
     for obj in spec.items():
         lo, hi = boxes[obj.container_id]

@@ -252,4 +252,23 @@ def test_stats_count_what_scene_json_lists(datasets, tmp_path):
     assert sum(stats["brightness_histogram"]["counts"]) == 12 * 96 * 96
     from PIL import Image
     with Image.open(png_path) as im:
-        assert im.size == (960, 560) and np.asarray(im).std() > 10
+        assert im.size == (960, 830) and np.asarray(im).std() > 10
+
+
+def test_stats_report_items_per_compartment(datasets, tmp_path):
+    from datagen.checks.stats import write_stats
+
+    stats, json_path, _ = write_stats(datasets / "shelf", tmp_path)
+    counts, occupancy = [], []
+    for i in (0, 1):
+        spec = json.loads((datasets / "shelf" / "scenes" / f"{i:06d}" / "scene.json").read_text())
+        items = [o["container_id"] for o in spec["objects"] if o["role"] == "item"]
+        counts += [items.count(c["container_id"]) for c in spec["containers"]]
+        occupancy += [c["occupancy"] for c in spec["containers"]]
+    c = json.loads(json_path.read_text())["compartments"]
+    assert c == stats["compartments"] and c["count"] == len(counts)
+    assert c["items_per_compartment_histogram"] == np.bincount(counts).tolist()
+    filled = [n for n in counts if n]
+    assert abs(c["mean_items_per_nonempty"] - np.mean(filled)) < 1e-9
+    assert abs(c["empty_share"] - counts.count(0) / len(counts)) < 1e-9
+    assert abs(c["mean_occupancy"] - np.mean(occupancy)) < 1e-9 and 0 < c["mean_occupancy"] < 1
