@@ -188,7 +188,7 @@ def fill_cell(recipe: Recipe, catalog: Catalog, cell: Cell, container_id: int, l
     fronts reach the bands' plane, so those items touch the bands from behind. Each item starts GAP clear of what
     it rests on, for physics to drop. Returns the items, their volume share of the compartment and how far back
     (m, +y) they may be moved as one: in a bin whose front row reaches the bands' plane, the distance back to
-    the opening (for a bin that then gets no bands; _without_bands), else 0."""
+    the opening (for a bin that then gets no bands: _moved_back), else 0."""
     cfg = recipe.shelf
     pool = catalog.resolve_pool(recipe.objects.pool)
     lo, hi = cell.lo, cell.hi
