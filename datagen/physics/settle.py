@@ -119,6 +119,10 @@ def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tup
     return bodies
 
 
+REST_HOLD = 0.25        # s every item must stay at rest before a scene counts as settled
+REST_SECONDS = 0.25     # s re-simulated after reloading settled poses (as datagen verify does)
+RELOAD_MOVE_MAX = 0.002  # m an item may move then (verify allows 5 mm)
+RELOAD_ROUNDS = 3       # reloads before a scene whose stacks keep shifting is rejected
 FRONT_PLATE = 0.02      # m thick collision-only plate over a compartment's opening while items settle
 
 
@@ -152,20 +156,26 @@ def body_pose(body: int, c: Collider, client: int) -> np.ndarray:
     return rigid(quat_to_matrix(quat), pos) @ np.linalg.inv(c.body_to_object)
 
 
-def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
-    """Drop the items until every one is at rest; reject a scene whose items keep moving, leave the tote or (when
-    they need not be in one) roll away."""
+def _drop(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog, watch_tote: bool) -> tuple[dict, int, float]:
+    """Step a fresh world built from the spec's poses until every item has stayed at rest for REST_HOLD.
+
+    Returns the final poses, the steps taken and how far (m) the farthest item had moved after REST_SECONDS,
+    which is what `datagen verify` measures when it reloads a scene."""
     client = p.connect(p.DIRECT)
     try:
         p.setPhysicsEngineParameter(fixedTimeStep=cfg.time_step, deterministicOverlappingPairs=1, physicsClientId=client)
         bodies = build_world(spec, catalog, client)
         set_friction(bodies, cfg.friction, cfg.rolling_friction, client)
-        min_steps = int(0.25 / cfg.time_step)   # items start at rest in the air: do not call that settled
-        watch = _tote_watch(spec) if cfg.require_inside and not spec.containers else None
-        settled, step = False, 0
+        start = {iid: body_pose(body, c, client)[:3, 3].copy() for iid, (body, c) in bodies.items()}
+        min_steps = int(REST_SECONDS / cfg.time_step)   # items start at rest in the air: do not call that settled
+        watch = _tote_watch(spec) if watch_tote and cfg.require_inside and not spec.containers else None
+        settled, step, still_since, early = False, 0, None, 0.0
         while step < cfg.max_steps:
             p.stepSimulation(physicsClientId=client)
             step += 1
+            if step == min_steps:
+                early = max(float(np.linalg.norm(body_pose(b, c, client)[:3, 3] - start[iid]))
+                            for iid, (b, c) in bodies.items())
             if step % cfg.check_every:
                 continue
             if watch is not None:
@@ -173,13 +183,43 @@ def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
                 if gone:   # the end check would fail: stop now (rejected attempts were half of all physics time)
                     raise SceneRejected(f"items {gone} fell out of the tote")
             if step >= min_steps and _at_rest(bodies, cfg, client):
-                settled = True
-                break
+                # at rest for REST_HOLD, not for one check: a book balanced on its edge or an item at the top of
+                # a topple is still for a moment, then falls
+                still_since = step if still_since is None else still_since
+                if (step - still_since) * cfg.time_step >= REST_HOLD:
+                    settled = True
+                    break
+            else:
+                still_since = None
         if not settled:
             raise SceneRejected(f"items still moving after {cfg.max_steps} steps")
-        poses = {iid: body_pose(body, c, client) for iid, (body, c) in bodies.items()}
+        return {iid: body_pose(body, c, client) for iid, (body, c) in bodies.items()}, step, early
     finally:
         p.disconnect(client)
+
+
+def _posed(spec: SceneSpec, poses: dict) -> SceneSpec:
+    objects = tuple(o.model_copy(update={"pose": matrix(poses[o.instance_id])}) if o.instance_id in poses else o
+                    for o in spec.objects)
+    return spec.model_copy(update={"objects": objects})
+
+
+def settle(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog) -> SceneSpec:
+    """Drop the items until every one is at rest; reject a scene whose items keep moving, leave the tote or (when
+    they need not be in one) roll away.
+
+    Then reload the settled poses into a fresh world, as `datagen verify` does: a crowded stack that was at rest
+    only thanks to the solver's remembered contacts (leaning items, a book on edge) moves then; it settles again
+    from there, for at most RELOAD_ROUNDS reloads, until a reload leaves everything within RELOAD_MOVE_MAX."""
+    poses, step, _ = _drop(spec, cfg, catalog, watch_tote=True)
+    for _ in range(RELOAD_ROUNDS):
+        again, steps, early = _drop(_posed(spec, poses), cfg, catalog, watch_tote=False)
+        step += steps
+        if early <= RELOAD_MOVE_MAX:
+            break
+        poses = again
+    else:
+        raise SceneRejected(f"items keep moving when their settled poses are reloaded ({RELOAD_ROUNDS} tries)")
     # packaging objects follow the item they wrap
     moved = {o.instance_id: poses[o.item_id] for o in spec.objects if o.role == "packaging" and o.item_id in poses}
     poses.update(moved)
