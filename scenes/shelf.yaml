@@ -7,7 +7,7 @@ layout: shelf
 render:
   spp: 64                  # multijitter takes square counts
   max_depth: 16
-  exposure: 1.0
+  exposure: auto           # metered per scene (docs/rendering.md#auto-exposure)
 camera:
   resolution: [2448, 2048]      # the paper's industrial stereo camera (5 MP)
   fov_deg: 50
@@ -33,14 +33,22 @@ objects:
   size: {uniform: [0.07, 0.14]}          # largest extent of the primitives (m); scans keep their size
   materials: {diffuse: 2, specular: 1, transparent: 1}
 lighting:
-  environment: {type: studio, radiance: {uniform: [0.6, 1.2]}, rotation_deg: {uniform: [0, 360]}}
-  sphere:
-    radius: {uniform: [0.1, 0.2]}
-    height: {uniform: [1.6, 2.2]}
-    offset_xy: {uniform: [[-0.8, -1.6], [0.8, -0.9]]}      # in front of the shelf, above the camera
-    radiance: {uniform: [40, 90]}
-    spectrum: blackbody
-    temperature_k: {uniform: [3000, 6500]}
+  # a distribution centre: rows of linear LED high-bays along the aisle, and the rest of the hall, dim, from the
+  # bundled empty-warehouse HDRI (docs/materials-and-lighting.md#warehouse-ceiling says why these figures)
+  environment: {type: hdri, path: "bundled:empty_warehouse_01_1k.hdr", radiance: {uniform: [1.5, 3.0]},
+                rotation_deg: {uniform: [0, 360]}, peak: 1.5}   # its own lamps and windows dimmed
+  sphere: null
+  ceiling:
+    rows: 3                              # over the camera's aisle (the middle row) and the aisles either side
+    per_row: 5
+    row_spacing: {uniform: [2.8, 3.4]}   # m: the pitch of a 1 m pod row plus a 2 m aisle
+    spacing: {uniform: [2.4, 3.6]}       # m between fixtures along a row, about their mounting height / 2
+    height: {uniform: [5.0, 7.0]}        # m above the floor
+    size: {uniform: [[1.0, 0.25], [1.4, 0.4]]}    # the fixture's lens, m
+    tilt_deg: {uniform: [25, 40]}        # aisle optics: light thrown sideways onto the rack faces
+    center_xy: {uniform: [[-1.5, -1.8], [1.5, -1.0]]}   # the middle row above the aisle in front of the shelf
+    radiance: {uniform: [150, 300]}
+    spectrum: {choice: [led_neutral_white, led_cool_white, led_neutral_white, led_warm_white, fluorescent_triband]}
 physics:
   max_steps: 4800
 max_attempts: 4

@@ -7,6 +7,7 @@ layout: tabletop
 render:
   spp: 64
   max_depth: 16
+  exposure: auto           # metered per scene (docs/rendering.md#auto-exposure)
 camera:
   resolution: [640, 512]
   fov_deg: 55
@@ -22,14 +23,22 @@ objects:
   size: {uniform: [0.07, 0.13]}
   materials: {diffuse: 2, specular: 1, transparent: 1}
 lighting:
-  environment: {type: studio, radiance: {uniform: [0.6, 1.2]}, rotation_deg: {uniform: [0, 360]}}
-  sphere:
-    radius: {uniform: [0.08, 0.15]}
-    height: {uniform: [1.8, 2.4]}
-    offset_xy: {uniform: [[-0.8, -0.8], [0.8, 0.8]]}
-    radiance: {uniform: [40, 90]}
-    spectrum: blackbody
-    temperature_k: {uniform: [3000, 6500]}
+  # a distribution centre: rows of linear LED high-bays along the aisle, and the rest of the hall, dim, from the
+  # bundled empty-warehouse HDRI (docs/materials-and-lighting.md#warehouse-ceiling says why these figures)
+  environment: {type: hdri, path: "bundled:empty_warehouse_01_1k.hdr", radiance: {uniform: [1.5, 3.0]},
+                rotation_deg: {uniform: [0, 360]}, peak: 1.5}   # its own lamps and windows dimmed
+  sphere: null
+  ceiling:
+    rows: 3                              # a packing station under the hall's rows
+    per_row: 5
+    row_spacing: {uniform: [2.8, 3.4]}   # m: as over the shelf aisles
+    spacing: {uniform: [2.4, 3.6]}       # m between fixtures along a row, about their mounting height / 2
+    height: {uniform: [5.0, 7.0]}        # m above the floor
+    size: {uniform: [[1.0, 0.25], [1.4, 0.4]]}    # the fixture's lens, m
+    tilt_deg: {uniform: [25, 40]}        # aisle optics: light thrown sideways onto the rack faces
+    center_xy: {uniform: [[-1.5, -1.5], [1.5, 1.5]]}    # the table anywhere under the grid
+    radiance: {uniform: [150, 300]}
+    spectrum: {choice: [led_neutral_white, led_cool_white, led_neutral_white, led_warm_white, fluorescent_triband]}
 physics:
   max_steps: 4800
   require_inside: false

@@ -1,10 +1,11 @@
 """Recipe lighting -> LightsSpec: environment (constant, HDRI file or folder, procedural sky / studio), a sphere
-light and ceiling panels, each emitter with its spectrum (RGB, black body or illuminant) drawn per scene."""
+light, ceiling panels scattered at random and a warehouse ceiling (rows of fixtures on a grid), each emitter
+with its spectrum (RGB, black body or illuminant) drawn per scene."""
 from __future__ import annotations
 
 import numpy as np
 
-from datagen.recipe.models import EmitterCfg, LightingCfg
+from datagen.recipe.models import CeilingCfg, EmitterCfg, LightingCfg
 from datagen.recipe.resources import ResourceError, describe, hdri_files
 from datagen.spec.models import EmissionSpec, EnvironmentSpec, LightsSpec, PanelLightSpec, SphereLightSpec
 
@@ -48,7 +49,7 @@ def sample_environment(cfg, rng: np.random.Generator) -> EnvironmentSpec:
         files = hdri_files(cfg.path)
         if not files:   # load_recipe checks this too; a folder emptied since, or a recipe built in code, ends here
             raise ResourceError(f"lighting.environment.path: no HDRI at {describe(cfg.path)}")
-        return EnvironmentSpec(type="hdri", radiance=radiance, rotation_deg=rotation,
+        return EnvironmentSpec(type="hdri", radiance=radiance, rotation_deg=rotation, peak=cfg.peak,
                                path=files[int(rng.integers(len(files)))])
     if cfg.type in ("sky", "studio"):
         params = _sky(rng) if cfg.type == "sky" else _studio(rng)
@@ -75,4 +76,29 @@ def sample_lights(cfg: LightingCfg, rng: np.random.Generator) -> LightsSpec:
             panels.append(PanelLightSpec(center=(float(xy[0]), float(xy[1]), float(p.height.sample(rng))),
                                          size=tuple(float(v) for v in p.size.sample(rng)),
                                          yaw_deg=float(p.yaw_deg.sample(rng)), emission=emission))
+    if cfg.ceiling is not None:
+        panels.extend(ceiling_fixtures(cfg.ceiling, rng))
     return LightsSpec(environment=environment, sphere=sphere, panels=tuple(panels))
+
+
+def ceiling_fixtures(cfg: CeilingCfg, rng: np.random.Generator) -> list[PanelLightSpec]:
+    """Rows of identical fixtures on a regular grid centred on `center_xy`: real warehouse fixtures hang in
+    straight rows at a fixed pitch, so only the grid is drawn, not each fixture. Area lights are Lambertian;
+    the alternating tilt stands in for the batwing optics of aisle high-bays, which send most of their light
+    sideways onto the rack faces rather than onto the floor below."""
+    emission = sample_emission(cfg, rng)
+    rows, per_row = int(cfg.rows.sample(rng)), int(cfg.per_row.sample(rng))
+    row_spacing, spacing = float(cfg.row_spacing.sample(rng)), float(cfg.spacing.sample(rng))
+    height, size = float(cfg.height.sample(rng)), tuple(float(v) for v in cfg.size.sample(rng))
+    centre, yaw = np.asarray(cfg.center_xy.sample(rng), dtype=np.float64), float(cfg.yaw_deg.sample(rng))
+    tilt = float(cfg.tilt_deg.sample(rng))
+    c, s = np.cos(np.radians(yaw)), np.sin(np.radians(yaw))
+    fixtures = []
+    for i in range(rows):
+        for j in range(per_row):
+            local = np.array([(j - (per_row - 1) / 2) * spacing, (i - (rows - 1) / 2) * row_spacing])
+            x, y = centre + np.array([c * local[0] - s * local[1], s * local[0] + c * local[1]])
+            # alternate sides: a row lights both faces of its aisle, as an aisle optic's two lobes do
+            fixtures.append(PanelLightSpec(center=(float(x), float(y), height), size=size, yaw_deg=yaw,
+                                           tilt_deg=tilt if j % 2 == 0 else -tilt, emission=emission))
+    return fixtures

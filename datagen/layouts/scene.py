@@ -12,8 +12,8 @@ from datagen.layouts.items import fixed_class_parts
 from datagen.layouts.lighting import sample_lights
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import Recipe
-from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, CameraNoiseSpec, FloorSpec, NoiseSpec,
-                                 RenderSpec, SceneSpec, SensorSpec)
+from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, AutoExposureSpec, CameraNoiseSpec, FloorSpec,
+                                 NoiseSpec, RenderSpec, SceneSpec, SensorSpec)
 from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 
@@ -22,6 +22,14 @@ def _max_spp(render) -> int | None:
     if render.target_error is None:
         return None
     return render.max_spp or 4 * render.spp
+
+
+def _exposure(render) -> dict:
+    """A fixed exposure, or auto exposure's aim (metered after rendering; exposure 1 until then)."""
+    if render.exposure != "auto":
+        return {"exposure": render.exposure}
+    aim = AutoExposureSpec(key=render.auto_exposure.key, clip_share=render.auto_exposure.clip_share)
+    return {"exposure": 1.0, "auto_exposure": aim}
 
 
 def _denoiser_version() -> str:
@@ -69,7 +77,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     return SceneSpec(
         code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
         dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
-        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, exposure=recipe.render.exposure,
+        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, **_exposure(recipe.render),
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
                           camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
                           integrator=recipe.render.integrator, sampler=recipe.render.sampler,

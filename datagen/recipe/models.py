@@ -43,10 +43,21 @@ def whole_numbers(dist: Dist, what: str) -> Dist:
     return dist
 
 
+class AutoExposureCfg(Frozen):
+    """`render.exposure: auto`: one exposure per scene from its rendered images (datagen/render/exposure.py)."""
+
+    key: float = Field(0.3, gt=0, lt=1, description="median luminance of the valid pixels the exposure aims at "
+                                                    "(linear, 1 = white)")
+    clip_share: float = Field(0.003, ge=0, lt=0.5, description="most pixels that may end at white: the exposure is "
+                                                               "lowered until no more than this share clips")
+
+
 class RenderCfg(Frozen):
     spp: int = Field(64, gt=0)
     max_depth: int = Field(16, ge=1, description="path length; glass needs 12+")
-    exposure: float = Field(1.0, gt=0)
+    exposure: Annotated[float, Field(gt=0)] | Literal["auto"] = Field(
+        1.0, description="PNG = sRGB(clip(exposure x linear)); auto: metered per scene (auto_exposure)")
+    auto_exposure: AutoExposureCfg = AutoExposureCfg()
     linear_exr: bool = False
     camera_response: str = Field("cie", description="cie, or a sensor of materials/cameras.yaml")
     depth_back: bool = Field(False, description="write depth_back.exr / object_depth.exr (object thickness per pixel)")
@@ -193,6 +204,9 @@ class EnvironmentCfg(Frozen):
     path: str | None = Field(None, description="hdri: an .hdr/.exr file, a folder of them (one drawn per scene), "
                                                "library:GLOB (your HDRI library, else the bundled set) or bundled:GLOB")
     rotation_deg: D() = Constant(value=0.0)
+    peak: float | None = Field(None, gt=0, description="hdri: dim pixels brighter than this multiple of the map's "
+                                                      "mean luminance to it (its lamps and windows, when the "
+                                                      "recipe's own lights stand for them); none: as recorded")
 
     @model_validator(mode="after")
     def _path_given(self):
@@ -229,10 +243,33 @@ class PanelsCfg(EmitterCfg):
         return whole_numbers(v, "panel count")
 
 
+class CeilingCfg(EmitterCfg):
+    """A warehouse ceiling: rows of identical fixtures facing down on a regular grid. Rows run along x (the
+    aisle, parallel to a shelf's face); `center_xy` is where the grid's middle fixture hangs, so a recipe puts
+    one row over the aisle in front of its shelf. Grid and fixture drawn once per scene."""
+
+    rows: D(lo=1) = Constant(value=3.0)
+    per_row: D(lo=1) = Constant(value=5.0)
+    row_spacing: D(lo=0, strict_lo=True) = Constant(value=3.0)     # m between rows (along y)
+    spacing: D(lo=0, strict_lo=True) = Constant(value=3.0)         # m between fixtures in a row (along x)
+    height: D(lo=0, strict_lo=True) = Constant(value=5.0)          # m, the fixtures' emitting face above z = 0
+    size: D(lo=0, strict_lo=True, size=2) = Constant(value=(1.2, 0.3))   # m, along the row x across it
+    center_xy: D(size=2) = Constant(value=(0.0, 0.0))
+    yaw_deg: D() = Constant(value=0.0)                             # the whole grid about the vertical
+    tilt_deg: D(lo=0, hi=80) = Constant(value=0.0)   # aisle optics: fixtures of a row tilt their face this far
+                                                     # across the row, alternately to either side
+
+    @field_validator("rows", "per_row")
+    @classmethod
+    def _integer_count(cls, v):
+        return whole_numbers(v, "ceiling fixture count")
+
+
 class LightingCfg(Frozen):
     environment: EnvironmentCfg = EnvironmentCfg()
     sphere: SphereLightCfg | None = SphereLightCfg()    # no light wanted: `sphere: null`
     panels: PanelsCfg | None = None
+    ceiling: CeilingCfg | None = None
 
 
 class PhysicsCfg(Frozen):

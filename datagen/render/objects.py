@@ -5,7 +5,8 @@ references by name. This module is where they become Mitsuba's: a `to_world` is 
 (["matrix", 4x4] first, or ["translate", v], ["scale", v], ["rotate", axis, degrees], ["look_at", origin, target,
 up]) applied in order to the identity; a `bitmap` array becomes an mi.Bitmap; a bitmap texture naming a
 `filename` is an asset's image, loaded once per process; a {"type": "mesh"} node (vertex_positions,
-vertex_normals, faces, optional vertex_texcoords and vertex_color, and its bsdf) becomes an mi.Mesh. Every other
+vertex_normals, faces, optional vertex_texcoords and vertex_color, its bsdf and optionally an area emitter)
+becomes an mi.Mesh. Every other
 node is handed to mi.load_dict as it is. Needs an active variant.
 """
 from __future__ import annotations
@@ -54,6 +55,8 @@ def mesh(node: dict):
     """A Mitsuba mesh of a plain mesh node, with its BSDF loaded first."""
     props = mi.Properties()
     props["bsdf"] = mi.load_dict(to_objects(node["bsdf"]))
+    if "emitter" in node:     # a ceiling panel (emitters.panel_dict)
+        props["emitter"] = mi.load_dict(to_objects(node["emitter"]))
     vertices, faces = node["vertex_positions"], node["faces"]
     result = mi.Mesh(node["name"], len(vertices), len(faces), props=props, has_vertex_normals=True,
                      has_vertex_texcoords="vertex_texcoords" in node)

@@ -135,7 +135,7 @@ def build_scene_dict(spec: SceneSpec, catalog: Catalog, bsdfs: list | None = Non
                           "emitter": {"type": "area", "radiance": emission_dict(light.emission)}}
         labels["light"] = Label(0, int(_class_id(spec, "light")), 0)
     for k, panel in enumerate(spec.lights.panels):
-        scene[f"light_panel_{k}"] = panel_dict(panel)
+        scene[f"light_panel_{k}"] = panel_dict(panel, f"light_panel_{k}")
         labels[f"light_panel_{k}"] = Label(0, int(_class_id(spec, "light")), 0)
     scene["integrator"] = integrator_dict(spec, scene)
     return scene, labels

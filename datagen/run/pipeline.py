@@ -18,6 +18,7 @@ from datagen.recipe.models import Recipe
 from datagen.recipe.resources import ResourceError
 from datagen.render import camera_noise, kernel_palette
 from datagen.render.denoise import denoise_views
+from datagen.render.exposure import metered_spec, needs_metering
 from datagen.render.groundtruth import cast
 from datagen.render.load import load, render_views
 from datagen.render.sensor_depth import sensor_depth
@@ -93,13 +94,16 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
     if spec.render.denoise == "oidn":
         with timer.stage("denoise"):
             images, paired, bare = _denoised(spec, loaded, images, paired, bare, noisy)
+    with timer.stage("ground_truth"):
+        truths = [cast(loaded, camera, depth_back=spec.render.depth_back) for camera in spec.cameras]
+    if needs_metering(spec):    # after denoising, before the camera's noise (render/exposure.py says why)
+        spec = metered_spec(spec, images, [gt.depth > 0 for gt in truths], paired, bare)
     if spec.camera_noise is not None:
         with timer.stage("camera_noise"):
             images, paired, bare = (_camera_views(spec, views) for views in (images, paired, bare))
     views = []
-    for k, (camera, rgb, rgb_nobarrier, rgb_bare, spp_map) in enumerate(zip(spec.cameras, images, paired, bare, spp)):
-        with timer.stage("ground_truth"):
-            gt = cast(loaded, camera, depth_back=spec.render.depth_back)
+    for k, (camera, rgb, rgb_nobarrier, rgb_bare, spp_map, gt) in enumerate(
+            zip(spec.cameras, images, paired, bare, spp, truths)):
         sensor = None
         if spec.sensor is not None:
             with timer.stage("sensor_depth"):

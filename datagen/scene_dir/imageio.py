@@ -61,3 +61,9 @@ def to_srgb8(linear: np.ndarray, exposure: float) -> np.ndarray:
     x = np.clip(np.nan_to_num(linear * exposure, nan=0.0, posinf=1.0), 0.0, 1.0)
     srgb = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
     return np.round(srgb * 255.0).astype(np.uint8)
+
+
+def from_srgb8(pixels: np.ndarray) -> np.ndarray:
+    """Linear values in [0, 1] of 8-bit sRGB pixels (the inverse of to_srgb8, up to its rounding)."""
+    v = pixels.astype(np.float32) / 255.0
+    return np.where(v <= 0.04045, v / 12.92, np.power((v + 0.055) / 1.055, 2.4)).astype(np.float32)

@@ -143,6 +143,7 @@ class EnvironmentSpec(Spec):
     rotation_deg: float = 0.0   # about world z
     seed: int | None = None     # sky / studio: the procedural map's seed (datagen/textures.py)
     params: dict[str, Any] = {}  # sky / studio: the sampled look
+    peak: float | None = None   # hdri: pixels brighter than peak x the map's mean luminance are dimmed to it
 
 
 class EmissionSpec(Spec):
@@ -163,12 +164,14 @@ class SphereLightSpec(Spec):
 
 
 class PanelLightSpec(Spec):
-    """A rectangular ceiling panel facing straight down."""
+    """A rectangular ceiling panel facing down, its face tilted `tilt_deg` about its own x (length) axis, then
+    turned by `yaw_deg` about the vertical: a positive tilt turns the face towards the panel's +y side."""
 
     center: Vec3
     size: tuple[float, float]   # x, y extents (m) before yaw
     yaw_deg: float
     emission: EmissionSpec
+    tilt_deg: float = 0.0
 
 
 class LightsSpec(Spec):
@@ -188,11 +191,25 @@ class CameraSpec(Spec):
     stereo_pair: tuple[str, str] | None = None      # stereo views: [left, right] view names
 
 
+class AutoExposureSpec(Spec):
+    """Auto exposure (render/exposure.py): the aim, and once the scene is rendered, what was metered. A spec
+    with `metered_median` set keeps its recorded `exposure` when re-rendered, so a rerender matches exactly."""
+
+    key: float                  # median luminance of the valid pixels aimed at (linear, 1 = white)
+    clip_share: float           # most pixels allowed at white
+    metered_median: float | None = None      # median luminance (linear, exposure 1) of the valid pixels metered
+    metered_highlight: float | None = None   # the (1 - clip_share) quantile of the brightest channel of the
+                                             # valid pixels, exposure 1
+    metered_frame_highlight: float | None = None   # the same over every pixel, at exposure.FRAME_CLIP_SHARE
+    key_exposure: float | None = None        # key / metered_median: the exposure before the highlight limit
+
+
 class RenderSpec(Spec):
     spp: int
     max_depth: int
-    exposure: float
+    exposure: float                 # PNG = sRGB(clip(exposure x linear)); with auto_exposure: the metered one
     seed: int
+    auto_exposure: AutoExposureSpec | None = None   # None: `exposure` fixed by the recipe
     linear_exr: bool = False
     camera_response: str = "cie"    # "cie" (CIE 1931 -> sRGB) or a sensor in materials/cameras.yaml
     depth_back: bool = False        # also write depth_back.exr and object_depth.exr
