@@ -11,7 +11,7 @@ SHELF_SCENES ?= 6
 SHELF_RESOLUTION ?= 612x512
 SHELF_SPP    ?= 25
 
-.PHONY: setup llvm test test-fast smoke bench bench-quick dataset shelf-dataset clean distclean
+.PHONY: setup llvm test test-fast smoke bench bench-quick dataset shelf-dataset gallery clean distclean
 
 setup: $(STAMP)
 
@@ -62,6 +62,11 @@ shelf-dataset: setup
 		--resolution $(SHELF_RESOLUTION) --spp $(SHELF_SPP)
 	$(BIN)/datagen preview $(SHELF_OUT)
 	@echo "shelf dataset: $(SHELF_OUT)/scenes (previews in $(SHELF_OUT)/previews)"
+
+# The README's gallery: 2 shelf, 2 tabletop and 2 tote scenes of the default recipes at 320x256, 16 spp,
+# denoised, into out/gallery/, then small PNGs (rgb, and rgb | without barrier | depth strips) into docs/gallery/.
+gallery: setup
+	$(BIN)/python tools/gallery.py --out out/gallery --docs docs/gallery
 
 clean:
 	rm -rf out bench-out bench .pytest_cache build *.egg-info
