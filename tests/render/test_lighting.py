@@ -19,19 +19,22 @@ DOWN = camera(eye=(0.0, 0.0, 0.6), target=(0.0, 0.0, 0.0), width=24, height=24, 
 LUMA = np.array([0.2126, 0.7152, 0.0722])     # linear sRGB -> Y
 
 
-def floor_lit_by(emission: EmissionSpec, catalog, *, response: str = "cie", panel: bool = False):
-    """A white floor under one light (no environment), seen from above; returns mean linear RGB."""
+def floor_lit_by(emission: EmissionSpec, catalog, *, response: str = "cie", panel: bool = False, tilt: float = 0.0,
+                 image: bool = False):
+    """A white floor under one light (no environment), seen from above; returns mean linear RGB (or the image)."""
     from datagen.materials.looks import diffuse
 
     spec = analytic_spec([DOWN], spp=16, light=True)
     lights = spec.lights.model_copy(update={
         "environment": EnvironmentSpec(type="constant", radiance=0.0),
         "sphere": None if panel else SphereLightSpec(position=(0.2, 0.1, 1.0), radius=0.08, emission=emission),
-        "panels": (PanelLightSpec(center=(0.0, 0.0, 1.5), size=(0.8, 0.4), yaw_deg=30.0, emission=emission),)
+        "panels": (PanelLightSpec(center=(0.0, 0.0, 1.5), size=(0.8, 0.4), yaw_deg=30.0, tilt_deg=tilt,
+                                  emission=emission),)
         if panel else ()})
     spec = spec.model_copy(update={"lights": lights, "floor": spec.floor.model_copy(update={"material": diffuse((0.8,) * 3)}),
                                    "render": spec.render.model_copy(update={"camera_response": response})})
-    return render_rgb(load(spec, catalog), 0).reshape(-1, 3).mean(axis=0)
+    rgb = render_rgb(load(spec, catalog), 0)
+    return rgb if image else rgb.reshape(-1, 3).mean(axis=0)
 
 
 def blackbody(t, radiance=30.0):
@@ -88,6 +91,26 @@ def test_ceiling_panels_light_the_floor(backend, catalog):
     cool = floor_lit_by(EmissionSpec(spectrum="led_cool_white", radiance=50.0), catalog, panel=True)
     assert warm @ LUMA > 0.05 and warm @ LUMA == pytest.approx(cool @ LUMA, rel=0.05)
     assert warm[0] / warm[2] > 1.5 * cool[0] / cool[2]
+
+
+def test_a_panel_gives_the_irradiance_of_a_lambertian_rectangle(backend, catalog):
+    """The mesh panel against the closed form: a rectangle of half sizes a, b at height h over the point below
+    its centre gives E = 2 L sum over (X, Y) in ((a/h, b/h), (b/h, a/h)) of X / sqrt(1 + X^2) atan(Y / sqrt(1 + X^2))."""
+    L, h, a, b = 50.0, 1.5, 0.4, 0.2
+    E = 2 * L * sum(x / np.hypot(1, x) * np.arctan(y / np.hypot(1, x)) for x, y in ((a / h, b / h), (b / h, a / h)))
+    floor = floor_lit_by(EmissionSpec(spectrum="led_neutral_white", radiance=L), catalog, panel=True) @ LUMA
+    # the view spans +-0.22 m of the floor, where E falls by a few per cent off the centre
+    assert floor == pytest.approx(0.8 * E / np.pi, rel=0.06)
+
+
+def test_a_tilted_panel_throws_its_light_to_its_side(backend, catalog):
+    """Tilt turns the face towards the panel's +y (yaw 30 deg: mostly world +y, the top of the image)."""
+    img = floor_lit_by(EmissionSpec(spectrum="led_neutral_white", radiance=50.0), catalog, panel=True, tilt=40.0,
+                       image=True) @ LUMA
+    flat = floor_lit_by(EmissionSpec(spectrum="led_neutral_white", radiance=50.0), catalog, panel=True,
+                        image=True) @ LUMA
+    top, bottom = img[: img.shape[0] // 3].mean(), img[-img.shape[0] // 3:].mean()
+    assert top > 1.1 * bottom and img.mean() < flat.mean()
 
 
 def test_camera_response_is_applied_and_normalised(backend, catalog):
