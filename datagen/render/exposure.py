@@ -5,8 +5,9 @@ What is metered: the with-barrier image of every view (the scene as the camera s
 barriers, without packaging, each view) for the highlights. One exposure for all of them keeps stereo views
 and with/without-barrier pairs photometrically consistent: they differ only by what the scene differs by.
 
-The exposure aims the median luminance at `key`, then is lowered until at most `clip_share` of the pixels
-reach white (a glossy band or a lamp's reflection may clip; the shelf may not). It runs after denoising, on
+The exposure aims the median luminance at `key`, then is lowered until at most `clip_share` of the valid
+pixels reach white (a glossy band or a lamp's reflection may clip; the shelf may not) and at most
+FRAME_CLIP_SHARE of all pixels (lamps and windows of the environment behind the scene). It runs after denoising, on
 the images that are written, so a raw image's fireflies do not pull it down, and before the camera's own
 noise, which is modelled in exposed units (camera_noise.py), as a camera meters before it captures.
 """
