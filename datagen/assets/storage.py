@@ -4,6 +4,7 @@ from __future__ import annotations
 import functools
 import os
 import shutil
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -111,7 +112,7 @@ def _load(folder: Path, import_key: str) -> StoredAsset:
                                   base_color=rec.base_color, opacity=rec.opacity, material_class=rec.material_class))
         with np.load(folder / "collision.npz") as data:
             hulls = tuple(data[f"hull{k}"] for k in range(len(data.files)))
-    except (OSError, KeyError, ValueError) as e:
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:   # a truncated .npz is a BadZipFile
         raise AssetError(f"{folder}: asset arrays unreadable ({e}); re-import it") from None
     textures = tuple((folder / "textures" / r.texture) if r.texture else None for r in entry.parts)
     return StoredAsset(entry, folder, tuple(parts), textures, hulls)
