@@ -15,7 +15,7 @@ from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
-from typing import Iterable, Iterator
+from typing import Callable, Iterable, Iterator
 
 from tqdm import tqdm
 
@@ -137,14 +137,16 @@ def _drain(pool: ProcessPoolExecutor, queue: deque, in_flight: int, task: tuple)
         raise KeyboardInterrupt
 
 
-def _in_pool(run: RunConfig, todo: list[int], workers: int, scenes_per_worker: int, variant: str | None) -> Iterator[Outcome]:
+def _in_pool(run: RunConfig, todo: list[int], workers: int, scenes_per_worker: int, variant: str | None,
+             scene_task: Callable[[RunConfig, int], Outcome] = worker_scene) -> Iterator[Outcome]:
     """`workers` spawned processes (fork would copy the parent's renderer and JIT state), each replaced after
-    `scenes_per_worker` scenes; together their renderer threads use the usable cores once."""
+    `scenes_per_worker` scenes; together their renderer threads use the usable cores once. Each scene runs as
+    `scene_task(run, index)` in a worker."""
     threads = max(1, usable_cores() // workers)
     log.info("%d worker processes x %d renderer threads, each worker replaced after %d scenes",
              workers, threads, scenes_per_worker)
     queue = deque(todo)
-    task = (worker_scene, run)
+    task = (scene_task, run)
     while queue:   # a new pool after a worker died; normally one pass
         with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=start_worker,
                                  initargs=(variant, threads, run.library, os.getpid()),
@@ -159,7 +161,8 @@ def _progress_bar(total: int, progress: bool) -> tqdm:
 
 def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int], out: Path, header: dict,
               progress: bool = True, workers: int = 1, scenes_per_worker: int = 50,
-              variant: str | None = None, ray: RayOptions | None = None, in_process: bool = True) -> list[Outcome]:
+              variant: str | None = None, ray: RayOptions | None = None, in_process: bool = True,
+              scene_task: Callable[[RunConfig, int], Outcome] = worker_scene) -> list[Outcome]:
     """Generate `indices` into `out`. Complete scenes are skipped, so a killed run started again continues where
     it stopped; partial temp dirs from the killed run are removed first.
 
@@ -167,7 +170,11 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     a pool of `workers` processes activates `variant` itself (None: choose as `backend.activate` does). The command
     line always uses the pool: Ctrl-C then reaches only the parent, never a render in progress (Mitsuba would end
     it early and return the partial image). With `ray`, the scenes run as Ray tasks instead (ray_executor.py) and
-    `workers` is not used."""
+    `workers` is not used.
+
+    `scene_task` is what a pool worker runs per scene (a picklable module-level function, or a partial of one):
+    worker_scene, or a wrapper of it; the long-run benchmark's wraps it to inject faults into chosen scenes
+    (tools/longrun.py). Not used in process or with Ray."""
     out = out if is_url(out) else Path(out)
     indices = list(indices)
     recipe_hash = recipe.digest()
@@ -195,7 +202,7 @@ def run_local(recipe: Recipe, catalog: Catalog, seed: int, indices: Iterable[int
     elif workers == 1 and in_process:
         scenes = _in_process(run, catalog, todo)
     else:
-        scenes = _in_pool(run, todo, workers, scenes_per_worker, variant)
+        scenes = _in_pool(run, todo, workers, scenes_per_worker, variant, scene_task)
     outcomes = []
     started = time.perf_counter()
     bar = _progress_bar(len(todo), progress)
