@@ -1,33 +1,47 @@
-"""Equal-noise benchmark (part of `make bench`): seconds for stock `path` (Mitsuba's defaults: independent sampler)
-and for datagen's defaults (`datagen_path`, multijitter sampler; also with the independent sampler, the
-integrator alone) to reach a relative MSE of 0.01 on a fixed scene: a tote of glass and glossy items under a
-thin translucent sheet, 768x768.
+"""Equal-noise benchmark (part of `make bench`): the integrator's and the sampler's gains, separately and together.
+A 2x2 of arms renders one fixed scene (a tote of glass and glossy items under a thin translucent sheet):
 
-relMSE = mean over pixels and channels of (X - R)^2 / (R^2 + 0.01); R is a high-spp datagen_path render (both
-integrators converge to the same image: tests/test_integrator.py). Each integrator renders a doubling series
-of spp; relMSE is interpolated between the two renders around 0.01 (or extrapolated as c / spp) to find the spp (and, with the measured seconds per
-spp, the time) at which it reaches 0.01. Results are merged into bench/results.json.
-Usage: python tools/bench_integrator.py [--size 768] [--reference-spp 512] [--max-spp 128]
+  stock path + independent      Mitsuba's defaults
+  stock path + multijitter      the sampler alone
+  datagen_path + independent    the integrator alone
+  datagen_path + multijitter    datagen's defaults
+
+The reference is stock `path` with the independent sampler at --reference-spp (never datagen_path, the
+integrator under test: a bias of datagen_path then counts against it), in two independent halves whose
+difference estimates its own relMSE, which is subtracted from every arm's. It is cached under
+.cache/bench-references/ by a hash of the scene, the spp, Mitsuba's version and variant and render/'s code.
+relMSE = mean over pixels and channels of (X - R)^2 / (R^2 + 0.01).
+
+Each arm renders a series of spp (4, 8, ... --max-spp); every (arm, spp) render is repeated --repeats times
+(default 3), the arms interleaved within each repeat and every repeat on new seeds, so load drift on a shared
+machine hits every arm alike. Per repeat, each arm's CPU seconds to relMSE 0.01 are interpolated in log-log
+between its series' points (extrapolated as relMSE ~ 1/time beyond them, flagged); gains are ratios within a
+repeat, reported as median and range over repeats. CPU seconds (process time, all renderer threads) are the
+measure; wall seconds are recorded beside them. spp counts the samples actually taken (multijitter rounds
+some counts up: 128 -> 132).
+Usage: python tools/bench_integrator.py [--size 256] [--reference-spp 2048] [--max-spp 128] [--repeats 3]
 """
 from __future__ import annotations
 
 import argparse
-import json
-import time
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from datagen.assets import load_catalog
-from datagen.layouts.scene import sample_scene
-from datagen.physics.settle import SceneRejected, settle
-from datagen.recipe.models import load_recipe, parse_recipe
-from datagen.render import backend
-from datagen.render.objects import to_objects
-from datagen.render.scene_dict import build_scene_dict
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import cached_reference, code_digest, record, rel_mse, seconds_to, spread, timed  # noqa: E402
+
+from datagen.assets import load_catalog  # noqa: E402
+from datagen.layouts.scene import sample_scene  # noqa: E402
+from datagen.physics.settle import SceneRejected, settle  # noqa: E402
+from datagen.recipe.models import load_recipe, parse_recipe  # noqa: E402
+from datagen.render import backend  # noqa: E402
+from datagen.render.objects import to_objects  # noqa: E402
+from datagen.render.scene_dict import build_scene_dict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-TARGET = 0.01
 
 
 def benchmark_scene(size: int):
@@ -71,88 +85,88 @@ def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
     return mi.load_dict(to_objects(d), optimize=False)
 
 
-def render(scene, spp: int, seed: int):
-    """(image, seconds, samples per pixel actually taken): multijitter rounds some counts up (128 -> 132)."""
+ARMS = (("stock_independent", "path", "independent"), ("stock_multijitter", "path", "multijitter"),
+        ("datagen_independent", "datagen_path", "independent"), ("datagen_multijitter", "datagen_path", "multijitter"))
+GAINS = {   # name: (slower arm, faster arm)
+    "integrator_with_independent": ("stock_independent", "datagen_independent"),
+    "integrator_with_multijitter": ("stock_multijitter", "datagen_multijitter"),
+    "sampler_with_stock": ("stock_independent", "stock_multijitter"),
+    "sampler_with_datagen": ("datagen_independent", "datagen_multijitter"),
+    "both": ("stock_independent", "datagen_multijitter"),
+}
+
+
+def render(scene, spp: int, seed: int) -> tuple[np.ndarray, int]:
+    """(image, samples per pixel actually taken)."""
     import mitsuba as mi
 
-    t0 = time.perf_counter()
     image = np.array(mi.render(scene, spp=spp, seed=seed), dtype=np.float64)[..., :3]
-    return image, time.perf_counter() - t0, int(scene.sensors()[0].sampler().sample_count())
-
-
-def rel_mse(x: np.ndarray, ref: np.ndarray) -> float:
-    return float(np.mean((x - ref) ** 2 / (ref ** 2 + 0.01)))
-
-
-def series(scene, ref, ref_noise: float, max_spp: int, seed: int):
-    """relMSE of a doubling spp series against the reference, less the reference's own estimated relMSE (the
-    two errors add), so a finite reference does not flatter the noisier integrator."""
-    render(scene, 1, seed)          # compile the kernels before timing
-    rows, spp = [], 4
-    while spp <= max_spp:
-        image, seconds, taken = render(scene, spp, seed + spp)
-        # "spp" is what was taken: noise and cost both follow the samples actually rendered
-        rows.append({"spp": taken, "requested_spp": spp, "seconds": seconds,
-                     "relmse": max(rel_mse(image, ref) - ref_noise, 1e-9)})
-        spp *= 2
-    return rows
-
-
-def time_to_target(rows) -> tuple[float, float]:
-    """(spp, seconds) at which relMSE reaches TARGET: interpolated in log-log between the two renders around
-    it, or extrapolated as c / spp from the last one; seconds from the largest render's seconds per spp."""
-    last = rows[-1]
-    hit = next((r for r in rows if r["relmse"] <= TARGET), None)
-    if hit is not None and hit is not rows[0]:
-        prev = rows[rows.index(hit) - 1]
-        k = np.log(prev["relmse"] / hit["relmse"]) / np.log(hit["spp"] / prev["spp"])
-        spp = prev["spp"] * (prev["relmse"] / TARGET) ** (1 / k)
-    elif hit is rows[0]:
-        spp = rows[0]["spp"] * rows[0]["relmse"] / TARGET
-    else:
-        spp = last["spp"] * last["relmse"] / TARGET
-    return float(spp), float(spp * rows[-1]["seconds"] / rows[-1]["spp"])
+    return image, int(scene.sensors()[0].sampler().sample_count())
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--size", type=int, default=768)
-    ap.add_argument("--reference-spp", type=int, default=512)
+    ap.add_argument("--size", type=int, default=256)
+    ap.add_argument("--reference-spp", type=int, default=2048)
     ap.add_argument("--max-spp", type=int, default=128)
     ap.add_argument("--max-depth", type=int, default=16)
+    ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--variant", default=None)
     args = ap.parse_args()
+    import mitsuba as mi
+
     chosen = backend.activate(args.variant)
-    scene_dict, _ = benchmark_scene(args.size)
-    ours = load_with(scene_dict, "datagen_path", args.max_depth, "multijitter")       # datagen's defaults
-    ours_independent = load_with(scene_dict, "datagen_path", args.max_depth, "independent")
-    stock = load_with(scene_dict, "path", args.max_depth, "independent")              # Mitsuba's defaults
-    half = args.reference_spp // 2
-    ref_a, t_a, _ = render(ours, half, 10_000)
-    ref_b, t_b, _ = render(ours, half, 20_000)
-    ref = (ref_a + ref_b) / 2
-    ref_noise = rel_mse(ref_a, ref_b) / 4          # relMSE of the averaged reference against the truth (approx.)
-    results = {"variant": chosen.variant, "size": args.size, "reference_spp": args.reference_spp,
-               "reference_relmse_estimate": ref_noise}
-    for name, scene in (("stock", stock), ("datagen", ours), ("datagen_independent_sampler", ours_independent)):
-        rows = series(scene, ref, ref_noise, args.max_spp, 1)
-        spp, seconds = time_to_target(rows)
-        results[f"series_{name}"] = rows
-        results[f"spp_to_relmse_0p01_{name}"] = spp
-        results[f"seconds_to_relmse_0p01_{name}"] = seconds
-        print(f"{name:8s} " + "  ".join(f"{r['spp']}spp {r['relmse']:.4f} ({r['seconds']:.1f}s)" for r in rows)
-              + f"  -> relMSE 0.01 at {spp:.0f} spp, {seconds:.1f} s")
-    results["equal_noise_speedup_vs_stock"] = results["seconds_to_relmse_0p01_stock"] / results["seconds_to_relmse_0p01_datagen"]
-    results["equal_noise_speedup_integrator_only"] = (results["seconds_to_relmse_0p01_stock"]
-                                                      / results["seconds_to_relmse_0p01_datagen_independent_sampler"])
-    print(f"variant {chosen.variant}, {args.size}x{args.size}; reference {args.reference_spp} spp "
-          f"(its own relMSE ~{ref_noise:.5f}); equal-noise speed-up {results['equal_noise_speedup_vs_stock']:.1f}x "
-          f"(integrator alone, independent sampler: {results['equal_noise_speedup_integrator_only']:.1f}x)")
-    out = ROOT / "bench" / "results.json"
-    out.parent.mkdir(exist_ok=True)
-    merged = json.loads(out.read_text()) if out.is_file() else {}
-    merged.update({k: v for k, v in results.items()})
-    out.write_text(json.dumps(merged, indent=1) + "\n")
+    scene_dict, spec = benchmark_scene(args.size)
+    scenes = {name: load_with(scene_dict, integrator, args.max_depth, sampler) for name, integrator, sampler in ARMS}
+    identity = (f"equal-noise|{spec.to_json()}|sheet 1.49|stock path independent|{args.max_depth}|"
+                f"{args.reference_spp}|{mi.__version__}|{mi.variant()}|{code_digest()}")
+    ref, ref_noise_map, was_cached = cached_reference(
+        identity, lambda seed: render(scenes["stock_independent"], args.reference_spp // 2, seed)[0])
+    ref_noise = float(ref_noise_map.mean())
+    print(f"reference: stock path, independent sampler, {args.reference_spp} spp "
+          f"({'cached' if was_cached else 'rendered'}; its own relMSE {ref_noise:.5f})")
+    for scene in scenes.values():
+        render(scene, 1, 0)                          # compile the kernels before timing
+    spps = [s for s in (4, 8, 16, 32, 64, 128, 256) if s <= args.max_spp]
+    runs: dict[tuple[str, int], list[dict]] = {}
+    for repeat in range(args.repeats):
+        for spp in spps:
+            for name, scene in scenes.items():     # interleaved: the arms back to back at each spp
+                (image, taken), wall, cpu = timed(lambda: render(scene, spp, 1000 * repeat + spp))
+                runs.setdefault((name, spp), []).append({
+                    "spp": taken, "wall": wall, "cpu": cpu,
+                    "relmse": max(rel_mse(image, ref) - ref_noise, 1e-9)})
+    to_target: dict[str, list[float]] = {name: [] for name, *_ in ARMS}
+    extrapolated: dict[str, bool] = {}
+    for repeat in range(args.repeats):
+        for name in to_target:
+            points = [(runs[(name, spp)][repeat]["cpu"], runs[(name, spp)][repeat]["relmse"]) for spp in spps]
+            seconds, extra = seconds_to(points, 0.01)
+            to_target[name].append(seconds)
+            extrapolated[name] = extrapolated.get(name, False) or extra
+    figures = {"reference_relmse": ref_noise, "arms": {}, "gains": {}}
+    for name, integrator, sampler in ARMS:
+        rows = [{"spp": runs[(name, s)][0]["spp"], "relmse": spread([r["relmse"] for r in runs[(name, s)]]),
+                 "cpu_seconds": spread([r["cpu"] for r in runs[(name, s)]]),
+                 "wall_seconds": spread([r["wall"] for r in runs[(name, s)]])} for s in spps]
+        figures["arms"][name] = {"integrator": integrator, "sampler": sampler, "series": rows,
+                                 "cpu_seconds_to_relmse_0p01": spread(to_target[name]),
+                                 "extrapolated": extrapolated[name]}
+        t = figures["arms"][name]["cpu_seconds_to_relmse_0p01"]
+        print(f"{name:20s} " + "  ".join(f"{r['spp']}spp {r['relmse']['median']:.4f} ({r['cpu_seconds']['median']:.1f} "
+                                         f"cpu-s)" for r in rows)
+              + f"  -> relMSE 0.01 in {t['median']:.1f} cpu-s ({t['min']:.1f}-{t['max']:.1f})"
+              + (" extrapolated" if extrapolated[name] else ""))
+    for gain, (slow, fast) in GAINS.items():
+        ratios = [a / b for a, b in zip(to_target[slow], to_target[fast])]
+        figures["gains"][gain] = {"slower": slow, "faster": fast, **spread(ratios)}
+        g = figures["gains"][gain]
+        print(f"gain {gain:30s} {g['median']:.2f}x ({g['min']:.2f}-{g['max']:.2f}) = {slow} / {fast}")
+    record("equal_noise", figures, {
+        "scene": "tote.yaml, 6 glass and glossy items (seed 2024, scene 0), a thin tinted sheet over the rim",
+        "size": [args.size, args.size], "reference": f"stock path, independent sampler, {args.reference_spp} spp",
+        "spp_series": spps, "max_depth": args.max_depth, "repeats": args.repeats, "target_relmse": 0.01,
+        "timing": "CPU seconds of the process per render (all renderer threads); median and range over repeats"})
 
 
 if __name__ == "__main__":
