@@ -10,7 +10,9 @@ rendered four ways, each against a reference from stock `path` (never the integr
 relMSE = mean of (X - R)^2 / (R^2 + 0.01) over a region's pixels and channels, less the reference's own relMSE
 (estimated per pixel from its two independent halves), per region: all pixels, `barrier_mask`, transparent items
 (material class 3), depth edges (a depth step over 2 % to a neighbour). Every timed render is repeated
-(--repeats, default 3) with the arms interleaved; the median seconds is used and the spread reported. Seconds to
+(--repeats, default 3) with the arms interleaved; the median CPU seconds (process time, all renderer threads:
+less moved by other jobs on a shared machine than wall time) is used and the spread reported, wall seconds
+beside it. Seconds to
 relMSE 0.01 and 0.002 are interpolated in log-log between the series' points (extrapolated as relMSE ~ 1/time
 beyond them, marked "extrapolated").
 
@@ -22,11 +24,15 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import json
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import record, timed  # noqa: E402
 
 from datagen.assets import load_catalog
 from datagen.layouts.scene import sample_scene
@@ -67,12 +73,6 @@ def stock_scene(spec, catalog):
         if key.startswith("sensor_") and isinstance(value, dict):
             scene[key] = {**value, "sampler": {"type": "independent"}}
     return mi.load_dict(to_objects(scene), optimize=False, parallel=False)
-
-
-def timed(fn):
-    t0 = time.perf_counter()
-    out = fn()
-    return out, time.perf_counter() - t0
 
 
 def render(scene, spp: int, seed: int) -> np.ndarray:
@@ -183,12 +183,14 @@ def main() -> None:
         "clamp": [(s, lambda s=s: render(clamped, s, 500 + s)) for s in (16, 64)],
     }
     times: dict[tuple[str, object], list[float]] = {}
+    walls: dict[tuple[str, object], list[float]] = {}
     images: dict[tuple[str, object], np.ndarray] = {}
     for repeat in range(args.repeats):              # interleaved: every arm once per repeat
         for name, series in arms.items():
             for setting, fn in series:
-                image, seconds = timed(fn)
+                image, wall, seconds = timed(fn)
                 times.setdefault((name, setting), []).append(seconds)
+                walls.setdefault((name, setting), []).append(wall)
                 images.setdefault((name, setting), image)
     results = {"clean_variant": chosen.variant, "clean_resolution": [width, height],
                "clean_reference": f"stock path, independent sampler, {args.reference_spp} spp",
@@ -204,9 +206,10 @@ def main() -> None:
                     for region, m in masks.items()}
             for region in masks:
                 points[region].append((seconds, errs[region]))
-            table.append(f"{name:9s} {str(setting):>6s} {seconds:7.1f} s (spread {spread:4.1f}) " +
+            table.append(f"{name:9s} {str(setting):>6s} {seconds:7.1f} cpu-s (spread {spread:4.1f}) " +
                          " ".join(f"{r} {e:.4f}" for r, e in errs.items()))
-            results[f"clean_{name}_{setting}"] = {"seconds": seconds, "spread": spread, "relmse": errs}
+            results[f"clean_{name}_{setting}"] = {"seconds": seconds, "spread": spread, "relmse": errs,
+                                                  "wall_seconds": float(np.median(walls[(name, setting)]))}
         for target in TARGETS:
             seconds, extrapolated = seconds_to(points["all"], target)
             key = f"seconds_to_relmse_{str(target).replace('.', 'p')}_{name}"
@@ -231,12 +234,11 @@ def main() -> None:
         print(f"seconds to relMSE {target}: " + ", ".join(shown))
     print(f"clean speed-up vs stock at relMSE 0.002: {results['clean_speedup_vs_stock']:.1f}x; clamp 8.0 darkens "
           f"the image {100 * results['clamp_darkening']:.1f} % (* extrapolated)")
-    out = ROOT / "bench" / "results.json"
-    out.parent.mkdir(exist_ok=True)
-    merged = json.loads(out.read_text()) if out.is_file() else {}
-    merged.update(results)
-    out.write_text(json.dumps(merged, indent=1) + "\n")
-
+    record("clean", results, {
+        "scene": "scenes/shelf.yaml (seed 2026, scene 0), left view", "resolution": [width, height],
+        "reference": f"stock path, independent sampler, {args.reference_spp} spp", "repeats": args.repeats,
+        "quick": args.quick, "timing": "CPU seconds of the process per render (all renderer threads); "
+                                       "medians over interleaved repeats"})
 
 if __name__ == "__main__":
     main()

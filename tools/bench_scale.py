@@ -2,9 +2,13 @@
 per core), seconds per scene and per megapixel-sample, the share of a scene's time outside the path tracer, the
 speed-up from 1 to 2 workers, the kernel compile share of later scenes in one process, and peak RSS of one worker
 at 768x768 and at 2448x2048, 64 spp.
-Prints figures and merges them into bench/results.json; asserts nothing.
+The overhead is given three ways: per scene after each worker's first (overhead_fraction), over a whole worker
+life of the pool's default 50 scenes including the worker's start-up and first scene
+(overhead_fraction_with_startup, from the run log's times; life_overhead), and over the benchmark's own short
+runs start to end (overhead_fraction_whole_run: 1 - render seconds / (workers x wall)).
+Prints figures and records them in bench/results.json (section "scale"); asserts nothing.
 
-Usage: python tools/bench_scale.py [--scenes 6] [--rounds 3] [--no-large]
+Usage: python tools/bench_scale.py [--scenes 6] [--rounds 3] [--no-large] [--resolution WxH] [--spp N]
 """
 from __future__ import annotations
 
@@ -16,6 +20,10 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import record  # noqa: E402
+
 from datagen.assets import load_catalog
 from datagen.layouts.scene import sample_scene
 from datagen.physics.settle import SceneRejected, settle
@@ -25,9 +33,8 @@ from datagen.run.local import default_workers, run_local
 from datagen.run.pipeline import Timer, render_spec
 
 ROOT = Path(__file__).resolve().parent.parent
+SCENES_PER_WORKER = 50     # run_local's and `datagen render`'s default: a worker's life
 RECIPE = ROOT / "scenes" / "tote.yaml"
-OBSOLETE_KEYS = ("seconds_1_worker", "seconds_1_worker_1_core", "seconds_1_worker_1_thread", "seconds_1_worker_2_threads",
-                 "seconds_2_workers", "scenes_per_speedup_run")
 JIT_SCRIPT = """
 import json, sys
 sys.path.insert(0, sys.argv[1])
@@ -75,6 +82,28 @@ def stage_figures(outcomes, wall: float, recipe, workers: int) -> dict:
             "overhead_fraction": 1 - stages["render"] / total, "workers": workers,
             "seconds_per_megapixel_sample": per_scene / (width * height * recipe.render.spp / 1e6),
             "stage_seconds": stages}
+
+
+def life_overhead(records: list[dict], started: float, scenes_per_worker: int) -> float:
+    """The share of a worker's whole life that is not path tracing, at `scenes_per_worker` scenes per life (the
+    pool's default, 50): start-up (spawn, imports, variant, catalog) and its first scene (kernel palette, compile)
+    from the run log's time of that worker's first scene less the run's start, later scenes from the gaps
+    between its consecutive scenes (wall, so the hand-over between parent and worker counts too); the path
+    tracer's seconds from each scene's `render` stage. Mean over the run's workers."""
+    by_worker: dict[int, list[dict]] = {}
+    for r in sorted(records, key=lambda r: r["time"]):
+        if r.get("outcome") == "ok":
+            by_worker.setdefault(r["worker"], []).append(r)
+    shares = []
+    for scenes in by_worker.values():
+        if len(scenes) < 2:
+            continue
+        gaps = [b["time"] - a["time"] for a, b in zip(scenes, scenes[1:])]
+        later_render = sum(r["seconds"]["render"] for r in scenes[1:]) / (len(scenes) - 1)
+        life = (scenes[0]["time"] - started) + (scenes_per_worker - 1) * sum(gaps) / len(gaps)
+        render = scenes[0]["seconds"]["render"] + (scenes_per_worker - 1) * later_render
+        shares.append(1 - render / life)
+    return sum(shares) / len(shares)
 
 
 def one_process_overhead(recipe, catalog, scenes: int) -> dict:
@@ -152,17 +181,23 @@ def worker_runs(recipe, catalog, scenes: int, variant: str, rounds: int) -> dict
     cores = sorted(os.sched_getaffinity(0))
     configs = (("1x1", 1, cores[:1]), ("1x2", 1, cores[:2]), ("2x1", 2, cores[:2]))
     rates = {name: [] for name, *_ in configs}
-    default_outcomes, default_seconds = [], 0.0
+    default_outcomes, default_seconds, life_shares, run_shares = [], 0.0, [], []
     for round_ in range(rounds):
         for name, workers, allowed in configs:
             os.sched_setaffinity(0, allowed)   # spawned workers inherit it: usable_cores() sets their threads
             try:
                 with tempfile.TemporaryDirectory() as tmp:
                     todo = list(range(round_ * 2 * scenes, (round_ + 1) * 2 * scenes))
-                    t0 = time.perf_counter()
+                    t0, started = time.perf_counter(), time.time()
                     outcomes = run_local(recipe, catalog, 0, todo, Path(tmp) / "run", {},
                                          progress=False, workers=workers, variant=variant, in_process=False)
                     seconds = time.perf_counter() - t0
+                    if name == "2x1":
+                        records = [json.loads(line) for log in (Path(tmp) / "run" / "runs").glob("*.jsonl")
+                                   for line in log.read_text().splitlines()]
+                        records = [r for r in records if r.get("event") == "scene"]
+                        life_shares.append(life_overhead(records, started, SCENES_PER_WORKER))
+                        run_shares.append(1 - sum(r["seconds"]["render"] for r in records) / (workers * seconds))
             finally:
                 os.sched_setaffinity(0, cores)
             rates[name].append(len(todo) / seconds)
@@ -172,6 +207,10 @@ def worker_runs(recipe, catalog, scenes: int, variant: str, rounds: int) -> dict
     ratios = [two / one for two, one in zip(rates["2x1"], rates["1x1"])]
     threaded = [two / one for two, one in zip(rates["2x1"], rates["1x2"])]
     return {**stage_figures(default_outcomes, default_seconds, recipe, 2),
+            "overhead_fraction_with_startup": statistics.median(life_shares),
+            "overhead_fraction_with_startup_rounds": life_shares,
+            "overhead_fraction_whole_run": statistics.median(run_shares),
+            "overhead_fraction_whole_run_rounds": run_shares,
             "scenes_per_hour_1_worker_1_core": 3600 * statistics.median(rates["1x1"]),
             "scenes_per_hour_1_worker_2_threads": 3600 * statistics.median(rates["1x2"]),
             "scenes_per_hour_2_workers": 3600 * statistics.median(rates["2x1"]),
@@ -193,40 +232,40 @@ def main() -> None:
     ap.add_argument("--scenes", type=int, default=6, help="scenes per worker in the 2-worker runs")
     ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds of the worker runs")
     ap.add_argument("--no-large", action="store_true", help="skip the 2448x2048 peak-RSS render (minutes)")
+    ap.add_argument("--no-jit", action="store_true", help="skip the cold and warm kernel-cache processes")
+    ap.add_argument("--resolution", default=None, help="override tote.yaml's (the worker runs only)")
+    ap.add_argument("--spp", type=int, default=None, help="override tote.yaml's (the worker runs only)")
     args = ap.parse_args()
     chosen = backend.activate(None)
     recipe = load_recipe(RECIPE)
+    if args.resolution or args.spp:
+        size = tuple(int(v) for v in args.resolution.split("x")) if args.resolution else None
+        recipe = recipe.with_overrides(spp=args.spp, resolution=size)
     catalog = load_catalog()
     catalog.prepare(catalog.resolve_pool(recipe.objects.pool))
     if default_workers(chosen.variant) != 2:
         print(f"note: this machine's default is {default_workers(chosen.variant)} workers; the figures use 2")
     results = {"variant": chosen.variant,
-               **cold_jit_figures(),
+               **({} if args.no_jit else cold_jit_figures()),
                **worker_runs(recipe, catalog, args.scenes, chosen.variant, args.rounds),
                **one_process_overhead(recipe, catalog, 4),
-               "peak_rss_gb_768": peak_rss_gb("768x768")}
+               "peak_rss_gb_768": peak_rss_gb("768x768") if not args.no_large else None}
     if not args.no_large:
         results["peak_rss_gb_2448x2048_64spp"] = peak_rss_gb("2448x2048")
-    print(f"scale figures, tote.yaml defaults ({chosen.variant}):")
+    print(f"scale figures, tote.yaml at {recipe.camera.resolution[0]}x{recipe.camera.resolution[1]}, "
+          f"{recipe.render.spp} spp ({chosen.variant}):")
     for key, value in results.items():
-        if key != "stage_seconds":
+        if key != "stage_seconds" and value is not None:
             shown = value if isinstance(value, str) else (
                 " ".join(f"{v:.3g}" for v in value) if isinstance(value, list) else f"{value:.4g}")
             print(f"  {key:<40} {shown}")
     print("  stages: " + ", ".join(f"{k} {v:.3f} s" for k, v in results["stage_seconds"].items()))
-    targets = {"overhead_fraction < 0.10": results["overhead_fraction"] < 0.10,
-               "speedup_2_workers >= 1.8": results["speedup_2_workers"] >= 1.8,
-               "jit_fraction_later_scenes < 0.05": results["jit_fraction_later_scenes"] < 0.05,
-               "peak_rss_gb_2448x2048_64spp < 4": results.get("peak_rss_gb_2448x2048_64spp", 0) < 4}
-    print("  targets: " + ", ".join(f"{k}: {'met' if ok else 'MISSED'}" for k, ok in targets.items()))
-    out = ROOT / "bench" / "results.json"
-    out.parent.mkdir(exist_ok=True)
-    merged = json.loads(out.read_text()) if out.is_file() else {}
-    for old in OBSOLETE_KEYS:   # written by earlier versions of this script: they would read as current
-        merged.pop(old, None)
-    merged.update(results)
-    out.write_text(json.dumps(merged, indent=1) + "\n")
-
+    width, height = recipe.camera.resolution
+    record("scale", results, {
+        "recipe": "tote.yaml", "resolution": [width, height], "spp": recipe.render.spp,
+        "scenes_per_worker_in_runs": args.scenes, "rounds": args.rounds, "life_scenes_per_worker": SCENES_PER_WORKER,
+        "timing": "wall seconds; each round runs 1 worker on 1 core, 1 worker x 2 threads and 2 workers x 1 "
+                  "thread back to back, each starting its workers cold; medians over rounds"})
 
 if __name__ == "__main__":
     main()
