@@ -6,7 +6,7 @@ Reports: each worker's resident memory (VmRSS from /proc, sampled every second) 
 finished, as a slope in MB per 100 scenes (per worker life, after its first scene), the parent's slope over the
 whole run, scenes per hour in windows of 100 finished scenes (the first window holds start-up), and whether
 both faults were recorded as failed (run log and `datagen report`) while every other scene completed.
-Merges the figures into bench/results.json (keys longrun_*); asserts nothing, but exits 1 if the fault check
+Records the figures in bench/results.json (section "longrun"); asserts nothing, but exits 1 if the fault check
 fails. Usage: python tools/bench_longrun.py [--scenes 1000] [--resolution 32x24] [--spp 1] [--keep OUT]
 """
 from __future__ import annotations
@@ -22,6 +22,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from bench_common import record  # noqa: E402
 from longrun import Faults, MemorySampler, corrupt_library, faulty_scene, memory_figures, rate_figures, scene_records  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
@@ -61,7 +62,8 @@ def long_run(recipe, scenes: int, workers: int, scenes_per_worker: int, variant:
     return {"scenes": scenes, "workers": workers, "scenes_per_worker": scenes_per_worker, "wall_seconds": wall,
             "done": summary["done"], "failed": summary["failed"], "ok_outcomes": sum(o.ok for o in outcomes),
             "failures": summary["failures"], "check": check, "rss_samples": len(memory.samples),
-            **memory_figures(memory.samples, records), **rate_figures(records, started)}
+            "samples": memory.samples, "scene_times": [(r["time"], r["worker"]) for r in records], "started": started,
+            **memory_figures(memory.samples, records), **rate_figures(records, started, memory.samples)}
 
 
 def main() -> None:
@@ -92,19 +94,25 @@ def main() -> None:
           f"{fig['failed']} failed in {fig['wall_seconds'] / 60:.1f} min")
     for f in fig["failures"]:
         print(f"  failed scene {f['index']} ({f['attempts']} attempts): {f['error'][:160]}")
-    print("  scenes/hour per window of 100: " + " ".join(f"{r:.0f}" for r in fig["scenes_per_hour_windows"]))
+    print(f"  scenes/hour per window of {fig['window_scenes']}: " + " ".join(f"{r:.0f}" for r in fig["scenes_per_hour_windows"]))
     print(f"  steady scenes/hour (windows after the first): median {fig['scenes_per_hour_steady_median']:.0f}, "
           f"spread {fig['scenes_per_hour_steady_spread']:.0f}")
+    print("  worker CPU s/scene per window: " + " ".join(f"{c:.2f}" for c in fig["worker_cpu_seconds_per_scene_windows"]))
     for key in ("worker_rss_slope_mb_per_100_scenes_median", "worker_rss_slope_mb_per_100_scenes_max",
                 "worker_last_rss_slope_mb_per_generation", "parent_rss_slope_mb_per_100_scenes",
-                "worker_rss_mb_median", "worker_rss_mb_max", "workers_seen"):
+                "worker_rss_late_half_slope_mb_per_100_scenes_median", "worker_rss_mb_median", "worker_rss_mb_max",
+                "workers_seen"):
         print(f"  {key:<44} {fig[key] if fig[key] is None else round(fig[key], 2)}")
     print("  fault check: " + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in fig["check"].items()))
-    out = ROOT / "bench" / "results.json"
-    out.parent.mkdir(exist_ok=True)
-    merged = json.loads(out.read_text()) if out.is_file() else {}
-    merged.update({f"longrun_{k}": v for k, v in fig.items()})
-    out.write_text(json.dumps(merged, indent=1) + "\n")
+    raw = {k: fig.pop(k) for k in ("samples", "scene_times", "started")}
+    (ROOT / "bench").mkdir(exist_ok=True)
+    (ROOT / "bench" / "longrun-samples.json").write_text(json.dumps(raw) + "\n")   # for a closer look; not committed
+    record("longrun", fig, {
+        "recipe": fig["recipe"], "resolution": [w, h], "spp": args.spp, "scenes": args.scenes, "workers": workers,
+        "scenes_per_worker": args.scenes_per_worker, "rss_sample_seconds": 1.0,
+        "faults": f"scene {faults.bad_asset[0]} draws a truncated library asset; scene {faults.physics[0]} has a "
+                  "step budget too small to settle",
+        "timing": "wall clock of the run; per-window rates from the run log's scene times"})
     if not all(fig["check"].values()):
         sys.exit(1)
 

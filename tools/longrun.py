@@ -68,14 +68,18 @@ def faulty_scene(faults: Faults, run: RunConfig, index: int) -> Outcome:
     return worker_scene(run if recipe is run.recipe else replace(run, recipe=recipe), index)
 
 
-def _rss_mb(pid: int) -> float | None:
+TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+
+def _rss_and_cpu(pid: int) -> tuple[float, float] | None:
+    """(VmRSS in MB, user + system CPU seconds so far) of a process, or None once it has gone."""
     try:
-        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
-    except OSError:
+        rss = next(int(line.split()[1]) / 1024 for line in Path(f"/proc/{pid}/status").read_text().splitlines()
+                   if line.startswith("VmRSS:"))
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return rss, (int(fields[11]) + int(fields[12])) / TICKS
+    except (OSError, StopIteration, ValueError, IndexError):
         return None
-    return None
 
 
 def _pool_workers(parent: int) -> list[int]:
@@ -93,10 +97,11 @@ def _pool_workers(parent: int) -> list[int]:
 
 @dataclass
 class MemorySampler:
-    """A thread reading VmRSS of this process and of each pool worker every `every` seconds (Linux /proc)."""
+    """A thread reading VmRSS and CPU seconds of this process and of each pool worker every `every` seconds
+    (Linux /proc)."""
 
     every: float = 1.0
-    samples: list[tuple[float, int, float]] = field(default_factory=list)   # (time, pid, MB); pid 0 = parent
+    samples: list[tuple[float, int, float, float]] = field(default_factory=list)   # (time, pid, MB, CPU s); pid 0: parent
     _stop: threading.Event = field(default_factory=threading.Event)
     _thread: threading.Thread | None = None
 
@@ -106,9 +111,9 @@ class MemorySampler:
             while not self._stop.wait(self.every):
                 now = time.time()
                 for pid in [me, *_pool_workers(me)]:
-                    mb = _rss_mb(pid)
-                    if mb is not None:
-                        self.samples.append((now, 0 if pid == me else pid, mb))
+                    read = _rss_and_cpu(pid)
+                    if read is not None:
+                        self.samples.append((now, 0 if pid == me else pid, *read))
 
         self._thread = threading.Thread(target=loop, daemon=True)
         self._thread.start()
@@ -130,19 +135,19 @@ def _slope_per_100(x: np.ndarray, y: np.ndarray) -> float | None:
     return float(np.polyfit(x, y, 1)[0] * 100)
 
 
-def memory_figures(samples: list[tuple[float, int, float]], scenes: list[dict]) -> dict:
+def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[dict]) -> dict:
     """RSS slopes in MB per 100 scenes. A worker's samples are placed against the scenes it had finished by then
     (from the run log's times); samples before its first scene finished (start-up, kernel compile, first
     scene) are left out of its slope, which is fitted over the rest of its life. The parent's samples are
-    placed against all scenes finished. Also each worker's RSS after its last scene against its generation
+    placed against all scenes finished; the slope over the second half of each life is given too. Also each worker's RSS after its last scene against its generation
     (recycling hides a leak inside one life but not a growth from one worker to the next)."""
     by_worker: dict[int, list[float]] = {}
     for r in sorted(scenes, key=lambda r: r["time"]):
         by_worker.setdefault(r["worker"], []).append(r["time"])
     all_done = np.sort([r["time"] for r in scenes])
-    slopes, lives, last_rss, first_seen = [], [], [], []
+    slopes, late_slopes, lives, last_rss, first_seen = [], [], [], [], []
     for pid, done in by_worker.items():
-        mine = [(t, mb) for t, p, mb in samples if p == pid]
+        mine = [(t, mb) for t, p, mb, _ in samples if p == pid]
         if not mine:
             continue
         done = np.asarray(done)
@@ -156,18 +161,24 @@ def memory_figures(samples: list[tuple[float, int, float]], scenes: list[dict]) 
             slope = _slope_per_100(count[keep].astype(float), rss[keep])
             if slope is not None:
                 slopes.append(slope)
-    parent = [(t, mb) for t, p, mb in samples if p == 0]
+            # the second half of the life alone: growth that is warm-up (caches filling) flattens here, a leak not
+            late = count >= len(done) / 2
+            slope = _slope_per_100(count[late].astype(float), rss[late])
+            if slope is not None:
+                late_slopes.append(slope)
+    parent = [(t, mb) for t, p, mb, _ in samples if p == 0]
     parent_x = np.searchsorted(all_done, [t for t, _ in parent], side="right").astype(float)
     parent_y = np.array([mb for _, mb in parent])
     late = parent_x >= 1
     order = np.argsort(first_seen)
     generations = np.arange(len(order), dtype=float)
-    worker_rss = [mb for _, p, mb in samples if p != 0]
+    worker_rss = [mb for _, p, mb, _ in samples if p != 0]
     return {
         "workers_seen": len(lives), "scenes_per_worker_life_median": float(np.median(lives)) if lives else None,
         "worker_rss_slope_mb_per_100_scenes_median": float(np.median(slopes)) if slopes else None,
         "worker_rss_slope_mb_per_100_scenes_max": float(np.max(slopes)) if slopes else None,
         "worker_rss_slopes_fitted": len(slopes),
+        "worker_rss_late_half_slope_mb_per_100_scenes_median": float(np.median(late_slopes)) if late_slopes else None,
         "worker_rss_mb_median": float(np.median(worker_rss)) if worker_rss else None,
         "worker_rss_mb_max": float(np.max(worker_rss)) if worker_rss else None,
         "worker_last_rss_slope_mb_per_generation": (float(np.polyfit(generations, np.asarray(last_rss)[order], 1)[0])
@@ -177,16 +188,37 @@ def memory_figures(samples: list[tuple[float, int, float]], scenes: list[dict]) 
     }
 
 
-def rate_figures(scenes: list[dict], started: float, window: int = 100) -> dict:
+def _cpu_between(samples, a: float, b: float) -> float:
+    """Worker CPU seconds spent between times a and b, from each worker's cumulative CPU samples (a worker's
+    last second before it exits is not seen: under 1 s per worker life)."""
+    total = 0.0
+    by_pid: dict[int, list[tuple[float, float]]] = {}
+    for t, pid, _, cpu in samples:
+        if pid != 0:
+            by_pid.setdefault(pid, []).append((t, cpu))
+    for series in by_pid.values():
+        at = lambda when: next((c for t, c in reversed(series) if t <= when), 0.0)  # noqa: E731
+        total += at(b) - at(a)
+    return total
+
+
+def rate_figures(scenes: list[dict], started: float, samples=(), window: int = 100) -> dict:
     """Scenes per hour in consecutive windows of `window` finished scenes (failed ones count: they take a slot
     too); the first window starts at the run's start, so it holds the workers' start-up and first scenes. A run
-    of fewer than 4 windows uses windows of a quarter of its scenes."""
+    of fewer than 4 windows uses windows of a quarter of its scenes. With CPU samples, also the workers' CPU
+    seconds per scene in each window: on a shared machine the wall rate follows the other jobs' load, the CPU
+    cost much less."""
     times = np.sort([r["time"] for r in scenes])
     window = max(1, min(window, len(times) // 4))
     edges = [started] + [float(times[k - 1]) for k in range(window, len(times) + 1, window)]
     rates = [3600 * window / (b - a) for a, b in zip(edges, edges[1:]) if b > a]
+    cpu = [_cpu_between(samples, a, b) / window for a, b in zip(edges, edges[1:])] if samples else []
     steady = rates[1:] if len(rates) > 2 else rates
+    steady_cpu = cpu[1:] if len(cpu) > 2 else cpu
     return {"window_scenes": window, "scenes_per_hour_windows": rates,
             "scenes_per_hour_steady_median": float(np.median(steady)) if steady else None,
             "scenes_per_hour_steady_spread": float(np.ptp(steady)) if steady else None,
-            "scenes_per_hour_overall": 3600 * len(times) / (times[-1] - started) if len(times) else None}
+            "scenes_per_hour_overall": 3600 * len(times) / (times[-1] - started) if len(times) else None,
+            "worker_cpu_seconds_per_scene_windows": cpu,
+            "worker_cpu_seconds_per_scene_steady_median": float(np.median(steady_cpu)) if steady_cpu else None,
+            "worker_cpu_seconds_per_scene_steady_spread": float(np.ptp(steady_cpu)) if steady_cpu else None}
