@@ -11,7 +11,7 @@ SHELF_SCENES ?= 6
 SHELF_RESOLUTION ?= 612x512
 SHELF_SPP    ?= 25
 
-.PHONY: setup llvm test test-fast smoke bench bench-quick dataset shelf-dataset clean distclean
+.PHONY: setup llvm test test-fast smoke bench bench-quick bench-longrun bench-docs dataset shelf-dataset clean distclean
 
 setup: $(STAMP)
 
@@ -37,15 +37,29 @@ test-fast: setup
 smoke: setup
 	$(BIN)/python -m pytest -q -m smoke
 
+# Every benchmark at its defaults, then docs/benchmarks.md (its generated part) from bench/results.json.
+# References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of scene and code.
 bench: setup
-	$(BIN)/python tools/bench.py
-	$(BIN)/python tools/bench_scale.py
-	$(BIN)/python tools/bench_integrator.py
-	$(BIN)/python tools/bench_clean.py
+	PYTHONPATH=. $(BIN)/python tools/bench.py
+	PYTHONPATH=. $(BIN)/python tools/bench_scale.py
+	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py
+	PYTHONPATH=. $(BIN)/python tools/bench_clean.py
+	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
+	PYTHONPATH=. $(BIN)/python tools/bench_docs.py
 
-# the clean-image benchmark alone, at 306x256 against a 512 spp reference (cached after its first run)
+# A few minutes: the clean-image bench at 306x256 against a 512 spp reference, the equal-noise 2x2 at 128x128,
+# a 200-scene long run. Writes bench/results.json only; `make bench-docs` turns it into docs/benchmarks.md.
 bench-quick: setup
-	$(BIN)/python tools/bench_clean.py --quick
+	PYTHONPATH=. $(BIN)/python tools/bench_clean.py --quick
+	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py --size 128 --reference-spp 2048 --max-spp 128
+	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py --scenes 200
+
+# 1000 tiny scenes through the local pool with an injected bad asset and physics failure (part of `make bench`)
+bench-longrun: setup
+	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
+
+bench-docs: setup
+	PYTHONPATH=. $(BIN)/python tools/bench_docs.py
 
 # A small default dataset: $(SCENES) tote scenes into $(OUT), then a contact sheet per scene.
 dataset: setup
