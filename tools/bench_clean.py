@@ -145,11 +145,11 @@ def main() -> None:
     ap.add_argument("--resolution", default="612x512")
     ap.add_argument("--reference-spp", type=int, default=1024)
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--quick", action="store_true", help="306x256, 512-spp reference, 2 repeats")
+    ap.add_argument("--quick", action="store_true", help="306x256, 512-spp reference")
     ap.add_argument("--variant", default=None)
     args = ap.parse_args()
     if args.quick:
-        args.resolution, args.reference_spp, args.repeats = "306x256", 512, 2
+        args.resolution, args.reference_spp = "306x256", 512
     width, height = (int(v) for v in args.resolution.split("x"))
     chosen = backend.activate(args.variant)
     catalog = load_catalog()
