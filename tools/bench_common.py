@@ -102,6 +102,21 @@ def machine() -> dict:
             "python": platform.python_version(), "load_1min_at_start": load}
 
 
+def tool_seconds() -> dict:
+    """Wall seconds since this process started and its CPU seconds (its own and its finished children's)."""
+    import os
+
+    times = os.times()
+    cpu = times.user + times.system + times.children_user + times.children_system
+    try:
+        start_ticks = int(Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()[19])
+        uptime = float(Path("/proc/uptime").read_text().split()[0])
+        wall = uptime - start_ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        wall = None
+    return {"wall": wall, "cpu": cpu}
+
+
 def record(section: str, figures: dict, how: dict) -> None:
     """Merge one benchmark's figures into bench/results.json under `section`, with when, where, which commit
     and `how` (its settings); tools/bench_docs.py writes docs/benchmarks.md from this file."""
@@ -111,6 +126,7 @@ def record(section: str, figures: dict, how: dict) -> None:
     merged = json.loads(RESULTS.read_text()) if RESULTS.is_file() else {}
     merged[section] = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "commit": git_commit(),
                        "machine": machine(), "mitsuba": f"{mi.__version__} {mi.variant()}", "how": how,
+                       "tool_seconds": tool_seconds(),
                        "figures": figures}
     tmp = RESULTS.with_name(f".tmp-{time.time_ns()}-results.json")
     tmp.write_text(json.dumps(merged, indent=1) + "\n")

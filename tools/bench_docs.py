@@ -35,7 +35,15 @@ def provenance(section: dict) -> str:
     load = m.get("load_1min_at_start")
     return (f"*{section['date']}, commit `{section['commit'][:12]}{'+changes' if section['commit'].endswith('+changes') else ''}`, "
             f"{m['cpu']} ({m['cores']} cores), {m['os']}, Python {m['python']}, Mitsuba {section['mitsuba']}"
-            + (f"; 1-min load {load:.1f} when it began" if load is not None else "") + ".*")
+            + (f"; 1-min load {load:.1f} when it began" if load is not None else "") + ".*" + cost(section))
+
+
+def cost(section: dict) -> str:
+    """How long the benchmark itself took (wall and CPU seconds, its pool workers included), when recorded."""
+    t = section.get("tool_seconds")
+    if not t or t.get("wall") is None:
+        return ""
+    return f" The benchmark took {t['wall'] / 60:.1f} min wall, {t['cpu'] / 60:.1f} CPU-min."
 
 
 def settings(how: dict) -> str:
