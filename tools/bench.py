@@ -19,7 +19,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import record, spread, timed  # noqa: E402
+from bench_common import begin, record, spread, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.recipe.models import load_recipe, parse_recipe  # noqa: E402
@@ -46,6 +46,7 @@ def main() -> None:
     ap.add_argument("--variant", default=None)
     ap.add_argument("--no-families", action="store_true", help="skip the per-family render cost")
     args = ap.parse_args()
+    began = begin()
     chosen = backend.activate(args.variant)
     w, h = (int(v) for v in args.resolution.split("x"))
     recipe = load_recipe(ROOT / "scenes" / "tote.yaml").with_overrides(spp=args.spp, resolution=(w, h))
@@ -91,7 +92,7 @@ def main() -> None:
         "recipe": "tote.yaml", "resolution": [w, h], "spp": args.spp, "scenes": args.scenes,
         "repeats": args.repeats, "workers": "1, in process (the renderer uses every core)",
         "timing": "per-stage wall seconds from the pipeline's timer, CPU seconds of the process; medians and "
-                  "ranges over interleaved rounds; kernels compiled by a warm-up scene per arm first"})
+                  "ranges over interleaved rounds; kernels compiled by a warm-up scene per arm first"}, began)
 
 
 if __name__ == "__main__":

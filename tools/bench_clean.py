@@ -32,7 +32,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import record, timed  # noqa: E402
+from bench_common import begin, record, timed  # noqa: E402
 
 from datagen.assets import load_catalog
 from datagen.layouts.scene import sample_scene
@@ -148,6 +148,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="306x256, 512-spp reference")
     ap.add_argument("--variant", default=None)
     args = ap.parse_args()
+    began = begin()
     if args.quick:
         args.resolution, args.reference_spp = "306x256", 512
     width, height = (int(v) for v in args.resolution.split("x"))
@@ -238,7 +239,7 @@ def main() -> None:
         "scene": "scenes/shelf.yaml (seed 2026, scene 0), left view", "resolution": [width, height],
         "reference": f"stock path, independent sampler, {args.reference_spp} spp", "repeats": args.repeats,
         "quick": args.quick, "timing": "CPU seconds of the process per render (all renderer threads); "
-                                       "medians over interleaved repeats"})
+                                       "medians over interleaved repeats"}, began)
 
 if __name__ == "__main__":
     main()

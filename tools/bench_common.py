@@ -89,17 +89,29 @@ def git_commit() -> str:
         return "unknown"
 
 
+def load_1min() -> float | None:
+    import os
+
+    return os.getloadavg()[0] if hasattr(os, "getloadavg") else None
+
+
+def begin() -> dict:
+    """What a benchmark notes as it starts (record() adds it to its section): the time, the commit it runs and
+    the machine's 1-minute load then (committing while it runs would otherwise name code it did not run)."""
+    return {"started": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "commit": git_commit(),
+            "load_1min_at_start": load_1min()}
+
+
 def machine() -> dict:
-    """CPU model, cores this process may use, OS, Python; the 1-minute load average when the run began."""
+    """CPU model, cores this process may use, OS, Python, and the 1-minute load average as the run ends."""
     import os
 
     model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
                   if line.startswith("model name")), platform.processor()) if Path("/proc/cpuinfo").is_file() else \
         platform.processor()
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     return {"cpu": model, "cores": cores, "os": f"{platform.system()} {platform.release()}",
-            "python": platform.python_version(), "load_1min_at_start": load}
+            "python": platform.python_version(), "load_1min_at_end": load_1min()}
 
 
 def tool_seconds() -> dict:
@@ -117,14 +129,15 @@ def tool_seconds() -> dict:
     return {"wall": wall, "cpu": cpu}
 
 
-def record(section: str, figures: dict, how: dict) -> None:
-    """Merge one benchmark's figures into bench/results.json under `section`, with when, where, which commit
-    and `how` (its settings); tools/bench_docs.py writes docs/benchmarks.md from this file."""
+def record(section: str, figures: dict, how: dict, began: dict) -> None:
+    """Merge one benchmark's figures into bench/results.json under `section`, with when (begin()'s start and
+    now), where, which commit (as it began) and `how` (its settings); tools/bench_docs.py writes
+    docs/benchmarks.md from this file."""
     import mitsuba as mi
 
     RESULTS.parent.mkdir(exist_ok=True)
     merged = json.loads(RESULTS.read_text()) if RESULTS.is_file() else {}
-    merged[section] = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "commit": git_commit(),
+    merged[section] = {**began, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                        "machine": machine(), "mitsuba": f"{mi.__version__} {mi.variant()}", "how": how,
                        "tool_seconds": tool_seconds(),
                        "figures": figures}

@@ -32,10 +32,14 @@ def mr(s: dict | None, fmt: str = ".2f", unit: str = "") -> str:
 
 def provenance(section: dict) -> str:
     m = section["machine"]
-    load = m.get("load_1min_at_start")
-    return (f"*{section['date']}, commit `{section['commit'][:12]}{'+changes' if section['commit'].endswith('+changes') else ''}`, "
+    start, end = section.get("load_1min_at_start"), m.get("load_1min_at_end", m.get("load_1min_at_start"))
+    load = "; 1-min load " + ", ".join(part for part in (
+        f"{start:.1f} at start" if start is not None else "", f"{end:.1f} at the end" if end is not None else "")
+        if part) if start is not None or end is not None else ""
+    when = f"{section['started']} to {section['date']}" if section.get("started") else f"finished {section['date']}"
+    return (f"*{when}, commit `{section['commit'][:12]}{'+changes' if section['commit'].endswith('+changes') else ''}`, "
             f"{m['cpu']} ({m['cores']} cores), {m['os']}, Python {m['python']}, Mitsuba {section['mitsuba']}"
-            + (f"; 1-min load {load:.1f} when it began" if load is not None else "") + ".*" + cost(section))
+            + load + ".*" + cost(section))
 
 
 def cost(section: dict) -> str:
@@ -138,7 +142,11 @@ def scale(sec: dict) -> list[str]:
                      ("peak_rss_gb_2448x2048_64spp", "one worker, one scene at 2448x2048, 64 spp")):
         if f.get(key) is not None:
             rows.append((key.replace("_", " "), f"{f[key]:.3g}", how))
+    res = sec["how"].get("resolution")
     lines = ["## Scale: overhead, workers, kernel compile, memory", "", provenance(sec), "", settings(sec["how"]), "",
+             f"The overhead shares depend on the render's size: these worker runs rendered {res[0]}x{res[1]} at "
+             f"{sec['how'].get('spp')} spp (tote.yaml's own: 256x256 at 64 spp, where the path tracer's share is "
+             "larger). Wall seconds on a shared machine: the other jobs' load is in them.", "",
              "| figure | value | how |", "| --- | --- | --- |"]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
     stages = ", ".join(f"{k} {v:.3f} s" for k, v in sorted(f["stage_seconds"].items(), key=lambda kv: -kv[1]))

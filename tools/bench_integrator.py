@@ -31,7 +31,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import cached_reference, code_digest, record, rel_mse, seconds_to, spread, timed  # noqa: E402
+from bench_common import begin, cached_reference, code_digest, record, rel_mse, seconds_to, spread, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.layouts.scene import sample_scene  # noqa: E402
@@ -113,6 +113,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--variant", default=None)
     args = ap.parse_args()
+    began = begin()
     import mitsuba as mi
 
     chosen = backend.activate(args.variant)
@@ -166,7 +167,7 @@ def main() -> None:
         "scene": "tote.yaml, 6 glass and glossy items (seed 2024, scene 0), a thin tinted sheet over the rim",
         "size": [args.size, args.size], "reference": f"stock path, independent sampler, {args.reference_spp} spp",
         "spp_series": spps, "max_depth": args.max_depth, "repeats": args.repeats, "target_relmse": 0.01,
-        "timing": "CPU seconds of the process per render (all renderer threads); median and range over repeats"})
+        "timing": "CPU seconds of the process per render (all renderer threads); median and range over repeats"}, began)
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import record  # noqa: E402
+from bench_common import begin, record  # noqa: E402
 from longrun import Faults, MemorySampler, corrupt_library, faulty_scene, memory_figures, rate_figures, scene_records  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
@@ -76,6 +76,7 @@ def main() -> None:
     ap.add_argument("--scenes-per-worker", type=int, default=50, help="the pool's default (datagen render)")
     ap.add_argument("--keep", default=None, help="keep the run's output here (default: a temp folder, removed)")
     args = ap.parse_args()
+    began = begin()
     chosen = backend.activate(None)
     w, h = (int(v) for v in args.resolution.split("x"))
     recipe = load_recipe(args.recipe).with_overrides(spp=args.spp, resolution=(w, h))
@@ -112,7 +113,7 @@ def main() -> None:
         "scenes_per_worker": args.scenes_per_worker, "rss_sample_seconds": 1.0,
         "faults": f"scene {faults.bad_asset[0]} draws a truncated library asset; scene {faults.physics[0]} has a "
                   "step budget too small to settle",
-        "timing": "wall clock of the run; per-window rates from the run log's scene times"})
+        "timing": "wall clock of the run; per-window rates from the run log's scene times"}, began)
     if not all(fig["check"].values()):
         sys.exit(1)
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import record  # noqa: E402
+from bench_common import begin, record  # noqa: E402
 
 from datagen.assets import load_catalog
 from datagen.layouts.scene import sample_scene
@@ -236,6 +236,7 @@ def main() -> None:
     ap.add_argument("--resolution", default=None, help="override tote.yaml's (the worker runs only)")
     ap.add_argument("--spp", type=int, default=None, help="override tote.yaml's (the worker runs only)")
     args = ap.parse_args()
+    began = begin()
     chosen = backend.activate(None)
     recipe = load_recipe(RECIPE)
     if args.resolution or args.spp:
@@ -265,7 +266,7 @@ def main() -> None:
         "recipe": "tote.yaml", "resolution": [width, height], "spp": recipe.render.spp,
         "scenes_per_worker_in_runs": args.scenes, "rounds": args.rounds, "life_scenes_per_worker": SCENES_PER_WORKER,
         "timing": "wall seconds; each round runs 1 worker on 1 core, 1 worker x 2 threads and 2 workers x 1 "
-                  "thread back to back, each starting its workers cold; medians over rounds"})
+                  "thread back to back, each starting its workers cold; medians over rounds"}, began)
 
 if __name__ == "__main__":
     main()
