@@ -19,7 +19,7 @@ between its series' points (extrapolated as relMSE ~ 1/time beyond them, flagged
 repeat, reported as median and range over repeats. CPU seconds (process time, all renderer threads) are the
 measure; wall seconds are recorded beside them. spp counts the samples actually taken (multijitter rounds
 some counts up: 128 -> 132).
-Usage: python tools/bench_integrator.py [--size 256] [--reference-spp 2048] [--max-spp 128] [--repeats 3]
+Usage: python tools/bench_integrator.py [--size 256] [--reference-spp 2048] [--max-spp 64] [--repeats 3]
 """
 from __future__ import annotations
 
@@ -108,7 +108,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--size", type=int, default=256)
     ap.add_argument("--reference-spp", type=int, default=2048)
-    ap.add_argument("--max-spp", type=int, default=128)
+    ap.add_argument("--max-spp", type=int, default=64)
     ap.add_argument("--max-depth", type=int, default=16)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--variant", default=None)
