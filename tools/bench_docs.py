@@ -169,6 +169,9 @@ def longrun(sec: dict) -> list[str]:
              f"max {fmt(f['worker_rss_slope_mb_per_100_scenes_max'])} ({f['worker_rss_slopes_fitted']} worker lives fitted) |",
              f"| the same over the second half of each life | median {fmt(f.get('worker_rss_late_half_slope_mb_per_100_scenes_median'))} |",
              f"| worker RSS, MB | median {fmt(f['worker_rss_mb_median'], 0)}, max {fmt(f['worker_rss_mb_max'], 0)} |",
+             *([f"| worker RSS after k of its scenes, MB (median over workers) | " + ", ".join(
+                 f"{k}: {v:.0f}" for k, v in f["worker_rss_mb_after_scenes"].items()) + " |"]
+               if f.get("worker_rss_mb_after_scenes") else []),
              f"| worker RSS after its last scene, MB per worker generation | {fmt(f['worker_last_rss_slope_mb_per_generation'])} |",
              f"| parent RSS slope, MB per 100 scenes | {fmt(f['parent_rss_slope_mb_per_100_scenes'])} (max {fmt(f['parent_rss_mb_max'], 0)} MB) |",
              f"| scenes per hour, steady (windows of {f['window_scenes']} after the first) | median "

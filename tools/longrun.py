@@ -135,6 +135,9 @@ def _slope_per_100(x: np.ndarray, y: np.ndarray) -> float | None:
     return float(np.polyfit(x, y, 1)[0] * 100)
 
 
+PROFILE_AT = (1, 10, 25, 49)   # scenes finished by a worker at which its RSS is reported (medians over workers)
+
+
 def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[dict]) -> dict:
     """RSS slopes in MB per 100 scenes. A worker's samples are placed against the scenes it had finished by then
     (from the run log's times); samples before its first scene finished (start-up, kernel compile, first
@@ -145,7 +148,7 @@ def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[
     for r in sorted(scenes, key=lambda r: r["time"]):
         by_worker.setdefault(r["worker"], []).append(r["time"])
     all_done = np.sort([r["time"] for r in scenes])
-    slopes, late_slopes, lives, last_rss, first_seen = [], [], [], [], []
+    slopes, late_slopes, lives, last_rss, first_seen, profile = [], [], [], [], [], {}
     for pid, done in by_worker.items():
         mine = [(t, mb) for t, p, mb, _ in samples if p == pid]
         if not mine:
@@ -155,6 +158,9 @@ def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[
         rss = np.array([mb for _, mb in mine])
         keep = count >= 1
         lives.append(len(done))
+        for k in PROFILE_AT:   # this worker's RSS once it had finished k scenes (mean of those samples)
+            if (count == k).any():
+                profile.setdefault(k, []).append(float(rss[count == k].mean()))
         first_seen.append(mine[0][0])
         last_rss.append(float(rss[keep][-1]) if keep.any() else float(rss[-1]))
         if len(done) >= 10:
@@ -180,6 +186,7 @@ def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[
         "worker_rss_slopes_fitted": len(slopes),
         "worker_rss_late_half_slope_mb_per_100_scenes_median": float(np.median(late_slopes)) if late_slopes else None,
         "worker_rss_mb_median": float(np.median(worker_rss)) if worker_rss else None,
+        "worker_rss_mb_after_scenes": {str(k): float(np.median(v)) for k, v in sorted(profile.items())},
         "worker_rss_mb_max": float(np.max(worker_rss)) if worker_rss else None,
         "worker_last_rss_slope_mb_per_generation": (float(np.polyfit(generations, np.asarray(last_rss)[order], 1)[0])
                                                     if len(order) >= 3 else None),
