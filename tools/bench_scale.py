@@ -236,6 +236,8 @@ def main() -> None:
     ap.add_argument("--resolution", default=None, help="override tote.yaml's (the worker runs only)")
     ap.add_argument("--spp", type=int, default=None, help="override tote.yaml's (the worker runs only)")
     args = ap.parse_args()
+    if args.scenes < 2:   # a worker's later scenes are timed from the gaps between its scenes
+        ap.error("--scenes must be at least 2 (scenes per worker in each run)")
     began = begin()
     chosen = backend.activate(None)
     recipe = load_recipe(RECIPE)
