@@ -13,7 +13,7 @@ from datagen.geometry.barriers import band_part
 from datagen.geometry.cameras import stereo_right
 from datagen.layouts.lighting import sample_lights
 from datagen.layouts.scene import dataset_classes
-from datagen.layouts.shelf import band_material
+from datagen.layouts.bands import band_material
 from datagen.materials.looks import diffuse
 from datagen.overlay.augment import augment, draw_augment
 from datagen.overlay.composite import blur_sigma, composite

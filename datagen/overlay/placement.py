@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from datagen.geometry.cameras import look_at
+from datagen.layouts.bands import stretched
 from datagen.overlay.config import PlaceCfg
 from datagen.recipe.models import BandsCfg
 
@@ -47,7 +48,9 @@ def strip(shape: tuple[int, int], K: np.ndarray, row: float, angle: float, dista
 def place_band(bands: BandsCfg, place: PlaceCfg, K: np.ndarray, shape: tuple[int, int], depth: np.ndarray | None,
                camera_height: float, rng: np.random.Generator) -> Placement:
     H, W = shape
-    width, thickness = float(bands.width.sample(rng)), float(bands.thickness.sample(rng))
+    relaxed_w, relaxed_t = float(bands.relaxed_width.sample(rng)), float(bands.relaxed_thickness.sample(rng))
+    stretch = float(bands.stretch.sample(rng))
+    width, thickness = stretched(relaxed_w, relaxed_t, stretch)
     sag, bow, twist = float(bands.sag.sample(rng)), float(bands.bow.sample(rng)), float(bands.twist_deg.sample(rng))
     row = float(rng.uniform(0.1, 0.9)) * (H - 1)
     angle = float(np.radians(place.angle_deg.sample(rng)))
@@ -70,7 +73,8 @@ def place_band(bands: BandsCfg, place: PlaceCfg, K: np.ndarray, shape: tuple[int
     direction = np.array([np.cos(angle), np.sin(angle), 0.0])
     to_world = lambda p: [float(p[0]), float(p[2]), float(camera_height - p[1])]   # noqa: E731
     params = {"start": to_world(centre - half_length * direction), "end": to_world(centre + half_length * direction),
-              "width": width, "thickness": thickness, "sag": sag, "bow": bow, "twist_deg": twist}
+              "width": width, "thickness": thickness, "relaxed_width": relaxed_w, "relaxed_thickness": relaxed_t,
+              "stretch": stretch, "sag": sag, "bow": bow, "twist_deg": twist}
     record = {"row": row, "angle_deg": float(np.degrees(angle)), "distance": distance, "front_gap": gap,
               "nearest": nearest}
     return Placement(params, record)
