@@ -19,7 +19,8 @@ def camera(eye, target, width=40, height=30, fov=50.0, name="cam0", up=(0.0, 1.0
 def analytic_spec(cameras, objects=(), spp=4, light=False):
     base = sample_scene(tiny_recipe(), load_catalog(), 0, 0)
     lights = base.lights if light else base.lights.model_copy(update={"sphere": None})
-    return base.model_copy(update={"objects": tuple(objects), "cameras": tuple(cameras),
+    # the objects replace the sampled scene's, so its barriers (packaging of its items) go too
+    return base.model_copy(update={"objects": tuple(objects), "barriers": (), "cameras": tuple(cameras),
                                    "views": tuple(c.name for c in cameras), "lights": lights,
                                    "render": base.render.model_copy(update={"spp": spp})})
 

@@ -19,7 +19,10 @@ def draw_hsl(cfg: HslCfg, rng: np.random.Generator) -> dict:
 
 
 def tinted(material: MaterialSpec, draw: dict) -> MaterialSpec:
-    """The material with its tint recoloured by a draw of draw_hsl."""
+    """The material with its tint recoloured by a draw of draw_hsl; opaque bands (rubber, webbing: no
+    transmittance to tint) keep the colour their family drew."""
+    if material.bsdf.get("type") != "thindielectric":
+        return material
     old = material.bsdf.get(TINT, [1.0, 1.0, 1.0])
     if not isinstance(old, (list, tuple)):      # a textured tint keeps its texture
         return material

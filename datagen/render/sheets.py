@@ -81,7 +81,7 @@ def sheets_dict(bands: tuple[BarrierSpec, ...], lights: LightsSpec | None, camer
         scene["light"] = {"type": "sphere", "center": list(s.position), "radius": s.radius,
                           "emitter": {"type": "area", "radiance": emission_dict(s.emission)}}
     for k, panel in enumerate(lights.panels):
-        scene[f"light_panel_{k}"] = panel_dict(panel)
+        scene[f"light_panel_{k}"] = panel_dict(panel, f"light_panel_{k}")
     return scene
 
 

@@ -101,4 +101,6 @@ def test_the_command_places_bands_before_a_rendered_photos_depth(rendered, tmp_p
         assert band["nearest"] is not None and band["distance"] == pytest.approx(band["nearest"] - band["front_gap"])
     mask = read_png(scene / "cam0" / "barrier_mask.png").astype(bool)
     first = read_exr(scene / "cam0" / "depth_first.exr")["Z"]
-    assert mask.sum() > 50 and (first[mask] < given[mask]).all() and np.array_equal(first[~mask], given[~mask])
+    known = mask & (given > 0)      # depth 0: no surface there (the environment seen past the shelf)
+    assert mask.sum() > 50 and known.sum() > 10 and (first[mask] > 0).all()
+    assert (first[known] < given[known]).all() and np.array_equal(first[~mask], given[~mask])
