@@ -1,7 +1,8 @@
 """Which light paths make the fireflies of a default shelf scene (issue 20, item 4): a measurement, not a test.
 
 The scene of tools/bench_clean.py (scenes/shelf.yaml, seed 2026, scene 0, its left view) is rendered with
-datagen's integrator in G independent groups of S spp, once per light source alone (the environment, the
+datagen's integrator in G independent groups of S spp, exposed so that the valid pixels' median luminance is
+0.18, once per light source alone (the environment, the
 sphere bulb, the ceiling panels: each other emitter removed) and once at max_depth 2 (direct light only). Light
 adds linearly and the groups are independent, so each source's per-pixel variance is its share of the noise of
 the full image. Per pixel, relative variance = var(mean of the groups) / (mean^2 + 0.01) (bench_clean's relMSE
@@ -85,7 +86,8 @@ def main() -> None:
 
     catalog = load_catalog()
     spec = scene_spec(Path(args.recipe), (width, height), catalog)
-    material = cast(load(spec, catalog), spec.cameras[0]).material
+    truth = cast(load(spec, catalog), spec.cameras[0])
+    material, valid = truth.material, truth.depth > 0
     plain, _ = build_scene_dict(spec, catalog)
     sources = emitter_keys(plain)
     all_lights = [k for keys in sources.values() for k in keys]
@@ -98,16 +100,22 @@ def main() -> None:
 
     t0 = time.perf_counter()
     full = groups(variant(all_lights), args.groups, args.spp)
+    # exposed as a camera would: the valid pixels' median luminance at mid grey (0.18), so scenes lit by lights
+    # of different power compare at the brightness they are seen at (relMSE's + 0.01 is not scale-free)
+    luma = full.mean(axis=0) @ np.array([0.2126, 0.7152, 0.0722])
+    scale = 0.18 / max(float(np.median(luma[valid])), 1e-6)
+    full = full * scale
     mean = full.mean(axis=0)
     rv_full = rel_variance(full, mean)
     top = rv_full >= np.quantile(rv_full, 0.99)
     print(f"{args.recipe} scene 0 at {width}x{height}, {args.groups} groups x {args.spp} spp, "
           f"integrator {plain['integrator']['type']}, max_depth {spec.render.max_depth}")
-    print(f"full image: mean relative variance {rv_full.mean():.4g}; the top 1 % of pixels hold "
+    print(f"exposed x{scale:.3g} (valid median luminance 0.18); mean relative variance {rv_full.mean():.4g}, "
+          f"relative standard error {np.sqrt(rv_full.mean()):.3f}; the top 1 % of pixels hold "
           f"{100 * rv_full[top].sum() / rv_full.sum():.0f} % of it")
     per_source = {}
     for kind, keys in sources.items():
-        per_source[kind] = rel_variance(groups(variant(keys), args.groups, args.spp), mean)
+        per_source[kind] = rel_variance(scale * groups(variant(keys), args.groups, args.spp), mean)
     total = sum(per_source.values())
     for kind, rv in per_source.items():
         print(f"  {kind:12s} share of variance: all pixels {100 * rv.sum() / total.sum():5.1f} %, "
@@ -118,7 +126,7 @@ def main() -> None:
     for kind, keys in sources.items():
         if kind == "environment":
             continue
-        direct = rel_variance(groups(variant(keys, max_depth=2), args.groups, args.spp), mean)
+        direct = rel_variance(scale * groups(variant(keys, max_depth=2), args.groups, args.spp), mean)
         print(f"  {kind}: direct light alone (max_depth 2) has {100 * direct[top].sum() / per_source[kind][top].sum():.0f} % "
               f"of its top-1 % variance, {100 * direct.sum() / per_source[kind].sum():.0f} % over all pixels")
     print(f"({time.perf_counter() - t0:.0f} s)")
