@@ -21,20 +21,24 @@ from datagen.scene_dir.writer import scene_dir
 from helpers import GTCHECK, ROOT
 
 
-def tabletop_recipe(types=None, count=None):
-    """scenes/tabletop.yaml at 160x128, 4 spp, optionally with other packaging weights or item counts."""
+def tabletop_recipe(types=None, count=None, max_shell_item=None):
+    """scenes/tabletop.yaml at 160x128, 4 spp, optionally with other packaging weights, item counts or the largest
+    item a hard shell takes."""
     data = yaml.safe_load((ROOT / "scenes" / "tabletop.yaml").read_text())
     data["camera"]["resolution"] = [160, 128]
     data["render"]["spp"] = 4
     if types is not None:
         data["tabletop"]["packaging"]["types"] = types
+    if max_shell_item is not None:
+        data["tabletop"]["packaging"].setdefault("hard", {})["max_item_size"] = max_shell_item
     if count is not None:
         data["tabletop"]["count"] = count
     return parse_recipe(data, "tabletop-test")
 
 
 def settled(recipe, catalog, seed):
-    for attempt in range(4):
+    # 8 sub-seeds: shelled round products (cans, jars) roll off the table more often than the recipe's own items
+    for attempt in range(8):
         try:
             return settle(sample_scene(recipe, catalog, seed, 0, attempt), recipe.physics, catalog)
         except Exception:   # noqa: BLE001 - an item rolled off: take the next sub-seed, as the pipeline does
@@ -87,7 +91,8 @@ def test_soft_film_is_ignored_by_depth_and_hard_plastic_is_kept(backend, catalog
 
 
 def test_packaging_types_follow_the_recipe_ratio(catalog):
-    recipe = tabletop_recipe()        # soft 2 : hard 1
+    # soft 2 : hard 1; every item may take a shell (larger products fall back to film, a separate rule)
+    recipe = tabletop_recipe(max_shell_item=10.0)
     kinds = []
     for index in range(150):
         spec = sample_scene(recipe, catalog, 11, index)

@@ -158,14 +158,19 @@ def test_verify_catches_swapped_masks(datasets, tmp_path):
 
 
 def test_verify_catches_two_shelf_parts_swapped_in_one_view(datasets, tmp_path):
-    """The shelf's two static parts share class and material: swapping their ids in one view keeps every per-view
-    rule, and only the checks against the other view and against the geometry see it."""
+    """Two static shelf parts of one class and material (the bins and a lip label, say): swapping their ids in one
+    view keeps every per-view rule, and only the checks against the other view and against the geometry see it."""
     scene = copy(datasets, "shelf", tmp_path)
     spec = json.loads((scene / "scene.json").read_text())
-    parts = [o["instance_id"] for o in spec["objects"] if o["category"] == "shelf"]
     inst = read_png(scene / "left" / "instance.png")
-    a, b = sorted(parts, key=lambda i: -(inst == i).sum())[:2]
-    assert (inst == a).sum() > 300 and (inst == b).sum() > 300
+    # the two largest shelf parts (bins, frame, lip labels) that share a material class
+    by_class = {}
+    for o in spec["objects"]:
+        if o["category"] == "shelf":
+            by_class.setdefault(o["material_class"], []).append(o["instance_id"])
+    pairs = [sorted(ids, key=lambda i: -(inst == i).sum())[:2] for ids in by_class.values() if len(ids) > 1]
+    a, b = max(pairs, key=lambda p: min((inst == i).sum() for i in p))
+    assert (inst == a).sum() > 300 and (inst == b).sum() > 10     # a swap moves both parts' pixels
     write_png(scene / "left" / "instance.png", np.where(inst == a, b, np.where(inst == b, a, inst)).astype(np.uint16))
     done = verify(tmp_path / "shelf", "--no-physics")
     assert done.returncode == 1, done.stdout
@@ -222,7 +227,8 @@ def test_verify_catches_a_missing_file_and_a_floating_item(datasets, tmp_path):
     done = verify(tmp_path / "tote")
     assert done.returncode == 1
     assert "FAIL 000000/cam0 files: normal.exr is missing" in done.stdout, done.stdout
-    assert "FAIL 000001 physics: items [1] not at rest" in done.stdout, done.stdout
+    # the lifted item is named (items resting on it move too)
+    assert re.search(r"FAIL 000001 physics: items \[1[,\]].* not at rest: item 1 moved", done.stdout), done.stdout
 
 
 def test_verify_overlap_passes_fresh_data_and_names_an_item_sunk_1_cm(datasets, tmp_path):
