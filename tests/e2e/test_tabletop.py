@@ -113,8 +113,10 @@ def test_seeding_reproduces_the_wrap_geometry(catalog):
 
 
 def test_written_tabletop_scene_passes_gtcheck(backend, catalog, tmp_path):
-    outcome = run_local(tabletop_recipe(types={"soft": 1, "hard": 1}, count=3), catalog, 2, [0], tmp_path, {},
-                        progress=False)[0]
+    # 16 spp: gtcheck compares rgb with rgb_nobarrier outside the film (median <= 2 levels), and under the
+    # warehouse ceiling 4 spp leaves more noise than that between the two renders
+    recipe = tabletop_recipe(types={"soft": 1, "hard": 1}, count=3).with_overrides(spp=16)
+    outcome = run_local(recipe, catalog, 2, [0], tmp_path, {}, progress=False)[0]
     assert outcome.ok, outcome.error
     scene = scene_dir(tmp_path, 0)
     spec = json.loads((scene / "scene.json").read_text())
