@@ -32,7 +32,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import begin, record, timed  # noqa: E402
+from bench_common import begin, record, seconds_to, timed  # noqa: E402
 
 from datagen.assets import load_catalog
 from datagen.layouts.scene import sample_scene
@@ -52,15 +52,16 @@ TARGETS = (0.01, 0.002)
 EPS = 1e-2
 
 
-def shelf_spec(resolution: tuple[int, int], catalog):
-    recipe = load_recipe(ROOT / "scenes" / "shelf.yaml").with_overrides(resolution=resolution)
+def shelf_spec(resolution: tuple[int, int], catalog, recipe_path: Path = ROOT / "scenes" / "shelf.yaml"):
+    """Scene 0 of seed 2026 of a recipe (the default shelf), settled: the bench's scene."""
+    recipe = load_recipe(recipe_path).with_overrides(resolution=resolution)
     catalog.prepare(catalog.resolve_pool(recipe.objects.pool))
     for attempt in range(recipe.max_attempts):
         try:
             return settle(sample_scene(recipe, catalog, 2026, 0, attempt), recipe.physics, catalog)
         except SceneRejected:
             continue
-    raise SystemExit("no shelf scene settled")
+    raise SystemExit(f"no scene of {recipe_path} settled")
 
 
 def stock_scene(spec, catalog):
@@ -127,17 +128,6 @@ def regions(gt) -> dict[str, np.ndarray]:
     if gt.barrier_mask is not None:
         out["barrier"] = gt.barrier_mask > 0
     return {k: v for k, v in out.items() if v.sum() >= 50}
-
-
-def seconds_to(points: list[tuple[float, float]], target: float) -> tuple[float, bool]:
-    """(seconds, extrapolated) at which relMSE reaches target, from (seconds, relMSE) points."""
-    points = sorted(points)
-    for (t0, e0), (t1, e1) in zip(points, points[1:]):
-        if e0 >= target >= e1 and e0 > e1:
-            k = np.log(e0 / e1) / np.log(t1 / t0)
-            return float(t0 * (e0 / target) ** (1 / k)), False
-    t, e = points[-1] if points[-1][1] > target else points[0]
-    return float(t * e / target), True
 
 
 def main() -> None:

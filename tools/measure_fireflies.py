@@ -23,12 +23,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_clean import EPS  # noqa: E402  (tools/ is not a package)
+from bench_clean import EPS, shelf_spec  # noqa: E402  (tools/ is not a package)
 
 from datagen.assets import load_catalog  # noqa: E402
-from datagen.layouts.scene import sample_scene  # noqa: E402
-from datagen.physics.settle import SceneRejected, settle  # noqa: E402
-from datagen.recipe.models import load_recipe  # noqa: E402
 from datagen.render import backend  # noqa: E402
 from datagen.render.groundtruth import cast  # noqa: E402
 from datagen.render.load import load  # noqa: E402
@@ -38,17 +35,6 @@ from datagen.render.scene_dict import build_scene_dict  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 MATERIAL_NAMES = {0: "background", 1: "diffuse", 2: "specular", 3: "transparent", 4: "soft plastic",
                   5: "hard plastic"}
-
-
-def scene_spec(recipe_path: Path, resolution: tuple[int, int], catalog):
-    recipe = load_recipe(recipe_path).with_overrides(resolution=resolution)
-    catalog.prepare(catalog.resolve_pool(recipe.objects.pool))
-    for attempt in range(recipe.max_attempts):
-        try:
-            return settle(sample_scene(recipe, catalog, 2026, 0, attempt), recipe.physics, catalog)
-        except SceneRejected:
-            continue
-    raise SystemExit(f"no scene of {recipe_path} settled")
 
 
 def emitter_keys(scene: dict) -> dict[str, list[str]]:
@@ -85,7 +71,7 @@ def main() -> None:
     import mitsuba as mi
 
     catalog = load_catalog()
-    spec = scene_spec(Path(args.recipe), (width, height), catalog)
+    spec = shelf_spec((width, height), catalog, Path(args.recipe))
     truth = cast(load(spec, catalog), spec.cameras[0])
     material, valid = truth.material, truth.depth > 0
     plain, _ = build_scene_dict(spec, catalog)
