@@ -23,7 +23,6 @@ Usage: python tools/bench_clean.py [--resolution 612x512] [--reference-spp 1024]
 from __future__ import annotations
 
 import argparse
-import hashlib
 import sys
 import time
 from pathlib import Path
@@ -32,7 +31,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import begin, record, seconds_to, timed  # noqa: E402
+from bench_common import begin, cached_reference, code_digest, record, seconds_to, timed  # noqa: E402
 
 from datagen.assets import load_catalog
 from datagen.layouts.scene import sample_scene
@@ -83,30 +82,22 @@ def render(scene, spp: int, seed: int) -> np.ndarray:
 
 
 def reference(spec, catalog, spp: int) -> tuple[np.ndarray, np.ndarray]:
-    """(reference image, its own relMSE per pixel: (A - B)^2 / 4 / (R^2 + 0.01) from its two independent
-    halves), cached by scene, spp, Mitsuba and render code."""
+    """(reference image, its own relMSE per pixel from its two independent halves), rendered by stock `path` and
+    cached by scene, spp, Mitsuba and render code (bench_common.cached_reference)."""
     import mitsuba as mi
 
-    code = hashlib.sha256()
-    for source in sorted((ROOT / "datagen" / "render").glob("*.py")):
-        code.update(source.read_bytes())
-    identity = f"halves|{spec.to_json()}|{spp}|{mi.__version__}|{mi.variant()}|{code.hexdigest()}"
-    key = hashlib.sha256(identity.encode()).hexdigest()
-    cached = ROOT / ".cache" / "bench-references" / f"{key[:20]}.npz"
-    if cached.is_file():
-        data = np.load(cached)
-        print(f"reference: cached {cached.name}")
-        return data["image"], data["noise"]
-    scene = stock_scene(spec, catalog)
+    identity = f"halves|{spec.to_json()}|{spp}|{mi.__version__}|{mi.variant()}|{code_digest()}"
+    scene = None
+
+    def half(seed: int) -> np.ndarray:
+        nonlocal scene
+        if scene is None:
+            scene = stock_scene(spec, catalog)
+        return render(scene, spp // 2, seed)
+
     t0 = time.perf_counter()
-    a, b = render(scene, spp // 2, 10_001), render(scene, spp // 2, 20_002)
-    print(f"reference: stock path, {spp} spp in {time.perf_counter() - t0:.0f} s")
-    image = (a + b) / 2
-    noise = ((a - b) ** 2 / 4 / (image ** 2 + EPS)).mean(axis=-1)
-    cached.parent.mkdir(parents=True, exist_ok=True)
-    tmp = cached.with_name(f".tmp-{cached.name}")
-    np.savez(tmp, image=image, noise=noise)
-    tmp.replace(cached)
+    image, noise, was_cached = cached_reference(identity, half)
+    print("reference: cached" if was_cached else f"reference: stock path, {spp} spp in {time.perf_counter() - t0:.0f} s")
     return image, noise
 
 
