@@ -8,6 +8,7 @@ render:
   spp: 64                  # multijitter takes square counts
   max_depth: 16
   exposure: auto           # metered per scene (docs/rendering.md#auto-exposure)
+  tone: shoulder           # highlights rolled off, not clipped (docs/rendering.md#tone-curve)
 camera:
   resolution: [2448, 2048]      # the paper's industrial stereo camera (5 MP)
   fov_deg: 50

@@ -8,6 +8,7 @@ render:
   spp: 64
   max_depth: 16
   exposure: auto           # metered per scene (docs/rendering.md#auto-exposure)
+  tone: shoulder           # highlights rolled off, not clipped (docs/rendering.md#tone-curve)
 camera:
   resolution: [640, 512]
   fov_deg: 55

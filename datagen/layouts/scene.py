@@ -13,7 +13,7 @@ from datagen.layouts.lighting import sample_lights
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import Recipe
 from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, AutoExposureSpec, CameraNoiseSpec, FloorSpec,
-                                 NoiseSpec, RenderSpec, SceneSpec, SensorSpec)
+                                 NoiseSpec, RenderSpec, SceneSpec, SensorSpec, ToneSpec)
 from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 
@@ -42,9 +42,15 @@ def _camera_noise(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -
     if cfg is None:
         return None
     rng = stream(dataset_seed, index, "camera_noise", attempt)
-    return CameraNoiseSpec(full_well=float(cfg.full_well.sample(rng)), read_noise=float(cfg.read_noise.sample(rng)),
-                           vignetting=float(cfg.vignetting.sample(rng)), bayer=cfg.bayer,
-                           seed=int(rng.integers(0, 2**31 - 1)))
+    # a render smaller than the sensor is its image binned: N sensor pixels summed per rendered pixel
+    (sw, sh), (w, h) = cfg.sensor_resolution or recipe.camera.resolution, recipe.camera.resolution
+    binning = sw * sh / (w * h)
+    # from 2 x 2 binning on, each rendered pixel holds a whole RGGB cell: full colour, no mosaic left to demosaic
+    # (a mosaic at the rendered size would put a 5 MP sensor's zipper edges on 100x larger pixels)
+    return CameraNoiseSpec(full_well=float(cfg.full_well.sample(rng)) * binning,
+                           read_noise=float(cfg.read_noise.sample(rng)) * binning**0.5,
+                           vignetting=float(cfg.vignetting.sample(rng)), bayer=cfg.bayer and binning < 4,
+                           seed=int(rng.integers(0, 2**31 - 1)), binning=binning)
 
 
 def _sensor(recipe: Recipe, dataset_seed: int, index: int, attempt: int) -> SensorSpec | None:
@@ -85,6 +91,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           denoise=recipe.render.denoise, keep_noisy=recipe.render.keep_noisy,
                           guide_spp=recipe.render.guide_spp, target_error=recipe.render.target_error,
                           max_spp=_max_spp(recipe.render), clamp=recipe.render.clamp,
+                          tone=ToneSpec(**recipe.render.tone.model_dump()),
                           denoiser_version=_denoiser_version() if recipe.render.denoise == "oidn" else None),
         floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),
         crops=tuple(crops),

@@ -48,16 +48,32 @@ class AutoExposureCfg(Frozen):
 
     key: float = Field(0.3, gt=0, lt=1, description="median luminance of the valid pixels the exposure aims at "
                                                     "(linear, 1 = white)")
-    clip_share: float = Field(0.003, ge=0, lt=0.5, description="most pixels that may end at white: the exposure is "
+    clip_share: float = Field(0.005, ge=0, lt=0.5, description="most pixels that may end at white: the exposure is "
                                                                "lowered until no more than this share clips")
+
+
+class ToneCfg(Frozen):
+    """`render.tone`: how exposed linear radiance becomes the PNG (datagen/scene_dir/tone.py)."""
+
+    curve: Literal["clip", "shoulder"] = Field(
+        "clip", description="clip: PNG = sRGB(clip(exposure x linear)); shoulder: linear to `knee`, then highlights "
+                            "rolled off to white at `white` (as a camera's ISP or Blender's Filmic)")
+    knee: float = Field(0.5, gt=0, lt=1, description="shoulder: display-linear value where the roll-off begins")
+    white: float = Field(16.0, gt=1, le=1024, description="shoulder: exposed linear value shown as white")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _curve_name(cls, v):
+        return {"curve": v} if isinstance(v, str) else v
 
 
 class RenderCfg(Frozen):
     spp: int = Field(64, gt=0)
     max_depth: int = Field(16, ge=1, description="path length; glass needs 12+")
     exposure: Annotated[float, Field(gt=0)] | Literal["auto"] = Field(
-        1.0, description="PNG = sRGB(clip(exposure x linear)); auto: metered per scene (auto_exposure)")
+        1.0, description="PNG = sRGB(tone(exposure x linear)); auto: metered per scene (auto_exposure)")
     auto_exposure: AutoExposureCfg = AutoExposureCfg()
+    tone: ToneCfg = ToneCfg()
     linear_exr: bool = False
     camera_response: str = Field("cie", description="cie, or a sensor of materials/cameras.yaml")
     depth_back: bool = Field(False, description="write depth_back.exr / object_depth.exr (object thickness per pixel)")
@@ -124,6 +140,10 @@ class CameraNoiseCfg(Frozen):
     read_noise: D(lo=0) = Uniform(uniform=(2.0, 6.0))                          # electrons
     vignetting: D(lo=0, hi=1) = Uniform(uniform=(0.0, 0.3))                    # share of cos^4 falloff
     bayer: bool = Field(True, description="RGGB mosaic, then OpenCV's demosaic")
+    sensor_resolution: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] | None = Field(
+        None, description="the sensor's pixels (default: camera.resolution as the recipe gives it); a render at "
+                          "another resolution bins them (full well x N, read noise x sqrt N, N = sensor pixels per "
+                          "rendered pixel), as downscaling the sensor's image would")
 
 
 def _noise_or_none(value):
@@ -145,6 +165,15 @@ class CameraCfg(Frozen):
     def _one_kind(self):
         if self.rig is not None and self.stereo is not None:
             raise ValueError("choose a multi-view rig or a stereo pair, not both")
+        return self
+
+    @model_validator(mode="after")
+    def _sensor_is_the_recipes_camera(self):
+        """The sensor has the recipe's own resolution unless it says otherwise; a later --resolution override
+        (with_overrides) changes what is rendered, not the sensor, so its noise is binned."""
+        noise = self.sensor_noise
+        if noise is not None and noise.sensor_resolution is None:
+            object.__setattr__(self, "sensor_noise", noise.model_copy(update={"sensor_resolution": self.resolution}))
         return self
 
 

@@ -2,11 +2,13 @@
 linear raw space, optional vignetting and an optional Bayer mosaic demosaiced by OpenCV. Ground truth is never
 touched; the draws are per scene (spec.camera_noise) and seeded, so a scene re-renders to the same pixels.
 
-Model, in the units the PNG is made from (x = exposure * linear radiance, 1.0 = white):
-  electrons  e = x * full_well  (times the vignetting falloff), clipped at the full well
+Model, in the units the PNG is made from (x = exposure * linear radiance, s = the exposed value the sensor's full
+well holds: 1 with the `clip` tone curve, up to the shoulder's `white` where the scene's highlights need it,
+render/exposure.py sensor_white):
+  electrons  e = x / s * full_well  (times the vignetting falloff), clipped at the full well
   raw        r = Poisson(e) + Normal(0, read_noise), in electrons (Poisson: normal approximation above 30 e-)
-  image      y = r / full_well
-so Var[y] = x / full_well + (read_noise / full_well)^2: the Poisson-Gaussian line a flat patch measures.
+  image      y = r / full_well * s
+so Var[y] = s x / full_well + (s read_noise / full_well)^2: the Poisson-Gaussian line a flat patch measures.
 """
 from __future__ import annotations
 
@@ -57,11 +59,14 @@ def _shot(electrons: np.ndarray, z: np.ndarray) -> np.ndarray:
     return shot
 
 
-def apply(linear: np.ndarray, exposure: float, camera: CameraSpec, noise: CameraNoiseSpec, seed: int) -> np.ndarray:
+def apply(linear: np.ndarray, exposure: float, camera: CameraSpec, noise: CameraNoiseSpec, seed: int,
+          saturation: float = 1.0) -> np.ndarray:
     """The linear image as this camera records it (same units as `linear`); the same seed gives the same noise,
-    so a scene's paired images (with / without barriers) share it where they agree."""
+    so a scene's paired images (with / without barriers) share it where they agree. `saturation`: the exposed
+    value the sensor's full well holds (exposure.sensor_white)."""
     rng = np.random.default_rng(seed)
-    x = np.clip(np.nan_to_num(linear, nan=0.0, posinf=0.0) * exposure, 0.0, None).astype(np.float64)
+    scale = exposure / saturation
+    x = np.clip(np.nan_to_num(linear, nan=0.0, posinf=0.0) * scale, 0.0, None).astype(np.float64)
     if noise.vignetting > 0:
         x = x * vignetting(camera, noise.vignetting)[..., None]
     signal = _bayer(x) if noise.bayer else x
@@ -71,4 +76,4 @@ def apply(linear: np.ndarray, exposure: float, camera: CameraSpec, noise: Camera
     y = np.clip(raw / noise.full_well, 0.0, 1.0)
     if noise.bayer:
         y = _demosaic(y)
-    return (y / exposure).astype(np.float32)
+    return (y / scale).astype(np.float32)

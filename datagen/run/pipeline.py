@@ -18,7 +18,7 @@ from datagen.recipe.models import Recipe
 from datagen.recipe.resources import ResourceError
 from datagen.render import camera_noise, kernel_palette
 from datagen.render.denoise import denoise_views
-from datagen.render.exposure import metered_spec, needs_metering
+from datagen.render.exposure import metered_spec, needs_metering, sensor_white
 from datagen.render.groundtruth import cast
 from datagen.render.load import load, render_views
 from datagen.render.sensor_depth import sensor_depth
@@ -116,7 +116,8 @@ def _camera_views(spec: SceneSpec, views: list):
     """Each view's image as the camera records it (None stays None); every image of view k draws the same
     noise, seed + k, so pairs with and without barriers stay paired."""
     noise = spec.camera_noise
-    return [None if rgb is None else camera_noise.apply(rgb, spec.render.exposure, camera, noise, noise.seed + k)
+    return [None if rgb is None else camera_noise.apply(rgb, spec.render.exposure, camera, noise, noise.seed + k,
+                                                   sensor_white(spec.render))
             for k, (camera, rgb) in enumerate(zip(spec.cameras, views))]
 
 

@@ -7,7 +7,8 @@ import numpy as np
 import OpenEXR
 from PIL import Image
 
-from datagen.scene_dir import schema
+from datagen.scene_dir import schema, tone
+from datagen.spec.models import ToneSpec
 
 
 def write_exr(path: Path, channels: dict[str, np.ndarray]) -> None:
@@ -56,9 +57,9 @@ def read_png(path: Path) -> np.ndarray:
     return pixels.astype(np.uint16) if pixels.dtype.kind in "iu" and pixels.dtype.itemsize > 1 else pixels
 
 
-def to_srgb8(linear: np.ndarray, exposure: float) -> np.ndarray:
-    """PNG pixels = sRGB(clip(exposure * linear)), 8-bit."""
-    x = np.clip(np.nan_to_num(linear * exposure, nan=0.0, posinf=1.0), 0.0, 1.0)
+def to_srgb8(linear: np.ndarray, exposure: float, curve: ToneSpec = tone.CLIP) -> np.ndarray:
+    """PNG pixels = sRGB(tone(exposure * linear)), 8-bit; the default tone is a clip to [0, 1]."""
+    x = tone.display(linear * exposure, curve)
     srgb = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
     return np.round(srgb * 255.0).astype(np.uint8)
 

@@ -19,7 +19,8 @@ Written by datagen {version}. Conventions (they hold for every scene here):
 - `instance.png` uint16 (0 = none / static scenery; ids listed in scene.json `objects`), `semantic.png`
   uint16 (ids in classes.json), `material.png` uint8 (0 none, 1 diffuse, 2 specular, 3 transparent,
   4 soft plastic, 5 hard plastic).
-- `rgb.png`: 8-bit sRGB of exposure x linear radiance (scene.json `render.exposure`), clipped to [0, 1].
+- `rgb.png`: 8-bit sRGB of tone(exposure x linear radiance) (scene.json `render.exposure`, `render.tone`:
+  `clip` clips to [0, 1]; `shoulder` is the identity up to `knee`, then rolls highlights off to white at `white`).
 - One folder per view: `cam0`, or `view0` .. `view5` for a multi-view rig (all share K).
 - When the recipe asks: `depth_back.exr` (z where the ray leaves the first-hit object; 0 object depth on open
   surfaces), `object_depth.exr` (= depth_back - depth), `depth_sensor.exr` (simulated sensor depth, 0 = hole)

@@ -13,6 +13,7 @@ from datagen.scene_dir import destination, schema
 from datagen.scene_dir.crops import crop_view
 from datagen.scene_dir.imageio import to_srgb8, write_depth, write_disparity, write_normals, write_png, write_rgb_exr
 from datagen.scene_dir.readme import write_dataset_readme
+from datagen.spec.models import RenderSpec
 from datagen.spec.sample import Sample, ViewSample
 
 
@@ -61,16 +62,17 @@ def camera_json(camera) -> dict:
     return out
 
 
-def _write_view(vdir: Path, view: ViewSample, exposure: float, linear_exr: bool) -> None:
+def _write_view(vdir: Path, view: ViewSample, render: RenderSpec, linear_exr: bool) -> None:
     vdir.mkdir()
+    exposure, curve = render.exposure, render.tone
     (vdir / schema.CAMERA_JSON).write_text(json.dumps(camera_json(view.camera), indent=1) + "\n")
-    write_png(vdir / schema.RGB, to_srgb8(view.rgb, exposure))
+    write_png(vdir / schema.RGB, to_srgb8(view.rgb, exposure, curve))
     if view.rgb_nobarrier is not None:
-        write_png(vdir / schema.RGB_NOBARRIER, to_srgb8(view.rgb_nobarrier, exposure))
+        write_png(vdir / schema.RGB_NOBARRIER, to_srgb8(view.rgb_nobarrier, exposure, curve))
     if view.rgb_nopackaging is not None:
-        write_png(vdir / schema.RGB_NOPACKAGING, to_srgb8(view.rgb_nopackaging, exposure))
+        write_png(vdir / schema.RGB_NOPACKAGING, to_srgb8(view.rgb_nopackaging, exposure, curve))
     for stem, raw in view.noisy.items():     # render.keep_noisy: the images before denoising
-        write_png(vdir / schema.noisy(stem), to_srgb8(raw, exposure))
+        write_png(vdir / schema.noisy(stem), to_srgb8(raw, exposure, curve))
     if view.spp is not None:
         write_png(vdir / schema.SPP, np.minimum(view.spp, 65535).astype(np.uint16))
     if linear_exr:
@@ -109,7 +111,7 @@ def _write_crops(root: Path, sample: Sample) -> None:
         cdir.mkdir()
         pair = views[crop.view].camera.stereo_pair or (crop.view,)
         for name in pair:
-            _write_view(cdir / name, crop_view(views[name], crop.box), sample.spec.render.exposure, False)
+            _write_view(cdir / name, crop_view(views[name], crop.box), sample.spec.render, False)
         (cdir / schema.CROP_JSON).write_text(json.dumps(crop.model_dump(mode="json"), indent=1) + "\n")
 
 
@@ -133,7 +135,7 @@ def _fill_and_rename(tmp: Path, final: Path, sample: Sample) -> Path | None:
     spec = sample.spec
     try:
         for view in sample.views:
-            _write_view(tmp / view.camera.name, view, spec.render.exposure, spec.render.linear_exr)
+            _write_view(tmp / view.camera.name, view, spec.render, spec.render.linear_exr)
         if spec.crops:
             _write_crops(tmp / schema.CROPS, sample)
         (tmp / schema.SCENE_JSON).write_text(spec.to_json())

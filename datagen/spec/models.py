@@ -204,10 +204,19 @@ class AutoExposureSpec(Spec):
     key_exposure: float | None = None        # key / metered_median: the exposure before the highlight limit
 
 
+class ToneSpec(Spec):
+    """The tone curve from exposed linear radiance to the PNG (scene_dir/tone.py)."""
+
+    curve: Literal["clip", "shoulder"] = "clip"   # clip: PNG = sRGB(clip(exposure x linear)), DESIGN.md's
+    knee: float = 0.5           # shoulder: linear up to here (display-linear units, 1 = white) ...
+    white: float = 16.0         # ... then a highlight shoulder reaching white at this exposed value
+
+
 class RenderSpec(Spec):
     spp: int
     max_depth: int
-    exposure: float                 # PNG = sRGB(clip(exposure x linear)); with auto_exposure: the metered one
+    exposure: float                 # PNG = sRGB(tone(exposure x linear)); with auto_exposure: the metered one
+    tone: ToneSpec = ToneSpec()     # clip unless the recipe asks for the shoulder
     seed: int
     auto_exposure: AutoExposureSpec | None = None   # None: `exposure` fixed by the recipe
     linear_exr: bool = False
@@ -251,11 +260,12 @@ class NoiseSpec(Spec):
 class CameraNoiseSpec(Spec):
     """The colour camera's noise, drawn per scene (datagen/render/camera_noise.py has the model)."""
 
-    full_well: float            # electrons at white (exposure * linear = 1)
-    read_noise: float           # electrons, Gaussian
+    full_well: float            # electrons at the sensor's white (render/exposure.py sensor_white), binned pixel
+    read_noise: float           # electrons, Gaussian, binned pixel
     vignetting: float           # 0 none .. 1 full cos^4 falloff
     bayer: bool                 # RGGB mosaic, then OpenCV's demosaic
     seed: int
+    binning: float = 1.0        # sensor pixels per rendered pixel (full well x N, read noise x sqrt N)
 
 
 class SensorSpec(Spec):

@@ -1,6 +1,7 @@
 """Auto exposure and the warehouse ceiling on real renders (shelf and tabletop at 64x48, 4 spp): the written
-PNGs of every view, with and without barriers, stay under 1 % clipped; where highlights did not hold the
-exposure down the valid pixels' median is the key; a rerender of scene.json keeps the metered exposure."""
+PNGs of every view, with and without barriers, stay under 1 % clipped; the reference view's median is within
+[0.18, 0.55], and where highlights did not hold the exposure down it is the key; a rerender of scene.json keeps
+the metered exposure."""
 import json
 
 import numpy as np
@@ -42,6 +43,8 @@ def test_each_scene_records_its_metering_and_keeps_highlights_below_white(render
                 shown = view_exposed(scene, view, image)
                 assert shown.clipped < CLIPPED_MAX, (scene.name, view, image, shown)
         ref = view_exposed(scene, spec["views"][0])
+        assert render["tone"]["curve"] == "shoulder"
+        assert ref.within, (scene.name, ref)          # the highlight shoulder keeps the median up (issue 21's bounds)
         if render["exposure"] == pytest.approx(aim["key_exposure"]):
             # not held down by highlights: the valid pixels' median is the key (camera noise and 8 bits aside)
             assert ref.median == pytest.approx(aim["key"], rel=0.15)
