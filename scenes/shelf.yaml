@@ -37,6 +37,7 @@ shelf:
     distance: {uniform: [0.75, 1.0]}
 floor:
   color: {uniform: [[0.2, 0.2, 0.2], [0.45, 0.45, 0.45]]}
+  look: concrete                      # a warehouse floor, not one flat colour (docs/materials-and-lighting.md)
 objects:
   pool: ["*"]                            # the products (generated product lines and library scans)
   size: {uniform: [0.07, 0.14]}          # largest extent of primitives, if a pool names them (m)

@@ -19,6 +19,7 @@ tabletop:
     types: {soft: 2, hard: 1, none: 0}
 floor:
   color: {uniform: [[0.2, 0.2, 0.2], [0.45, 0.45, 0.45]]}
+  look: concrete                      # a warehouse floor, not one flat colour (docs/materials-and-lighting.md)
 objects:
   pool: ["*"]
   size: {uniform: [0.07, 0.13]}

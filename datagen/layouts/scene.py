@@ -10,6 +10,7 @@ from datagen.assets import Catalog
 from datagen.layouts.base import domain as layout_domain
 from datagen.layouts.items import fixed_class_parts
 from datagen.layouts.lighting import sample_lights
+from datagen.materials.floor_textures import concrete_material
 from datagen.materials.looks import diffuse
 from datagen.recipe.models import Recipe
 from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, AutoExposureSpec, CameraNoiseSpec, FloorSpec,
@@ -22,6 +23,15 @@ def _max_spp(render) -> int | None:
     if render.target_error is None:
         return None
     return render.max_spp or 4 * render.spp
+
+
+def _floor_material(recipe: Recipe, mats, rng):
+    """The floor's colour from the materials stream (as before there was a concrete look), its texture from its
+    own stream, so choosing a look changes nothing else in the scene."""
+    colour = recipe.floor.color.sample(mats)
+    if recipe.floor.look == "concrete":
+        return concrete_material(colour, rng, recipe.floor.half_extent)
+    return diffuse(colour)
 
 
 def _exposure(render) -> dict:
@@ -79,7 +89,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                                                      placed.cameras, placed.crops)
     objects, barriers = fixed_class_parts(tuple(objects), tuple(barriers), catalog)
     floor = FloorSpec(half_extent=recipe.floor.half_extent, semantic_id=catalog.semantic_id("floor"),
-                      material=diffuse(recipe.floor.color.sample(mats)))
+                      material=_floor_material(recipe, mats, stream(dataset_seed, index, "floor", attempt)))
     return SceneSpec(
         code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
         dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),

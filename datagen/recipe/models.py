@@ -188,6 +188,9 @@ class ToteCfg(Frozen):
 class FloorCfg(Frozen):
     color: D(lo=0, hi=1, size=3) = Constant(value=(0.3, 0.3, 0.3))
     half_extent: float = Field(5.0, gt=0)
+    look: Literal["plain", "concrete"] = Field(
+        "plain", description="plain: one flat colour; concrete: mottle, aggregate grain and stains around `color` "
+                             "(materials/floor_textures.py)")
 
 
 class ObjectsCfg(Frozen):

@@ -25,10 +25,11 @@ import numpy as np
 
 from datagen.assets import Catalog, Part
 from datagen.assets.storage import read_entry
+from datagen.materials.floor_textures import concrete_material
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE, diffuse
 from datagen.materials.pod_looks import pod_forms
 from datagen.recipe.families import COLOUR_KEY, DIELECTRICS, EXT_IOR, FamilyCfg, VariantCfg, values_of
-from datagen.recipe.models import Recipe
+from datagen.recipe.models import FloorCfg, Recipe
 from datagen.render.materials import to_mitsuba
 from datagen.render.objects import is_asset_texture, to_objects
 from datagen.render.scene_dict import mesh_dict
@@ -113,7 +114,7 @@ def variant_forms(family: FamilyCfg, name: str, cfg: VariantCfg, looks: tuple[Lo
 
 
 def _builtin_forms(looks: tuple[Look, ...]) -> Iterator[tuple[MaterialSpec, Look]]:
-    """Looks no family draws: plain colours (floors, totes), the "asset" family, fixed-class parts, pods."""
+    """Looks no family draws: plain colours (floors, totes), the "asset" family, fixed-class parts, pods, concrete."""
     yield diffuse(GREY), Look()
     for bsdf_type, key in (("diffuse", "reflectance"), ("roughplastic", "diffuse_reflectance")):
         extra = {"alpha": 0.1, "int_ior": 1.49} if bsdf_type == "roughplastic" else {}
@@ -125,6 +126,7 @@ def _builtin_forms(looks: tuple[Look, ...]) -> Iterator[tuple[MaterialSpec, Look
         yield MaterialSpec(family=ASSET, material_class=material_class, bsdf=dict(bsdf)), Look()
     for material in pod_forms():      # shelf bins, frames and labels (materials/pod_looks.py)
         yield material, Look()
+    yield concrete_material(GREY, np.random.default_rng(0), FloorCfg().half_extent), Look()   # concrete floors
 
 
 def forms(recipe: Recipe, catalog: Catalog) -> list[dict]:

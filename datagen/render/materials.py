@@ -13,6 +13,7 @@ import numpy as np
 
 from datagen.assets import Part
 from datagen.materials import spectra
+from datagen.materials.floor_textures import CONCRETE, concrete_image
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE
 from datagen.materials.pod_textures import POD_TEXTURE_KINDS, pod_texture
 from datagen.materials.textures import height_map, normal_map, srgb_to_linear, texture_image
@@ -43,6 +44,10 @@ def texture_dict(texture: TextureSpec) -> dict:
     # float pixels are linear already; raw=False lets spectral variants upsample them to reflectance spectra
     if texture.kind in POD_TEXTURE_KINDS:   # bins and labels: drawn for metric uv, no tiling (pod_textures.py)
         return _bitmap(pod_texture(texture.kind, texture.params, texture.seed, texture.resolution), raw=False)
+    if texture.kind == CONCRETE:            # one metre of floor, repeated by the uv transform (floor_textures.py)
+        tiles = texture.uv_scale
+        return {**_bitmap(concrete_image(texture.params, texture.seed, texture.resolution), raw=False),
+                "to_uv": [["scale", [tiles, tiles, 1.0]]]}
     return _bitmap(texture_image(texture.kind, texture.params, texture.seed, texture.resolution, texture.uv_scale),
                    raw=False)
 

@@ -87,8 +87,13 @@ def to_objects(node, key: str | None = None):
             return mesh(node)
         if is_asset_texture(node):
             return asset_texture(node["filename"], mi.variant())
+        if node.get("type") == "bitmap" and isinstance(node.get("bitmap"), np.ndarray):
+            # loaded here, once, like a mesh's BSDF: Mitsuba converts an mi.Bitmap in place as it loads it (to
+            # spectral coefficients), so one handed to a second mi.load_dict (the paired scene without barriers
+            # shares this dict) would be converted again: measured, a grey floor rendered blue
+            return mi.load_dict({k: to_objects(v, k) for k, v in node.items()})
         return {k: to_objects(v, k) for k, v in node.items()}
-    if key == "to_world" and isinstance(node, list):
+    if key in ("to_world", "to_uv") and isinstance(node, list):
         return transform(node)
     if key == "bitmap" and isinstance(node, np.ndarray):
         return mi.Bitmap(node)

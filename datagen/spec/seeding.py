@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 # appended only: a stream's index is in its spawn key, so a new name leaves every earlier stream as it was
-STREAMS = ("layout", "physics", "materials", "lighting", "cameras", "render", "camera_noise", "augment")
+STREAMS = ("layout", "physics", "materials", "lighting", "cameras", "render", "camera_noise", "augment", "floor")
 
 
 def scene_sequence(dataset_seed: int, scene_index: int) -> np.random.SeedSequence:
