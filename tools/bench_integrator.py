@@ -42,17 +42,19 @@ from datagen.render.objects import to_objects  # noqa: E402
 from datagen.render.scene_dict import build_scene_dict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
+SHEET = "barrier_sheet"
 
 
-def benchmark_scene(size: int):
-    """tote.yaml scene with glass and glossy items, settled, plus a 1 mm-class thin sheet over the tote rim."""
+def benchmark_scene(size: int, catalog=None):
+    """tote.yaml scene with glass and glossy items, settled, plus a 1 mm-class thin sheet over the tote rim (shape
+    SHEET of the scene dict; not in the spec): `make bench`'s barrier scene, here and in bench_clean.py."""
     import mitsuba as mi
 
     data = load_recipe(ROOT / "scenes" / "tote.yaml").model_dump(mode="json", exclude={"material_families"})
     data["objects"] = {**data["objects"], "materials": {"transparent": 1, "specular": 1}, "count": 6}
     data["camera"] = {**data["camera"], "resolution": [size, size]}
     recipe = parse_recipe(data, "equal-noise benchmark")
-    catalog = load_catalog()
+    catalog = load_catalog() if catalog is None else catalog
     catalog.prepare(catalog.resolve_pool(recipe.objects.pool))
     for attempt in range(recipe.max_attempts):
         try:
@@ -63,12 +65,21 @@ def benchmark_scene(size: int):
     scene_dict, _ = build_scene_dict(spec, catalog)
     tote = next(o for o in spec.objects if o.role == "container")
     inner = np.asarray(tote.primitive.inner_size)
-    scene_dict["barrier_sheet"] = {
+    scene_dict[SHEET] = {
         "type": "rectangle", "bsdf": {"type": "thindielectric", "int_ior": 1.49,
                                       "specular_transmittance": {"type": "rgb", "value": [0.92, 0.95, 0.9]}},
         "to_world": mi.ScalarTransform4f(np.asarray(tote.pose).tolist()).translate([0, 0, inner[2] + 0.002])
                     .scale([inner[0] / 2 + 0.02, inner[1] / 2 + 0.02, 1])}
     return scene_dict, spec
+
+
+def reference_identity(spec, max_depth: int, spp: int) -> str:
+    """The cache identity of the barrier scene's stock `path` reference (independent sampler, `spp` in two
+    halves): bench_clean.py names the same, so both benchmarks share one cached reference."""
+    import mitsuba as mi
+
+    return (f"equal-noise|{spec.to_json()}|sheet 1.49|stock path independent|{max_depth}|"
+            f"{spp}|{mi.__version__}|{mi.variant()}|{code_digest()}")
 
 
 def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
@@ -114,13 +125,10 @@ def main() -> None:
     ap.add_argument("--variant", default=None)
     args = ap.parse_args()
     began = begin()
-    import mitsuba as mi
-
     chosen = backend.activate(args.variant)
     scene_dict, spec = benchmark_scene(args.size)
     scenes = {name: load_with(scene_dict, integrator, args.max_depth, sampler) for name, integrator, sampler in ARMS}
-    identity = (f"equal-noise|{spec.to_json()}|sheet 1.49|stock path independent|{args.max_depth}|"
-                f"{args.reference_spp}|{mi.__version__}|{mi.variant()}|{code_digest()}")
+    identity = reference_identity(spec, args.max_depth, args.reference_spp)
     ref, ref_noise_map, was_cached = cached_reference(
         identity, lambda seed: render(scenes["stock_independent"], args.reference_spp // 2, seed)[0])
     ref_noise = float(ref_noise_map.mean())
