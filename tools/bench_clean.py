@@ -1,54 +1,80 @@
-"""Clean images per CPU-second (part of `make bench`): one default shelf scene (scenes/shelf.yaml, its left view)
-rendered four ways, each against a reference from stock `path` (never the integrator under test):
+"""Clean images per CPU-second (part of `make bench`): two scenes, each rendered four ways (and clamped), each
+against a reference from stock `path` (never the integrator under test):
 
+  barrier   `make bench`'s barrier scene (tools/bench_integrator.py's benchmark_scene): a tote of glass and glossy
+            items under a thin tinted sheet over its rim; results.json section "clean_barrier"
+  shelf     one default shelf scene (scenes/shelf.yaml, seed 2026, scene 0), its left view; section "clean"
+
+Arms, per scene:
   stock     Mitsuba's `path`, independent sampler, mi.render
-  raw       datagen's default integrator (render.integrator auto) and sampler (multijitter), mi.render
-  adaptive  raw + adaptive sampling (render/adaptive.py): base spp 4, a series of target errors
+  raw       datagen's default integrator (render.integrator auto: datagen_path where the scene has a thin sheet)
+            and the recipe's sampler, mi.render
+  adaptive  raw + adaptive sampling (render/adaptive.py): base spp 9, a series of target errors
   denoised  raw + the guide pass + OIDN (render/denoise.py), the default path; times include guides and denoise
   clamp     raw + render.clamp (biased, opt-in): its darkening against the reference is reported
 
 relMSE = mean of (X - R)^2 / (R^2 + 0.01) over a region's pixels and channels, less the reference's own relMSE
-(estimated per pixel from its two independent halves), per region: all pixels, `barrier_mask`, transparent items
-(material class 3), depth edges (a depth step over 2 % to a neighbour). Every timed render is repeated
-(--repeats, default 3) with the arms interleaved; the median CPU seconds (process time, all renderer threads:
-less moved by other jobs on a shared machine than wall time) is used and the spread reported, wall seconds
-beside it. Seconds to
-relMSE 0.01 and 0.002 are interpolated in log-log between the series' points (extrapolated as relMSE ~ 1/time
-beyond them, marked "extrapolated").
+(estimated per pixel from its two independent halves), per region: all pixels, `barrier_mask` (the barrier scene:
+pixels whose first surface is the sheet), transparent items (material class 3), depth edges (a depth step over 2 %
+to a neighbour). Every timed render is repeated (--repeats, default 3) on new seeds with the arms interleaved;
+per repeat, each arm's CPU seconds (process time, all renderer threads: less moved by other jobs on a shared
+machine than wall time) to relMSE 0.01 and 0.002 are interpolated in log-log between its series' points
+(extrapolated as relMSE ~ 1/time beyond them, marked "extrapolated"); the figures are medians over repeats with
+their range, wall seconds beside them. Gains per stage are ratios of those medians: integrator = stock / raw,
+adaptive = raw / adaptive, denoise = raw / denoised, clean = stock / denoised (`clean_speedup_vs_stock`).
 
-The reference is cached under .cache/bench-references/ by a hash of the scene spec, the reference spp, Mitsuba's
-version and datagen's render/ sources: it is rendered again only when one of them changes.
-Usage: python tools/bench_clean.py [--resolution 612x512] [--reference-spp 1024] [--quick]
+References are cached under .cache/bench-references/ by a hash of the scene, the reference spp, Mitsuba's version
+and variant and datagen's render/ sources: rendered again only when one of them changes. The barrier scene's is
+the one bench_integrator.py caches (the same identity) when size and spp agree.
+Usage: python tools/bench_clean.py [--scene barrier|shelf|both] [--barrier-size 256] [--barrier-reference-spp 4096]
+       [--resolution 612x512] [--reference-spp 1024] [--repeats 3] [--quick] [--previews DIR]
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import begin, cached_reference, code_digest, record, seconds_to, timed  # noqa: E402
+from bench_common import (begin, cached_reference, code_digest, record, rel_mse, seconds_to,  # noqa: E402
+                          spread, timed)
+from bench_integrator import SHEET, benchmark_scene, reference_identity  # noqa: E402
 
-from datagen.assets import load_catalog
-from datagen.layouts.scene import sample_scene
-from datagen.physics.settle import SceneRejected, settle
-from datagen.recipe.models import load_recipe
-from datagen.render import backend
-from datagen.render.adaptive import render_adaptive
-from datagen.render.denoise import denoise
-from datagen.render.groundtruth import cast
-from datagen.render.guides import render_guides
-from datagen.render.load import load
-from datagen.render.objects import to_objects
-from datagen.render.scene_dict import build_scene_dict, sensor_dict
+from datagen.assets import load_catalog  # noqa: E402
+from datagen.layouts.scene import sample_scene  # noqa: E402
+from datagen.physics.settle import SceneRejected, settle  # noqa: E402
+from datagen.recipe.models import load_recipe  # noqa: E402
+from datagen.render import backend  # noqa: E402
+from datagen.render.adaptive import render_adaptive  # noqa: E402
+from datagen.render.denoise import denoise  # noqa: E402
+from datagen.render.groundtruth import cast, intersect  # noqa: E402
+from datagen.render.guides import render_guides  # noqa: E402
+from datagen.render.load import load  # noqa: E402
+from datagen.render.objects import to_objects  # noqa: E402
+from datagen.render.scene_dict import build_scene_dict, integrator_dict, sensor_dict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = (0.01, 0.002)
-EPS = 1e-2
+CLAMP = 8.0
+ARM_NAMES = ("stock", "raw", "adaptive", "denoised", "clamp")
+STAGES = {"integrator": ("stock", "raw"), "adaptive": ("raw", "adaptive"), "denoise": ("raw", "denoised"),
+          "clean": ("stock", "denoised")}
+
+
+@dataclass
+class BenchScene:
+    name: str               # "barrier" or "shelf"
+    section: str            # its section of bench/results.json
+    describe: str
+    spec: object            # SceneSpec: camera 0 and render settings
+    plain: dict             # the scene dict, datagen's integrator as render.integrator picks it
+    masks: dict             # region -> H x W bool
+    identity: str           # its reference's cache identity
 
 
 def shelf_spec(resolution: tuple[int, int], catalog, recipe_path: Path = ROOT / "scenes" / "shelf.yaml"):
@@ -63,50 +89,8 @@ def shelf_spec(resolution: tuple[int, int], catalog, recipe_path: Path = ROOT / 
     raise SystemExit(f"no scene of {recipe_path} settled")
 
 
-def stock_scene(spec, catalog):
-    """The same scene with stock `path` and the independent sampler on every sensor."""
-    import mitsuba as mi
-
-    scene, _ = build_scene_dict(spec, catalog)
-    scene["integrator"] = {"type": "path", "max_depth": spec.render.max_depth, "rr_depth": 8}
-    for key, value in scene.items():
-        if key.startswith("sensor_") and isinstance(value, dict):
-            scene[key] = {**value, "sampler": {"type": "independent"}}
-    return mi.load_dict(to_objects(scene), optimize=False, parallel=False)
-
-
-def render(scene, spp: int, seed: int) -> np.ndarray:
-    import mitsuba as mi
-
-    return np.array(mi.render(scene, sensor=0, spp=spp, seed=seed), dtype=np.float64)[..., :3]
-
-
-def reference(spec, catalog, spp: int) -> tuple[np.ndarray, np.ndarray]:
-    """(reference image, its own relMSE per pixel from its two independent halves), rendered by stock `path` and
-    cached by scene, spp, Mitsuba and render code (bench_common.cached_reference)."""
-    import mitsuba as mi
-
-    identity = f"halves|{spec.to_json()}|{spp}|{mi.__version__}|{mi.variant()}|{code_digest()}"
-    scene = None
-
-    def half(seed: int) -> np.ndarray:
-        nonlocal scene
-        if scene is None:
-            scene = stock_scene(spec, catalog)
-        return render(scene, spp // 2, seed)
-
-    t0 = time.perf_counter()
-    image, noise, was_cached = cached_reference(identity, half)
-    print("reference: cached" if was_cached else f"reference: stock path, {spp} spp in {time.perf_counter() - t0:.0f} s")
-    return image, noise
-
-
-def rel_mse(x: np.ndarray, ref: np.ndarray, mask: np.ndarray | None = None) -> float:
-    err = (x - ref) ** 2 / (ref ** 2 + EPS)
-    return float(err[mask].mean() if mask is not None else err.mean())
-
-
-def regions(gt) -> dict[str, np.ndarray]:
+def regions(gt, barrier: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """The regions relMSE is reported on (those of 50 pixels or more); `barrier` overrides gt.barrier_mask."""
     depth = gt.depth
     edges = np.zeros_like(depth, dtype=bool)
     for axis in (0, 1):
@@ -116,35 +100,102 @@ def regions(gt) -> dict[str, np.ndarray]:
         pad[axis] = (0, 1)
         edges |= np.pad(step, pad)
     out = {"all": np.ones_like(depth, dtype=bool), "depth_edges": edges, "transparent": gt.material == 3}
-    if gt.barrier_mask is not None:
+    if barrier is not None:
+        out["barrier"] = barrier
+    elif gt.barrier_mask is not None:
         out["barrier"] = gt.barrier_mask > 0
     return {k: v for k, v in out.items() if v.sum() >= 50}
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--resolution", default="612x512")
-    ap.add_argument("--reference-spp", type=int, default=1024)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--quick", action="store_true", help="306x256, 512-spp reference")
-    ap.add_argument("--variant", default=None)
-    args = ap.parse_args()
-    began = begin()
-    if args.quick:
-        args.resolution, args.reference_spp = "306x256", 512
-    width, height = (int(v) for v in args.resolution.split("x"))
-    chosen = backend.activate(args.variant)
-    catalog = load_catalog()
-    spec = shelf_spec((width, height), catalog)
-    ref, ref_noise = reference(spec, catalog, args.reference_spp)
-    loaded = load(spec, catalog)
-    masks = regions(cast(loaded, spec.cameras[0]))
-    stock = stock_scene(spec, catalog)
-    ours = loaded.scene
-    clamped_spec = spec.model_copy(update={"render": spec.render.model_copy(update={"clamp": 8.0})})
-    clamped = load(clamped_spec, catalog).scene
+def load_plain(plain: dict):
     import mitsuba as mi
 
+    return mi.load_dict(to_objects(plain), optimize=False, parallel=False)
+
+
+def stock_dict(plain: dict, max_depth: int) -> dict:
+    """The same scene with stock `path` and the independent sampler on every sensor."""
+    scene = {**plain, "integrator": {"type": "path", "max_depth": max_depth, "rr_depth": 8}}
+    for key, value in scene.items():
+        if key.startswith("sensor_") and isinstance(value, dict):
+            scene[key] = {**value, "sampler": {"type": "independent"}}
+    return scene
+
+
+def with_clamp(plain: dict, spec, clamp: float) -> dict:
+    """datagen's integrator with render.clamp set, as a recipe setting it would get."""
+    clamped = spec.model_copy(update={"render": spec.render.model_copy(update={"clamp": clamp})})
+    return {**plain, "integrator": integrator_dict(clamped, plain)}
+
+
+def render(scene, spp: int, seed: int) -> np.ndarray:
+    import mitsuba as mi
+
+    return np.array(mi.render(scene, sensor=0, spp=spp, seed=seed), dtype=np.float64)[..., :3]
+
+
+def shelf_scene(resolution: tuple[int, int], reference_spp: int, catalog) -> BenchScene:
+    import mitsuba as mi
+
+    spec = shelf_spec(resolution, catalog)
+    plain, _ = build_scene_dict(spec, catalog)
+    masks = regions(cast(load(spec, catalog), spec.cameras[0]))
+    identity = f"halves|{spec.to_json()}|{reference_spp}|{mi.__version__}|{mi.variant()}|{code_digest()}"
+    return BenchScene("shelf", "clean", "scenes/shelf.yaml (seed 2026, scene 0), left view", spec, plain, masks,
+                      identity)
+
+
+def barrier_scene(size: int, reference_spp: int, catalog) -> BenchScene:
+    """bench_integrator's tote under a thin sheet; its barrier region is where camera rays meet the sheet first
+    (the sheet is not in the spec, so cast() cannot mark it), the other regions from cast() of the spec's scene."""
+    from datagen.geometry.cameras import pixel_rays
+
+    plain, spec = benchmark_scene(size, catalog)
+    plain = {**plain, "integrator": integrator_dict(spec, plain)}     # auto: datagen_path, the sheet is thin
+    camera = spec.cameras[0]
+    scene = load_plain(plain)
+    origin, directions = pixel_rays(np.asarray(camera.K), np.asarray(camera.world_to_camera), camera.width,
+                                    camera.height)
+    hits = intersect(scene, origin, directions)
+    sheet = next(k for k, s in enumerate(scene.shapes()) if s.id() == SHEET)
+    barrier = (hits.shape == sheet).reshape(camera.height, camera.width)
+    masks = regions(cast(load(spec, catalog), camera), barrier)
+    return BenchScene("barrier", "clean_barrier", "tools/bench_integrator.py's benchmark scene: tote.yaml, 6 glass "
+                      "and glossy items (seed 2024, scene 0), a thin tinted sheet over the rim", spec, plain, masks,
+                      reference_identity(spec, spec.render.max_depth, reference_spp))
+
+
+def reference(bench: BenchScene, stock, spp: int) -> tuple[np.ndarray, np.ndarray]:
+    """(reference image, its own relMSE per pixel from its two independent halves), rendered by stock `path` and
+    cached (bench_common.cached_reference)."""
+    t0 = time.perf_counter()
+    image, noise, was_cached = cached_reference(bench.identity, lambda seed: render(stock, spp // 2, seed))
+    print(f"{bench.name} reference: " + ("cached" if was_cached else
+                                         f"stock path, {spp} spp in {time.perf_counter() - t0:.0f} s"))
+    return image, noise
+
+
+def write_previews(folder: Path, name: str, images: dict[str, np.ndarray], exposure: float) -> None:
+    """sRGB PNGs (datagen's own encoding, at the scene's exposure) of the reference and the arms' first repeat."""
+    from PIL import Image
+
+    from datagen.scene_dir.imageio import to_srgb8
+
+    folder.mkdir(parents=True, exist_ok=True)
+    for label, image in images.items():
+        Image.fromarray(to_srgb8(image, exposure)).save(folder / f"clean-{name}-{label}.png")
+    print(f"previews: {folder}/clean-{name}-*.png")
+
+
+def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None) -> dict:
+    """Every arm of one scene, interleaved over `repeats`: figures for results.json (also printed)."""
+    import mitsuba as mi
+
+    spec = b.spec
+    stock = load_plain(stock_dict(b.plain, spec.render.max_depth))
+    ref, ref_noise = reference(b, stock, reference_spp)
+    ours = load_plain(b.plain)
+    clamped = load_plain(with_clamp(b.plain, spec, CLAMP))
     guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
         update={"camera_response": "cie"}))))
     render(stock, 1, 0), render(ours, 1, 0), render(clamped, 1, 0)            # compile before timing
@@ -156,71 +207,113 @@ def main() -> None:
         albedo, normal = render_guides(ours, guide_sensor, spec.render.guide_spp, seed)
         return denoise(rgb.astype(np.float32), albedo, normal).astype(np.float64)
 
-    arms = {
-        "stock": [(s, lambda s=s: render(stock, s, 100 + s)) for s in (9, 16, 36, 64)],
-        "raw": [(s, lambda s=s: render(ours, s, 200 + s)) for s in (9, 16, 36, 64)],
-        "adaptive": [(t, lambda t=t: render_adaptive(ours, ours.sensors()[0], 9, t, 144, 300).rgb)
+    arms = {   # name: [(setting, fn(seed))]
+        "stock": [(s, lambda seed, s=s: render(stock, s, seed)) for s in (9, 16, 36, 64)],
+        "raw": [(s, lambda seed, s=s: render(ours, s, seed)) for s in (9, 16, 36, 64)],
+        "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, ours.sensors()[0], 9, t, 144, seed).rgb)
                      for t in (0.04, 0.02, 0.01)],
-        "denoised": [(s, lambda s=s: denoised(s, 400 + s)) for s in (9, 16, 25, 36)],
-        "clamp": [(s, lambda s=s: render(clamped, s, 500 + s)) for s in (16, 64)],
+        "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in (9, 16, 25, 36)],
+        "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in (16, 64)],
     }
-    times: dict[tuple[str, object], list[float]] = {}
-    walls: dict[tuple[str, object], list[float]] = {}
-    images: dict[tuple[str, object], np.ndarray] = {}
-    for repeat in range(args.repeats):              # interleaved: every arm once per repeat
-        for name, series in arms.items():
-            for setting, fn in series:
-                image, wall, seconds = timed(fn)
-                times.setdefault((name, setting), []).append(seconds)
-                walls.setdefault((name, setting), []).append(wall)
-                images.setdefault((name, setting), image)
-    results = {"clean_variant": chosen.variant, "clean_resolution": [width, height],
-               "clean_reference": f"stock path, independent sampler, {args.reference_spp} spp",
-               "clean_reference_relmse": {r: float(ref_noise[m].mean()) for r, m in masks.items()},
-               "clean_repeats": args.repeats}
+    ref_own = {region: float(ref_noise[m].mean()) for region, m in b.masks.items()}
+    runs: dict[tuple[str, object], list[dict]] = {}
+    firsts: dict[tuple[str, object], np.ndarray] = {}
+    for repeat in range(repeats):              # interleaved: every arm once per repeat, new seeds each repeat
+        for a, (name, series) in enumerate(arms.items()):
+            for k, (setting, fn) in enumerate(series):
+                image, wall, cpu = timed(lambda: fn(1000 * repeat + 100 * (a + 1) + k))
+                errs = {region: max(rel_mse(image, ref, m) - ref_own[region], 1e-9) for region, m in b.masks.items()}
+                runs.setdefault((name, setting), []).append({"cpu": cpu, "wall": wall, "relmse": errs})
+                if repeat == 0:
+                    firsts[(name, setting)] = image
+    figures = {"variant": mi.variant(), "resolution": [spec.cameras[0].width, spec.cameras[0].height],
+               "reference": f"stock path, independent sampler, {reference_spp} spp",
+               "reference_relmse": ref_own, "repeats": repeats,
+               "region_pixels": {r: int(m.sum()) for r, m in b.masks.items()}}
     table = []
     for name, series in arms.items():
-        points = {region: [] for region in masks}
         for setting, _ in series:
-            seconds = float(np.median(times[(name, setting)]))
-            spread = float(np.ptp(times[(name, setting)]))
-            errs = {region: max(rel_mse(images[(name, setting)], ref, m) - float(ref_noise[m].mean()), 1e-9)
-                    for region, m in masks.items()}
-            for region in masks:
-                points[region].append((seconds, errs[region]))
-            table.append(f"{name:9s} {str(setting):>6s} {seconds:7.1f} cpu-s (spread {spread:4.1f}) " +
-                         " ".join(f"{r} {e:.4f}" for r, e in errs.items()))
-            results[f"clean_{name}_{setting}"] = {"seconds": seconds, "spread": spread, "relmse": errs,
-                                                  "wall_seconds": float(np.median(walls[(name, setting)]))}
+            rs = runs[(name, setting)]
+            cpu = spread([r["cpu"] for r in rs])
+            relmse = {region: spread([r["relmse"][region] for r in rs]) for region in b.masks}
+            table.append(f"{name:9s} {str(setting):>5s} {cpu['median']:7.2f} cpu-s ({cpu['min']:.2f}-{cpu['max']:.2f}) "
+                         + " ".join(f"{r} {e['median']:.4f}" for r, e in relmse.items()))
+            figures[f"clean_{name}_{setting}"] = {
+                "seconds": cpu["median"], "spread": cpu["max"] - cpu["min"], "cpu_seconds": cpu,
+                "wall_seconds": spread([r["wall"] for r in rs]),
+                "relmse": {region: e["median"] for region, e in relmse.items()}, "relmse_spread": relmse}
         for target in TARGETS:
-            seconds, extrapolated = seconds_to(points["all"], target)
+            per_repeat = [seconds_to([(runs[(name, s)][i]["cpu"], runs[(name, s)][i]["relmse"]["all"])
+                                      for s, _ in series], target) for i in range(repeats)]
             key = f"seconds_to_relmse_{str(target).replace('.', 'p')}_{name}"
-            results[key] = seconds
-            results[key + "_extrapolated"] = extrapolated
-    results["clean_speedup_vs_stock"] = (results["seconds_to_relmse_0p002_stock"]
-                                         / results["seconds_to_relmse_0p002_denoised"])
-    if "barrier" in masks:
-        results["barrier_relmse_denoised"] = results["clean_denoised_36"]["relmse"]["barrier"]
-    clamp_image = images[("clamp", 64)]
-    results["clamp_darkening"] = float(clamp_image.mean() / ref.mean() - 1)
-    barrier = masks.get("barrier")
-    results["clamp_darkening_barrier"] = (None if barrier is None
+            figures[key + "_spread"] = spread([t for t, _ in per_repeat])
+            figures[key] = figures[key + "_spread"]["median"]
+            figures[key + "_extrapolated"] = any(extra for _, extra in per_repeat)
+    for tag in ("0p01", "0p002"):
+        figures[f"gains_{tag}"] = {stage: figures[f"seconds_to_relmse_{tag}_{slow}"]
+                                   / figures[f"seconds_to_relmse_{tag}_{fast}"] for stage, (slow, fast) in STAGES.items()}
+    figures["clean_speedup_vs_stock"] = figures["gains_0p002"]["clean"]
+    if "barrier" in b.masks:
+        figures["barrier_relmse_denoised"] = figures["clean_denoised_36"]["relmse"]["barrier"]
+    clamp_image = firsts[("clamp", 64)]
+    figures["clamp_darkening"] = float(clamp_image.mean() / ref.mean() - 1)
+    barrier = b.masks.get("barrier")
+    figures["clamp_darkening_barrier"] = (None if barrier is None
                                           else float(clamp_image[barrier].mean() / ref[barrier].mean() - 1))
+    print(f"== {b.name}: {b.describe}; {figures['resolution'][0]}x{figures['resolution'][1]}, reference's own relMSE "
+          + " ".join(f"{r} {e:.5f}" for r, e in ref_own.items()))
     print("\n".join(table))
     for target in TARGETS:
         tag = str(target).replace(".", "p")
         shown = []
         for n in arms:
             key = f"seconds_to_relmse_{tag}_{n}"
-            shown.append(f"{n} {results[key]:.0f}{'*' if results[key + '_extrapolated'] else ''}")
-        print(f"seconds to relMSE {target}: " + ", ".join(shown))
-    print(f"clean speed-up vs stock at relMSE 0.002: {results['clean_speedup_vs_stock']:.1f}x; clamp 8.0 darkens "
-          f"the image {100 * results['clamp_darkening']:.1f} % (* extrapolated)")
-    record("clean", results, {
-        "scene": "scenes/shelf.yaml (seed 2026, scene 0), left view", "resolution": [width, height],
-        "reference": f"stock path, independent sampler, {args.reference_spp} spp", "repeats": args.repeats,
-        "quick": args.quick, "timing": "CPU seconds of the process per render (all renderer threads); "
-                                       "medians over interleaved repeats"}, began)
+            s = figures[key + "_spread"]
+            shown.append(f"{n} {s['median']:.1f} ({s['min']:.1f}-{s['max']:.1f}){'*' if figures[key + '_extrapolated'] else ''}")
+        print(f"cpu-s to relMSE {target}: " + ", ".join(shown))
+        print(f"  gains: " + ", ".join(f"{k} {v:.2f}x" for k, v in figures[f"gains_{tag}"].items()))
+    print(f"clean speed-up vs stock at relMSE 0.002: {figures['clean_speedup_vs_stock']:.1f}x; clamp {CLAMP} darkens "
+          f"the image {100 * figures['clamp_darkening']:.1f} % (* extrapolated)")
+    if previews is not None:
+        write_previews(previews, b.name, {"reference": ref, **{f"{n}-{s}": firsts[(n, s)] for n, s in
+                                                                (("stock", 64), ("raw", 36), ("denoised", 16),
+                                                                 ("denoised", 36))}}, spec.render.exposure)
+    return figures
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scene", choices=("barrier", "shelf", "both"), default="both")
+    ap.add_argument("--barrier-size", type=int, default=256)
+    ap.add_argument("--barrier-reference-spp", type=int, default=4096,
+                    help="4096: its own relMSE must sit well below the 0.002 target (2048 spp: about 0.006)")
+    ap.add_argument("--resolution", default="612x512", help="the shelf scene's")
+    ap.add_argument("--reference-spp", type=int, default=1024, help="the shelf scene's")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--quick", action="store_true",
+                    help="barrier 128x128 (bench-quick's equal-noise reference), shelf 306x256 against 512 spp")
+    ap.add_argument("--previews", type=Path, default=None, help="write PNGs of the reference and arms here")
+    ap.add_argument("--variant", default=None)
+    args = ap.parse_args()
+    if args.quick:
+        args.barrier_size, args.barrier_reference_spp = 128, 2048
+        args.resolution, args.reference_spp = "306x256", 512
+    backend.activate(args.variant)
+    catalog = load_catalog()
+    for name in (("barrier", "shelf") if args.scene == "both" else (args.scene,)):
+        began = begin()
+        if name == "barrier":
+            b, spp = barrier_scene(args.barrier_size, args.barrier_reference_spp, catalog), args.barrier_reference_spp
+        else:
+            width, height = (int(v) for v in args.resolution.split("x"))
+            b, spp = shelf_scene((width, height), args.reference_spp, catalog), args.reference_spp
+        figures = bench(b, spp, args.repeats, args.previews)
+        record(b.section, figures, {
+            "scene": b.describe, "resolution": figures["resolution"],
+            "reference": f"stock path, independent sampler, {spp} spp", "repeats": args.repeats, "quick": args.quick,
+            "timing": "CPU seconds of the process per render (all renderer threads); medians and ranges over "
+                      "interleaved repeats on new seeds"}, began)
+
 
 if __name__ == "__main__":
     main()

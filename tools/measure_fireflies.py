@@ -23,7 +23,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_clean import EPS, shelf_spec  # noqa: E402  (tools/ is not a package)
+from bench_clean import shelf_spec  # noqa: E402  (tools/ is not a package)
+from bench_common import EPS  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.render import backend  # noqa: E402
