@@ -75,24 +75,50 @@ def equal_noise(sec: dict) -> list[str]:
     return lines
 
 
-def clean(sec: dict) -> list[str]:
+CLEAN_ARMS = ("stock", "raw", "adaptive", "denoised", "clamp")
+
+
+def clean_section(title: str):
+    """The writer of one scene's clean-image section (tools/bench_clean.py: "clean_barrier" and "clean")."""
+    return lambda sec: clean(sec, title)
+
+
+def clean(sec: dict, title: str) -> list[str]:
     f = sec["figures"]
-    lines = ["## Clean images per CPU-second (shelf scene)", "", provenance(sec), "", settings(sec["how"]), "",
-             "Method (tools/bench_clean.py): stock `path` + independent, datagen raw, adaptive, denoised and clamped "
-             "renders of one shelf view, relMSE per region against a stock `path` reference (its own relMSE "
-             "subtracted); seconds to a target interpolated in log-log along each arm's series, * extrapolated.", "",
+    own = f.get("reference_relmse", f.get("clean_reference_relmse", {}))
+    lines = [f"## Clean images per CPU-second ({title})", "", provenance(sec), "", settings(sec["how"]), "",
+             "Method (tools/bench_clean.py): stock `path` + independent, datagen raw, adaptive, denoised (raw + guides "
+             "+ OIDN) and clamped renders of one view, relMSE per region against a stock `path` reference (its own "
+             "relMSE subtracted: " + ", ".join(f"{r} {v:.5f}" for r, v in own.items()) + "); CPU seconds to a "
+             "target interpolated in log-log along each arm's series per repeat, * extrapolated.", "",
              "| arm | CPU s to relMSE 0.01 | CPU s to relMSE 0.002 |", "| --- | --- | --- |"]
-    for arm in ("stock", "raw", "adaptive", "denoised", "clamp"):
+    for arm in CLEAN_ARMS:
         cells = []
         for tag in ("0p01", "0p002"):
             key = f"seconds_to_relmse_{tag}_{arm}"
-            cells.append("-" if key not in f else f"{f[key]:.1f}{'*' if f.get(key + '_extrapolated') else ''}")
+            star = "*" if f.get(key + "_extrapolated") else ""
+            cells.append("-" if key not in f else
+                         f"{mr(f[key + '_spread'], '.1f')}{star}" if key + "_spread" in f else f"{f[key]:.1f}{star}")
         lines.append(f"| {arm} | {cells[0]} | {cells[1]} |")
-    spreads = [f"{k[len('clean_'):]}: {v['seconds']:.1f} s (spread {v['spread']:.1f})" for k, v in f.items()
+    if "gains_0p002" in f:
+        lines += ["", "| gain (ratio of median CPU s) | at relMSE 0.01 | at relMSE 0.002 |", "| --- | --- | --- |"]
+        names = {"integrator": "integrator (stock / raw)", "adaptive": "adaptive (raw / adaptive)",
+                 "denoise": "denoise (raw / denoised)", "clean": "clean (stock / denoised)"}
+        lines += [f"| {names.get(k, k)} | {f['gains_0p01'][k]:.2f}x | {f['gains_0p002'][k]:.2f}x |"
+                  for k in f["gains_0p002"]]
+    renders = [(k[len("clean_"):], v) for k, v in f.items()
                if k.startswith("clean_") and isinstance(v, dict) and "seconds" in v]
-    lines += ["", f"Speed-up of denoised over stock at relMSE 0.002: {f['clean_speedup_vs_stock']:.2f}x; clamp 8.0 "
-              f"darkens the image {100 * f['clamp_darkening']:.1f} %. Each render's median CPU seconds and spread: "
-              + "; ".join(spreads) + "."]
+    regions = list(renders[0][1]["relmse"]) if renders else []
+    lines += ["", "| render | CPU s | " + " | ".join(f"relMSE {r}" for r in regions) + " |",
+              "| --- | --- | " + " | ".join("---" for _ in regions) + " |"]
+    for name, v in renders:
+        seconds = mr(v["cpu_seconds"], ".2f") if "cpu_seconds" in v else f"{v['seconds']:.2f}"
+        lines.append(f"| {name} | {seconds} | " + " | ".join(f"{v['relmse'][r]:.4f}" for r in regions) + " |")
+    barrier = f.get("barrier_relmse_denoised")
+    lines += ["", f"Speed-up of denoised over stock at relMSE 0.002 (`clean_speedup_vs_stock`): "
+              f"{f['clean_speedup_vs_stock']:.2f}x"
+              + ("" if barrier is None else f"; denoised relMSE inside the barrier at 36 spp: {barrier:.4f}")
+              + f"; clamp 8.0 darkens the image {100 * f['clamp_darkening']:.1f} %."]
     return lines
 
 
@@ -189,7 +215,9 @@ def longrun(sec: dict) -> list[str]:
     return lines
 
 
-SECTIONS = (("scene_cost", scene_cost), ("scale", scale), ("equal_noise", equal_noise), ("clean", clean),
+SECTIONS = (("scene_cost", scene_cost), ("scale", scale), ("equal_noise", equal_noise),
+            ("clean_barrier", clean_section("barrier scene: tote under a thin sheet")),
+            ("clean", clean_section("shelf scene")),
             ("longrun", longrun))
 
 

@@ -20,3 +20,22 @@ def test_regeneration_keeps_hand_written_sections_and_replaces_its_own_block():
     # a page without the markers (the hand-written section alone) gets the block appended, the rest kept
     appended = merged(hand, f"{BEGIN}\nx\n{END}")
     assert appended.startswith(hand.rstrip("\n")) and appended.rstrip().endswith(END)
+
+
+def _clean_section(scale: float) -> dict:
+    """A minimal bench_clean.py section: both targets per arm, one render, the gains."""
+    figures = {"reference_relmse": {"all": 0.001}, "clean_speedup_vs_stock": 20.0 * scale, "clamp_darkening": -0.01,
+               "clean_denoised_36": {"seconds": 1.0, "relmse": {"all": 0.002, "barrier": 0.003}},
+               **{f"gains_{tag}": {"clean": 20.0 * scale} for tag in ("0p01", "0p002")}}
+    for arm in ("stock", "raw", "adaptive", "denoised", "clamp"):
+        for tag in ("0p01", "0p002"):
+            figures[f"seconds_to_relmse_{tag}_{arm}"] = 1.0
+    return {"machine": {"cpu": "cpu", "cores": 2, "os": "os", "python": "3"}, "mitsuba": "3 v", "commit": "c" * 40,
+            "date": "d", "how": {"scene": "s"}, "figures": figures}
+
+
+def test_both_clean_scenes_get_their_own_section():
+    page = generated({"clean_barrier": _clean_section(1.5), "clean": _clean_section(0.25)})
+    barrier, shelf = page.index("(barrier scene"), page.index("(shelf scene")
+    assert barrier < page.index("30.00x") < shelf < page.index("5.00x")
+    assert "not measured yet" in page and "clean_barrier: not measured" not in page
