@@ -47,7 +47,8 @@ bench: setup
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
 	PYTHONPATH=. $(BIN)/python tools/bench_docs.py
 
-# A few minutes: the clean-image bench at 306x256 against a 512 spp reference, the equal-noise 2x2 at 128x128,
+# A few minutes: the clean-image bench (its barrier scene at 128x128 against 2048 spp, the equal-noise bench's
+# reference; the shelf at 306x256 against 512 spp), the equal-noise 2x2 at 128x128,
 # a 200-scene long run. Writes bench/results.json only; `make bench-docs` turns it into docs/benchmarks.md.
 bench-quick: setup
 	PYTHONPATH=. $(BIN)/python tools/bench_clean.py --quick
