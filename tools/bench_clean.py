@@ -212,7 +212,9 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
         "raw": [(s, lambda seed, s=s: render(ours, s, seed)) for s in (9, 16, 36, 64)],
         "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, ours.sensors()[0], 9, t, 144, seed).rgb)
                      for t in (0.04, 0.02, 0.01)],
-        "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in (9, 16, 25, 36)],
+        # out to 144 spp: denoised relMSE falls slower than 1 / time (the barrier scene: about time^-0.65 from 36 to
+        # 64 spp), so a 1 / time extrapolation to 0.002 from 36 spp would flatter it
+        "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in (9, 16, 36, 64, 144)],
         "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in (16, 64)],
     }
     ref_own = {region: float(ref_noise[m].mean()) for region, m in b.masks.items()}
