@@ -12,6 +12,7 @@ from typing import Callable
 import numpy as np
 
 from datagen.assets import Catalog
+from datagen.geometry.objects import primitive_geometry
 from datagen.layouts.scene import sample_scene
 from datagen.physics.settle import settle
 from datagen.recipe.models import Recipe
@@ -177,6 +178,9 @@ def generate_scene(recipe: Recipe, catalog: Catalog, seed: int, index: int, out:
     catalog = timer.timing_assets(catalog)
     errors = []
     for attempt in range(recipe.max_attempts):
+        # primitive_geometry's cache serves the lookups of one scene; sizes are drawn per attempt, so older entries
+        # are never asked for again and would only hold memory (+0.2 MB a scene in a worker, up to 256 entries)
+        primitive_geometry.cache_clear()
         try:
             with timer.stage("sample"):
                 spec = sample_scene(recipe, catalog, seed, index, attempt, recipe_hash)
