@@ -22,7 +22,7 @@ from datagen.checks.crossview import crossview_problems, id_agreement
 from datagen.checks.recast import recast_problems, sample_pixels
 from datagen.geometry.cameras import invert_rigid
 from datagen.geometry.overlap import FLOOR_ID, MAX_PENETRATION, render_overlaps
-from datagen.physics.settle import body_pose, build_world, items_outside, set_friction
+from datagen.physics.settle import body_pose, build_world, direct_client, items_outside, set_friction
 from datagen.recipe.validation import first_error
 from datagen.scene_dir import schema
 from datagen.scene_dir.imageio import read_exr, read_png
@@ -321,7 +321,7 @@ def check_physics(scene: _Scene, catalog) -> None:
     if not spec.items():
         return
     try:
-        client = p.connect(p.DIRECT)
+        client = direct_client()
     except Exception as e:   # noqa: BLE001
         scene.fail(None, "physics", f"pybullet unavailable: {e}")
         return

@@ -1,7 +1,9 @@
 """settle(spec) -> spec with resting poses: a PyBullet drop on its own DIRECT client, fixed step, deterministic."""
 from __future__ import annotations
 
+import ctypes
 import hashlib
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -68,9 +70,24 @@ def _collision_shape(c: Collider, client: int) -> int:
     to_body = np.linalg.inv(c.body_to_object)
     pieces = [apply(to_body, h) for h in c.hulls]
     if len(pieces) == 1:
-        return p.createCollisionShape(p.GEOM_MESH, vertices=pieces[0].tolist(), physicsClientId=client)
+        return _mesh_shape(pieces[0], client)
     # PyBullet takes a compound of convex pieces only from a file: one OBJ object per hull
     return p.createCollisionShape(p.GEOM_MESH, fileName=str(_hulls_obj(pieces)), physicsClientId=client)
+
+
+def _mesh_shape(vertices: np.ndarray, client: int) -> int:
+    """A convex mesh shape from its (N, 3) vertices. PyBullet's createCollisionShape (3.2.7) takes references to
+    the vertex list and to each row that it never gives back, so every shape leaked its lists and floats (~150 B a
+    vertex, ~3 MB per 100 smoke scenes in a worker). The references the call added are released here, measured by
+    refcount (none, should a later PyBullet fix the leak), so our lists are freed as usual."""
+    rows = vertices.tolist()
+    objects = [rows, *rows]
+    before = [sys.getrefcount(o) for o in objects]
+    shape = p.createCollisionShape(p.GEOM_MESH, vertices=rows, physicsClientId=client)
+    for o, count in zip(objects, before):
+        for _ in range(sys.getrefcount(o) - count):
+            ctypes.pythonapi.Py_DecRef(ctypes.py_object(o))
+    return shape
 
 
 def _hulls_obj(pieces: list[np.ndarray]) -> Path:
@@ -91,6 +108,14 @@ def _hulls_obj(pieces: list[np.ndarray]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     durable.write_text(path, "\n".join(lines) + "\n")
     return path
+
+
+def direct_client() -> int:
+    """A DIRECT client that reads mesh files afresh: PyBullet's file cache is process-wide and outlives its clients,
+    so every compound hull file (one per item and scale, _hulls_obj) would stay in a worker's memory for good."""
+    client = p.connect(p.DIRECT)
+    p.setPhysicsEngineParameter(enableFileCaching=0, physicsClientId=client)
+    return client
 
 
 def build_world(spec: SceneSpec, catalog: Catalog, client: int) -> dict[int, tuple[int, Collider]]:
@@ -162,7 +187,7 @@ def _drop(spec: SceneSpec, cfg: PhysicsCfg, catalog: Catalog, watch_tote: bool) 
 
     Returns the final poses, the steps taken and how far (m) the farthest item had moved after REST_SECONDS,
     which is what `datagen verify` measures when it reloads a scene."""
-    client = p.connect(p.DIRECT)
+    client = direct_client()
     try:
         p.setPhysicsEngineParameter(fixedTimeStep=cfg.time_step, deterministicOverlappingPairs=1, physicsClientId=client)
         bodies = build_world(spec, catalog, client)
@@ -362,7 +387,7 @@ def scattered(spec: SceneSpec, catalog: Catalog, limit: float) -> list[int]:
 
 def max_penetration(spec: SceneSpec, catalog: Catalog) -> float:
     """Deepest overlap (m, >= 0) between any two bodies of a settled scene, from PyBullet's closest points."""
-    client = p.connect(p.DIRECT)
+    client = direct_client()
     try:
         bodies = build_world(spec, catalog, client)
         p.performCollisionDetection(physicsClientId=client)

@@ -101,3 +101,32 @@ def test_an_item_dropped_beside_the_tote_rejects_the_attempt_while_it_falls(cata
     # the same ball inside the tote settles: the watch names only items beyond the walls
     inside_too = sphere(2, (0.1, 0.0, 0.1), 0.02)
     settle(analytic_spec([camera((0, 0, 0.8), (0, 0, 0))], objects=[inside, inside_too, _tote(3)]), cfg, catalog)
+
+
+def test_a_mesh_shape_leaves_no_python_memory_behind():
+    """PyBullet's createCollisionShape keeps references to the vertex lists it is given (~150 B a vertex, for
+    good); _mesh_shape hands them back, so a worker's memory does not grow with every item it settles. The shape
+    is still the hull of the vertices."""
+    import tracemalloc
+
+    import pybullet as p
+
+    from datagen.physics.settle import _mesh_shape, direct_client
+
+    vertices = np.random.default_rng(0).normal(size=(60, 3)) * 0.05
+    client = direct_client()
+    try:
+        body = p.createMultiBody(1.0, _mesh_shape(vertices, client), physicsClientId=client)
+        lo, hi = (np.asarray(v) for v in p.getAABB(body, physicsClientId=client))
+        for _ in range(10):
+            _mesh_shape(vertices, client)
+        tracemalloc.start()
+        for _ in range(200):
+            _mesh_shape(vertices, client)
+        grown = tracemalloc.get_traced_memory()[0]
+        tracemalloc.stop()
+    finally:
+        p.disconnect(client)
+    assert np.all(lo <= vertices.min(axis=0)) and np.all(hi >= vertices.max(axis=0))
+    assert np.all(hi - lo < np.ptp(vertices, axis=0) + 0.05)
+    assert grown < 200 * 60 * 10, grown     # leaked, 200 shapes held ~1.8 MB
