@@ -28,7 +28,15 @@ def peak_rss_mb() -> float:
 
 
 def make_scene(run: RunConfig, catalog: Catalog, index: int) -> Outcome:
-    """generate_scene into OUT; for a URL, into a local staging folder that is then uploaded (destination.py)."""
+    """generate_scene into OUT; for a URL, into a local staging folder that is then uploaded (destination.py). The
+    renderer's cached memory is released after each scene, so a long-lived worker holds no more than one needs."""
+    try:
+        return _make_scene(run, catalog, index)
+    finally:
+        backend.release_memory()
+
+
+def _make_scene(run: RunConfig, catalog: Catalog, index: int) -> Outcome:
     out = run.out
     if not is_url(out):
         return generate_scene(run.recipe, catalog, run.seed, index, Path(out), run.recipe_hash)

@@ -129,6 +129,7 @@ compiled = []
 for spec in specs:
     dr.kernel_history()
     render_spec(spec, catalog)
+    backend.release_memory()    # as a worker does after each scene: it must cost no recompile
     kernels = [k for k in dr.kernel_history() if k["type"] == dr.KernelType.JIT]
     compiled.append([k["operation_count"] for k in kernels if not k["cache_hit"]])
 print(json.dumps({"compiled": compiled, "materials": [sorted(o.material.bsdf["type"] for o in s.objects) for s in specs],
