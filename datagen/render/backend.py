@@ -122,9 +122,8 @@ def set_threads(threads: int) -> None:
 
 
 def release_memory() -> None:
-    """Hand the memory Dr.Jit keeps for reuse back to the system (compiled kernels stay). Called after each scene:
-    its cache keeps the blocks of every size a scene asked for, so a worker's RSS stepped up with the scenes it
-    had made (+4 MB over 150 smoke scenes, ~60-100 MB above what the next scene needs); it costs no recompile."""
+    """Hand the memory Dr.Jit keeps for reuse back to the system; compiled kernels stay, so it costs no recompile.
+    A worker calls it after each scene: the cache keeps blocks of every size the scenes so far asked for."""
     import drjit as dr
 
     dr.flush_malloc_cache()
