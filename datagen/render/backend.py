@@ -123,7 +123,10 @@ def set_threads(threads: int) -> None:
 
 def release_memory() -> None:
     """Hand the memory Dr.Jit keeps for reuse back to the system; compiled kernels stay, so it costs no recompile.
-    A worker calls it after each scene: the cache keeps blocks of every size the scenes so far asked for."""
+    A worker calls it after each scene: the cache keeps blocks of every size the scenes so far asked for, which
+    stepped a worker's RSS up over its first ~100 smoke scenes and held 30 MB (32x24) to 100 MB (640x480) more
+    than a scene needs. No measurable CPU cost. (glibc's malloc_trim after each scene as well removed the rare
+    few-MB step left, but cost ~20 % more CPU a smoke scene in re-faulted pages: not done.)"""
     import drjit as dr
 
     dr.flush_malloc_cache()

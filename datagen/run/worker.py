@@ -3,7 +3,6 @@ uploaded for a URL), stamped with the host, process and peak memory that made it
 worker process."""
 from __future__ import annotations
 
-import ctypes
 import functools
 import os
 import resource
@@ -34,28 +33,7 @@ def make_scene(run: RunConfig, catalog: Catalog, index: int) -> Outcome:
     try:
         return _make_scene(run, catalog, index)
     finally:
-        release_memory()
-
-
-def release_memory() -> None:
-    """Memory a scene freed goes back to the system: Dr.Jit's cached blocks, then the C heap's free pages (glibc
-    keeps them, so a worker's RSS stepped up by a few MB whenever a scene needed more than the ones before, and
-    stayed there). malloc_trim takes ~7 ms a scene; elsewhere than glibc only the first step runs."""
-    backend.release_memory()
-    if _LIBC is not None:
-        _LIBC.malloc_trim(0)
-
-
-def _glibc():
-    """This process's C library if it has malloc_trim (glibc), else None."""
-    try:
-        libc = ctypes.CDLL(None)
-    except (OSError, TypeError):
-        return None
-    return libc if hasattr(libc, "malloc_trim") else None
-
-
-_LIBC = _glibc()
+        backend.release_memory()
 
 
 def _make_scene(run: RunConfig, catalog: Catalog, index: int) -> Outcome:
@@ -94,6 +72,8 @@ def _leave_terminal_group(parent: int) -> None:
     parent dies, so killing the parent (even with SIGKILL) still ends the whole run."""
     os.setpgrp()
     if sys.platform.startswith("linux"):
+        import ctypes
+
         ctypes.CDLL(None).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
     if os.getppid() != parent:   # the parent died before prctl took effect
         os._exit(1)
