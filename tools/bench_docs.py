@@ -162,7 +162,7 @@ def longrun(sec: dict) -> list[str]:
              f"Method (tools/bench_longrun.py, tools/longrun.py): {f['scenes']} scenes through the local pool of "
              f"{f['workers']} spawned workers, each replaced after {f['scenes_per_worker']} scenes; VmRSS of every "
              "worker and of the parent read from /proc every second; a worker's samples are fitted against the scenes "
-             "it had finished (after its first), the parent's against all scenes finished.", "",
+             "it had finished (from its 10th on, in lives of 20 or more), the parent's against all scenes finished.", "",
              "| figure | value |", "| --- | --- |",
              f"| scenes done / failed | {f['done']} / {f['failed']} in {f['wall_seconds'] / 60:.1f} min |",
              f"| worker RSS slope, MB per 100 scenes | median {fmt(f['worker_rss_slope_mb_per_100_scenes_median'])}, "

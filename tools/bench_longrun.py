@@ -3,7 +3,7 @@ size through the local pool as `datagen render` runs it (spawned workers, one pe
 the default 50 scenes), with one injected bad asset and one injected physics failure (tools/longrun.py).
 
 Reports: each worker's resident memory (VmRSS from /proc, sampled every second) against the scenes it had
-finished, as a slope in MB per 100 scenes (per worker life, after its first scene), the parent's slope over the
+finished, as a slope in MB per 100 scenes (per worker life, from its 10th scene on), the parent's slope over the
 whole run, scenes per hour in windows of 100 finished scenes (the first window holds start-up), and whether
 both faults were recorded as failed (run log and `datagen report`) while every other scene completed.
 Records the figures in bench/results.json (section "longrun"); asserts nothing, but exits 1 if the fault check

@@ -136,12 +136,14 @@ def _slope_per_100(x: np.ndarray, y: np.ndarray) -> float | None:
 
 
 PROFILE_AT = (1, 10, 25, 49)   # scenes finished by a worker at which its RSS is reported (medians over workers)
+FIT_FROM = 10   # a worker's slope is fitted from its 10th finished scene: the first ones hold warm-up (+25 MB by scene 5)
 
 
 def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[dict]) -> dict:
     """RSS slopes in MB per 100 scenes. A worker's samples are placed against the scenes it had finished by then
-    (from the run log's times); samples before its first scene finished (start-up, kernel compile, first
-    scene) are left out of its slope, which is fitted over the rest of its life. The parent's samples are
+    (from the run log's times); its slope is fitted over its life from its FIT_FROM-th finished scene on (start-up,
+    kernel compile and the warm-up of the first scenes left out), for lives of 2 x FIT_FROM scenes or more, so it
+    is growth within one worker's life. The parent's samples are
     placed against all scenes finished; the slope over the second half of each life is given too. Also each worker's RSS after its last scene against its generation
     (recycling hides a leak inside one life but not a growth from one worker to the next)."""
     by_worker: dict[int, list[float]] = {}
@@ -163,8 +165,9 @@ def memory_figures(samples: list[tuple[float, int, float, float]], scenes: list[
                 profile.setdefault(k, []).append(float(rss[count == k].mean()))
         first_seen.append(mine[0][0])
         last_rss.append(float(rss[keep][-1]) if keep.any() else float(rss[-1]))
-        if len(done) >= 10:
-            slope = _slope_per_100(count[keep].astype(float), rss[keep])
+        if len(done) >= 2 * FIT_FROM:
+            fit = count >= FIT_FROM
+            slope = _slope_per_100(count[fit].astype(float), rss[fit])
             if slope is not None:
                 slopes.append(slope)
             # the second half of the life alone: growth that is warm-up (caches filling) flattens here, a leak not
