@@ -16,6 +16,7 @@ import pytest
 from datagen import durable
 from datagen.scene_dir import destination
 from datagen.scene_dir.writer import remove_stale_temps, scene_dir, write_scene
+from datagen.spec.models import ToneSpec
 from datagen.spec.sample import GroundTruth, Sample, ViewSample
 
 from crash_points import crash_states, leftovers, tree
@@ -32,7 +33,7 @@ def fake_sample(index: int, shade: float = 0.5) -> Sample:
                      semantic=np.ones((H, W), np.uint16), material=np.ones((H, W), np.uint8),
                      normal=np.zeros((H, W, 3), np.float32))
     spec = SimpleNamespace(scene_index=index, classes={"semantic": {"0": "background", "1": "box"}, "material": {}},
-                           code_version="test", render=SimpleNamespace(exposure=1.0, linear_exr=False), crops=(),
+                           code_version="test", render=SimpleNamespace(exposure=1.0, tone=ToneSpec(), linear_exr=False), crops=(),
                            to_json=lambda: json.dumps({"scene_index": index, "views": ["cam0"]}) + "\n")
     return Sample(spec, (ViewSample(camera, np.full((H, W, 3), shade, np.float32), gt),))
 
