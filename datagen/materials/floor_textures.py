@@ -16,6 +16,8 @@ RESOLUTION = 1024
 
 
 def linear_to_srgb(c) -> list[float]:
+    """sRGB numbers of a linear colour, as texture params hold them (scene_dir/imageio.to_srgb8 encodes the same
+    way; the package layout keeps materials and scene_dir from importing each other)."""
     c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
     return [float(x) for x in np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)]
 
