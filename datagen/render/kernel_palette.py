@@ -29,7 +29,7 @@ from datagen.materials.floor_textures import concrete_material
 from datagen.materials.looks import ASSET, CLASS_PRESETS, TEXTURE, diffuse
 from datagen.materials.pod_looks import pod_forms
 from datagen.recipe.families import COLOUR_KEY, DIELECTRICS, EXT_IOR, FamilyCfg, VariantCfg, values_of
-from datagen.recipe.models import FloorCfg, Recipe
+from datagen.recipe.models import Recipe
 from datagen.render.materials import to_mitsuba
 from datagen.render.objects import is_asset_texture, to_objects
 from datagen.render.scene_dict import mesh_dict
@@ -114,7 +114,7 @@ def variant_forms(family: FamilyCfg, name: str, cfg: VariantCfg, looks: tuple[Lo
 
 
 def _builtin_forms(looks: tuple[Look, ...]) -> Iterator[tuple[MaterialSpec, Look]]:
-    """Looks no family draws: plain colours (floors, totes), the "asset" family, fixed-class parts, pods, concrete."""
+    """Looks no family draws: plain colours (floors, totes), the "asset" family, fixed-class parts, pods."""
     yield diffuse(GREY), Look()
     for bsdf_type, key in (("diffuse", "reflectance"), ("roughplastic", "diffuse_reflectance")):
         extra = {"alpha": 0.1, "int_ior": 1.49} if bsdf_type == "roughplastic" else {}
@@ -126,13 +126,18 @@ def _builtin_forms(looks: tuple[Look, ...]) -> Iterator[tuple[MaterialSpec, Look
         yield MaterialSpec(family=ASSET, material_class=material_class, bsdf=dict(bsdf)), Look()
     for material in pod_forms():      # shelf bins, frames and labels (materials/pod_looks.py)
         yield material, Look()
-    yield concrete_material(GREY, np.random.default_rng(0), FloorCfg().half_extent), Look()   # concrete floors
+
+
+def _floor_forms(recipe: Recipe) -> Iterator[tuple[MaterialSpec, Look]]:
+    """A concrete floor's look, only for a recipe that has one: its 1024-pixel tile costs ~0.8 s to draw."""
+    if recipe.floor.look == "concrete":
+        yield concrete_material(GREY, np.random.default_rng(0), recipe.floor.half_extent), Look()
 
 
 def forms(recipe: Recipe, catalog: Catalog) -> list[dict]:
     """Mitsuba BSDF dicts, one per type tree the recipe can draw (duplicates dropped by signature)."""
     looks = pool_looks(recipe, catalog)
-    drawn = itertools.chain(_builtin_forms(looks), *(
+    drawn = itertools.chain(_builtin_forms(looks), _floor_forms(recipe), *(
         variant_forms(family, name, cfg, looks)
         for family in recipe.material_families.values() for name, cfg in family.variants.items()))
     unique: dict[str, dict] = {signature(SHAPE_DEFAULT): SHAPE_DEFAULT}
