@@ -86,7 +86,8 @@ class RenderCfg(Frozen):
                             "filter (a wider one correlates the noise of neighbouring pixels, which the denoiser "
                             "then keeps as texture); none: the raw path-traced image, Mitsuba's gaussian filter")
     keep_noisy: bool = Field(False, description="denoising: also write the raw images (rgb_noisy.png, ...)")
-    guide_spp: int = Field(8, gt=0, description="denoising: samples per pixel of the albedo / normal guide pass")
+    guide_spp: int = Field(36, gt=0, description="denoising: samples per pixel of the albedo / normal guide pass "
+                                                "(from 36 on they go to the denoiser as noise-free: docs/rendering.md)")
     target_error: float | None = Field(
         None, gt=0, description="adaptive sampling: after `spp` samples everywhere, more passes of `spp` only on the "
                                 "16 x 16 tiles whose estimated relMSE (raw image) is above this; none: off")

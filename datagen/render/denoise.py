@@ -18,6 +18,10 @@ from datagen.render.scene_dict import batch_sensor_dict, batchable, sensor_dict
 from datagen.spec.models import SceneSpec
 
 QUALITY = "high"
+# guides at this many samples per pixel or more go to OIDN as noise-free (cleanAux: it does not prefilter them);
+# below it they are prefiltered. On the bench's barrier scene clean guides at 36 spp lower the denoised relMSE by
+# 5-10 % against the same guides prefiltered; at 16 spp taking them as clean raises it by 15-35 % (guides.py)
+CLEAN_GUIDE_SPP = 36
 PAD = 16         # pixels mirrored out at each border before denoising
 
 
@@ -38,8 +42,9 @@ def guides(spec: SceneSpec, scene) -> list[tuple[np.ndarray, np.ndarray]]:
             for c in spec.cameras]
 
 
-def denoise(color: np.ndarray, albedo: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """OIDN's ray-tracing filter on linear HDR colour with (noisy, so prefiltered) albedo and normal guides.
+def denoise(color: np.ndarray, albedo: np.ndarray, normal: np.ndarray, guide_spp: int) -> np.ndarray:
+    """OIDN's ray-tracing filter on linear HDR colour with albedo and normal guides rendered at `guide_spp`
+    (prefiltered by OIDN below CLEAN_GUIDE_SPP, taken as noise-free from it on).
 
     The images are mirrored out by PAD pixels first and cut back after: at the image's own border OIDN lacks
     context (a flat floor at 16 spp: outermost rows 2-3 % off, single pixels 12 %)."""
@@ -49,10 +54,12 @@ def denoise(color: np.ndarray, albedo: np.ndarray, normal: np.ndarray) -> np.nda
         mirrored = np.pad(image, ((pad, pad), (pad, pad), (0, 0)), mode="reflect")
         return np.ascontiguousarray(mirrored, dtype=np.float32)
 
-    clean = pyoidn.denoise(padded(color), padded(albedo), padded(normal), hdr=True, quality=QUALITY)
+    clean = pyoidn.denoise(padded(color), padded(albedo), padded(normal), hdr=True, quality=QUALITY,
+                           clean_aux=guide_spp >= CLEAN_GUIDE_SPP)
     return np.maximum(clean[pad:pad + color.shape[0], pad:pad + color.shape[1]], 0.0)
 
 
 def denoise_views(spec: SceneSpec, scene, images: list[np.ndarray]) -> list[np.ndarray]:
     """Every view's colour of `scene`, denoised with that scene's own guides."""
-    return [denoise(rgb, albedo, normal) for rgb, (albedo, normal) in zip(images, guides(spec, scene))]
+    return [denoise(rgb, albedo, normal, spec.render.guide_spp)
+            for rgb, (albedo, normal) in zip(images, guides(spec, scene))]

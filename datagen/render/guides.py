@@ -2,11 +2,20 @@
 specular, seen through glass and thin sheets (the denoiser's advice for delta surfaces), in a cheap pass of
 their own.
 
-`datagen_guides` follows each camera ray through delta surfaces (smooth glass, thin sheets, mirrors), choosing
-reflection or transmission as their BSDF samples it and tinting by its weight, and records at the first
+`datagen_guides` follows each camera ray through delta surfaces (smooth glass, thin sheets, mirrors), always on
+their transmitted ray (reflected only where nothing is transmitted: a mirror, total internal reflection) and
+tinted by the surface's colour, and records at the first
 surface with a diffuse or glossy lobe its diffuse reflectance (linear sRGB) and its world-space shading normal.
 Rays that leave the scene record 0 for both (the denoiser reads a zero normal as "no surface"). It casts no
-shadow rays, so at a few samples per pixel it costs a small share of the colour pass. The pass renders through
+shadow rays, so it costs a small share of the colour pass.
+
+Why the lobe is not drawn at random: a sheet reflects 4-8 % and lets the rest through; drawn at random, that many
+of a pixel's guide samples record what the sheet mirrors instead of what lies behind it, and the guide is noisy
+where the denoiser needs it most. Followed through, a guide's only noise is the pixel's footprint (edges) and
+the glossy lobes' albedo estimate, so at 36 spp the denoiser takes it as noise-free (denoise.py,
+CLEAN_GUIDE_SPP). Measured on the bench's barrier scene (256x256, colour at 36 / 144 spp, against its 4096 spp
+stock reference): denoised relMSE 0.00486 / 0.00237 with the guides drawn at random at 8 spp, 0.00371 / 0.00195
+at 36 spp, 0.00334 / 0.00185 followed through at 36 spp and taken as clean. The pass renders through
 hdrfilm sensors made for it: Mitsuba's specfilm (a camera response) cannot carry a Python integrator's AOVs.
 """
 from __future__ import annotations
@@ -23,6 +32,7 @@ AOVS = ("albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z")
 # linear sRGB of the equal-energy spectrum is XYZ_to_sRGB . (1, 1, 1) = (1.2048, 0.9484, 0.9087): its inverse
 EQUAL_ENERGY_BALANCE = (1 / 1.2048, 1 / 0.9484, 1 / 0.9087)
 MAX_DELTA_BOUNCES = 8   # glass items are two interfaces, sheets one: 8 sees through a few of each
+TRANSMIT = 1.0 - 2.0 ** -20   # sample1 of a delta surface: its transmitted lobe unless it reflects everything
 
 
 def _make_class():
@@ -43,8 +53,10 @@ def _make_class():
                 si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=(bounces == 0), active=active)
                 hit = active & si.is_valid()
                 bsdf = si.bsdf(ray)
-                bs, weight = bsdf.sample(ctx, si, sampler.next_1d(hit), sampler.next_2d(hit), hit)
                 delta = ~mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
+                # delta BSDFs reflect when sample1 <= their reflectance: just below 1 takes the transmitted ray
+                lobe = dr.select(delta, TRANSMIT, sampler.next_1d(hit))
+                bs, weight = bsdf.sample(ctx, si, lobe, sampler.next_2d(hit), hit)
                 record = hit & (~delta | (bounces + 1 >= MAX_DELTA_BOUNCES))
                 if record:
                     # a BSDF sample's weight (f cos / pdf) estimates the surface's directional albedo, diffuse

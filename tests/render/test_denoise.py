@@ -148,7 +148,7 @@ def test_scene_json_records_the_denoiser_and_keep_noisy_writes_raw_images(backen
     assert outcome.ok, outcome.error
     scene = scene_dir(tmp_path, 0)
     render = json.loads((scene / "scene.json").read_text())["render"]
-    assert render["denoise"] == "oidn" and render["denoiser_version"].startswith("2.") and render["guide_spp"] == 8
+    assert render["denoise"] == "oidn" and render["denoiser_version"].startswith("2.") and render["guide_spp"] == 36
     assert (scene / "cam0" / "rgb.png").is_file() and (scene / "cam0" / "rgb_noisy.png").is_file()
 
 
