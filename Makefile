@@ -37,12 +37,13 @@ test-fast: setup
 smoke: setup
 	$(BIN)/python -m pytest -q -m smoke
 
-# Every benchmark at its defaults, then docs/benchmarks.md (its generated part) from bench/results.json.
+# Every benchmark, sized to finish in under 30 minutes on 2 idle cores once its references are cached (the first
+# run renders them: about 25 minutes more), then docs/benchmarks.md (its generated part) from bench/results.json.
 # References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of scene and code.
 bench: setup
-	PYTHONPATH=. $(BIN)/python tools/bench.py
-	PYTHONPATH=. $(BIN)/python tools/bench_scale.py
-	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py
+	PYTHONPATH=. $(BIN)/python tools/bench.py --resolution 96x96 --spp 16 --scenes 2
+	PYTHONPATH=. $(BIN)/python tools/bench_scale.py --resolution 128x128 --spp 16 --scenes 3
+	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py --size 128 --reference-spp 2048 --max-spp 128
 	PYTHONPATH=. $(BIN)/python tools/bench_clean.py
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
 	PYTHONPATH=. $(BIN)/python tools/bench_docs.py

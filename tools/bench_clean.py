@@ -62,6 +62,15 @@ ROOT = Path(__file__).resolve().parent.parent
 TARGETS = (0.01, 0.002)
 CLAMP = 8.0
 ARM_NAMES = ("stock", "raw", "adaptive", "denoised", "clamp")
+# Each arm's series per scene: spp (adaptive: target errors). Unbiased arms (stock, raw, clamp) fall as 1 / time,
+# so two points place them; the denoised arm falls slower (the barrier scene: about time^-0.4 from 64 to 144 spp),
+# so its series runs out to where it meets relMSE 0.002 rather than extrapolating to it. The shelf at 612x512 costs
+# 16x the barrier scene's pixels' time per sample: its series are cut to what places each arm (make bench < 30 min).
+SERIES = {
+    "barrier": {"stock": (9, 16, 36, 64), "raw": (9, 16, 36, 64), "adaptive": (0.04, 0.02),
+                "denoised": (9, 16, 36, 64, 144), "clamp": (16, 64)},
+    "shelf": {"stock": (9, 36), "raw": (9, 36), "adaptive": (0.02,), "denoised": (9, 16, 36, 64), "clamp": (36,)},
+}
 STAGES = {"integrator": ("stock", "raw"), "adaptive": ("raw", "adaptive"), "denoise": ("raw", "denoised"),
           "clean": ("stock", "denoised")}
 
@@ -205,17 +214,16 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     def denoised(spp, seed):
         rgb = render(ours, spp, seed)
         albedo, normal = render_guides(ours, guide_sensor, spec.render.guide_spp, seed)
-        return denoise(rgb.astype(np.float32), albedo, normal).astype(np.float64)
+        return denoise(rgb.astype(np.float32), albedo, normal, spec.render.guide_spp).astype(np.float64)
 
+    settings = SERIES[b.name]
     arms = {   # name: [(setting, fn(seed))]
-        "stock": [(s, lambda seed, s=s: render(stock, s, seed)) for s in (9, 16, 36, 64)],
-        "raw": [(s, lambda seed, s=s: render(ours, s, seed)) for s in (9, 16, 36, 64)],
+        "stock": [(s, lambda seed, s=s: render(stock, s, seed)) for s in settings["stock"]],
+        "raw": [(s, lambda seed, s=s: render(ours, s, seed)) for s in settings["raw"]],
         "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, ours.sensors()[0], 9, t, 144, seed).rgb)
-                     for t in (0.04, 0.02, 0.01)],
-        # out to 144 spp: denoised relMSE falls slower than 1 / time (the barrier scene: about time^-0.65 from 36 to
-        # 64 spp), so a 1 / time extrapolation to 0.002 from 36 spp would flatter it
-        "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in (9, 16, 36, 64, 144)],
-        "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in (16, 64)],
+                     for t in settings["adaptive"]],
+        "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in settings["denoised"]],
+        "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in settings["clamp"]],
     }
     ref_own = {region: float(ref_noise[m].mean()) for region, m in b.masks.items()}
     runs: dict[tuple[str, object], list[dict]] = {}
@@ -257,7 +265,7 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     figures["clean_speedup_vs_stock"] = figures["gains_0p002"]["clean"]
     if "barrier" in b.masks:
         figures["barrier_relmse_denoised"] = figures["clean_denoised_36"]["relmse"]["barrier"]
-    clamp_image = firsts[("clamp", 64)]
+    clamp_image = firsts[("clamp", settings["clamp"][-1])]
     figures["clamp_darkening"] = float(clamp_image.mean() / ref.mean() - 1)
     barrier = b.masks.get("barrier")
     figures["clamp_darkening_barrier"] = (None if barrier is None
@@ -278,8 +286,9 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
           f"the image {100 * figures['clamp_darkening']:.1f} % (* extrapolated)")
     if previews is not None:
         write_previews(previews, b.name, {"reference": ref, **{f"{n}-{s}": firsts[(n, s)] for n, s in
-                                                                (("stock", 64), ("raw", 36), ("denoised", 16),
-                                                                 ("denoised", 36))}}, spec.render.exposure)
+                                                                (("stock", settings["stock"][-1]), ("raw", 36),
+                                                                 ("denoised", 16), ("denoised", 36))}},
+                       spec.render.exposure)
     return figures
 
 
