@@ -99,7 +99,7 @@ def begin() -> dict:
     """What a benchmark notes as it starts (record() adds it to its section): the time, the commit it runs and
     the machine's 1-minute load then (committing while it runs would otherwise name code it did not run)."""
     return {"started": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "commit": git_commit(),
-            "load_1min_at_start": load_1min()}
+            "load_1min_at_start": load_1min(), "tool_seconds_at_start": tool_seconds()}
 
 
 def machine() -> dict:
@@ -114,8 +114,9 @@ def machine() -> dict:
             "python": platform.python_version(), "load_1min_at_end": load_1min()}
 
 
-def tool_seconds() -> dict:
-    """Wall seconds since this process started and its CPU seconds (its own and its finished children's)."""
+def tool_seconds(since: dict | None = None) -> dict:
+    """Wall seconds since this process started and its CPU seconds (its own and its finished children's); with
+    `since` (an earlier reading), the seconds between the two: one section's, where a tool records several."""
     import os
 
     times = os.times()
@@ -126,6 +127,9 @@ def tool_seconds() -> dict:
         wall = uptime - start_ticks / os.sysconf("SC_CLK_TCK")
     except (OSError, ValueError, IndexError):
         wall = None
+    if since is not None:
+        wall = None if wall is None or since["wall"] is None else wall - since["wall"]
+        cpu -= since["cpu"]
     return {"wall": wall, "cpu": cpu}
 
 
@@ -139,7 +143,7 @@ def record(section: str, figures: dict, how: dict, began: dict) -> None:
     merged = json.loads(RESULTS.read_text()) if RESULTS.is_file() else {}
     merged[section] = {**began, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                        "machine": machine(), "mitsuba": f"{mi.__version__} {mi.variant()}", "how": how,
-                       "tool_seconds": tool_seconds(),
+                       "tool_seconds": tool_seconds(began.get("tool_seconds_at_start")),
                        "figures": figures}
     tmp = RESULTS.with_name(f".tmp-{time.time_ns()}-results.json")
     tmp.write_text(json.dumps(merged, indent=1) + "\n")
