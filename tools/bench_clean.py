@@ -67,9 +67,12 @@ ARM_NAMES = ("stock", "raw", "adaptive", "denoised", "clamp")
 # so its series runs out to where it meets relMSE 0.002 rather than extrapolating to it. The shelf at 612x512 costs
 # 16x the barrier scene's pixels' time per sample: its series are cut to what places each arm (make bench < 30 min).
 SERIES = {
-    "barrier": {"stock": (9, 16, 36, 64), "raw": (9, 16, 36, 64), "adaptive": (0.04, 0.02),
+    "barrier": {"stock": (9, 16, 36, 64), "raw": (9, 16, 36, 64), "adaptive": (0.04, 0.02), "adaptive_max_spp": 144,
                 "denoised": (9, 16, 36, 64, 144), "clamp": (16, 64)},
-    "shelf": {"stock": (9, 36), "raw": (9, 36), "adaptive": (0.02,), "denoised": (9, 16, 36, 64), "clamp": (36,)},
+    # the shelf's adaptive arm spends at most the raw arm's 36 spp per pixel: out to 144 it took 251 CPU-s a render
+    # (a third of the bench's time) for relMSE 0.64, and it loses on both scenes
+    "shelf": {"stock": (9, 36), "raw": (9, 36), "adaptive": (0.02,), "adaptive_max_spp": 36,
+              "denoised": (9, 16, 36, 64), "clamp": (36,)},
 }
 STAGES = {"integrator": ("stock", "raw"), "adaptive": ("raw", "adaptive"), "denoise": ("raw", "denoised"),
           "clean": ("stock", "denoised")}
@@ -220,8 +223,8 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     arms = {   # name: [(setting, fn(seed))]
         "stock": [(s, lambda seed, s=s: render(stock, s, seed)) for s in settings["stock"]],
         "raw": [(s, lambda seed, s=s: render(ours, s, seed)) for s in settings["raw"]],
-        "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, ours.sensors()[0], 9, t, 144, seed).rgb)
-                     for t in settings["adaptive"]],
+        "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, ours.sensors()[0], 9, t, settings["adaptive_max_spp"],
+                                                            seed).rgb) for t in settings["adaptive"]],
         "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in settings["denoised"]],
         "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in settings["clamp"]],
     }
