@@ -37,8 +37,8 @@ test-fast: setup
 smoke: setup
 	$(BIN)/python -m pytest -q -m smoke
 
-# Every benchmark, sized for about 30 minutes on 2 idle cores once its references are cached (the first run renders
-# them: about 13 minutes more; 47.8 min in all, 2026-12-18), then docs/benchmarks.md from bench/results.json.
+# Every benchmark, then docs/benchmarks.md from bench/results.json. Measured on 2 idle cores (2026-12-18): 47.8 min
+# with its references rendered cold (12.7 min of it), about 32 min once they are cached (the shelf arms: 11.5).
 # References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of scene and code.
 bench: setup
 	PYTHONPATH=. $(BIN)/python tools/bench.py --resolution 96x96 --spp 16 --scenes 2
