@@ -65,7 +65,7 @@ ARM_NAMES = ("stock", "raw", "adaptive", "denoised", "clamp")
 # Each arm's series per scene: spp (adaptive: target errors). Unbiased arms (stock, raw, clamp) fall as 1 / time,
 # so two points place them; the denoised arm falls slower (the barrier scene: about time^-0.4 from 64 to 144 spp),
 # so its series runs out to where it meets relMSE 0.002 rather than extrapolating to it. The shelf at 612x512 costs
-# 16x the barrier scene's pixels' time per sample: its series are cut to what places each arm (make bench < 30 min).
+# 16x the barrier scene's pixels' time per sample: its series are cut to what places each arm (make bench near 30 min).
 SERIES = {
     "barrier": {"stock": (9, 16, 36, 64), "raw": (9, 16, 36, 64), "adaptive": (0.04, 0.02), "adaptive_max_spp": 144,
                 "denoised": (9, 16, 36, 64, 144), "clamp": (16, 64)},

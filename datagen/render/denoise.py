@@ -20,7 +20,7 @@ from datagen.spec.models import SceneSpec
 QUALITY = "high"
 # guides at this many samples per pixel or more go to OIDN as noise-free (cleanAux: it does not prefilter them);
 # below it they are prefiltered. On the bench's barrier scene clean guides at 36 spp lower the denoised relMSE by
-# 5-10 % against the same guides prefiltered; at 16 spp taking them as clean raises it by 15-35 % (guides.py)
+# 1-10 % against the same guides prefiltered; at 16 spp taking them as clean raises it by 15-35 % (guides.py)
 CLEAN_GUIDE_SPP = 36
 PAD = 16         # pixels mirrored out at each border before denoising
 
