@@ -8,9 +8,11 @@ against a reference from stock `path` (never the integrator under test):
 Arms, per scene:
   stock     Mitsuba's `path`, independent sampler, mi.render
   raw       datagen's default integrator (render.integrator auto: datagen_path where the scene has a thin sheet)
-            and the recipe's sampler, mi.render
-  adaptive  raw + adaptive sampling (render/adaptive.py): base spp 9, a series of target errors
-  denoised  raw + the guide pass + OIDN (render/denoise.py), the default path; times include guides and denoise
+            and the recipe's sampler, mi.render (wavelengths from the film's density)
+  lamps     raw through datagen's render loop with wavelengths drawn from the lamps (render/wavelengths.py;
+            the same as raw where the scene has no lamp with a spectrum)
+  adaptive  lamps + adaptive sampling (render/adaptive.py): base spp 9, a series of target errors
+  denoised  lamps + the guide pass + OIDN (render/denoise.py), the default path; times include guides and denoise
   clamp     raw + render.clamp (biased, opt-in): its darkening against the reference is reported
 
 relMSE = mean of (X - R)^2 / (R^2 + 0.01) over a region's pixels and channels, less the reference's own relMSE
@@ -21,7 +23,8 @@ per repeat, each arm's CPU seconds (process time, all renderer threads: less mov
 machine than wall time) to relMSE 0.01 and 0.002 are interpolated in log-log between its series' points
 (extrapolated as relMSE ~ 1/time beyond them, marked "extrapolated"); the figures are medians over repeats with
 their range, wall seconds beside them. Gains per stage are ratios of those medians: integrator = stock / raw,
-adaptive = raw / adaptive, denoise = raw / denoised, clean = stock / denoised (`clean_speedup_vs_stock`).
+wavelengths = raw / lamps, adaptive = lamps / adaptive, denoise = lamps / denoised, clean = stock / denoised
+(`clean_speedup_vs_stock`).
 
 References are cached under .cache/bench-references/ by a hash of the scene, the reference spp, Mitsuba's version
 and variant and datagen's render/ sources: rendered again only when one of them changes. The barrier scene's is
@@ -54,28 +57,30 @@ from datagen.render.adaptive import render_adaptive  # noqa: E402
 from datagen.render.denoise import denoise  # noqa: E402
 from datagen.render.groundtruth import cast, intersect  # noqa: E402
 from datagen.render.guides import render_guides  # noqa: E402
-from datagen.render.load import load  # noqa: E402
+from datagen.render.load import load, wavelength_density  # noqa: E402
+from datagen.render.loop import render_film  # noqa: E402
 from datagen.render.objects import to_objects  # noqa: E402
 from datagen.render.scene_dict import build_scene_dict, integrator_dict, sensor_dict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = (0.01, 0.002)
 CLAMP = 8.0
-ARM_NAMES = ("stock", "raw", "adaptive", "denoised", "clamp")
+ARM_NAMES = ("stock", "raw", "lamps", "adaptive", "denoised", "clamp")
 # Each arm's series per scene: spp (adaptive: target errors). Unbiased arms (stock, raw, clamp) fall as 1 / time,
 # so two points place them; the denoised arm falls slower (the barrier scene: about time^-0.4 from 64 to 144 spp),
 # so its series runs out to where it meets relMSE 0.002 rather than extrapolating to it. The shelf at 612x512 costs
 # 16x the barrier scene's pixels' time per sample: its series are cut to what places each arm (make bench near 30 min).
 SERIES = {
-    "barrier": {"stock": (9, 16, 36, 64), "raw": (9, 16, 36, 64), "adaptive": (0.04, 0.02), "adaptive_max_spp": 144,
+    "barrier": {"stock": (9, 16, 36, 64), "raw": (9, 16, 36, 64), "lamps": (9, 16, 36, 64), "adaptive": (0.04, 0.02),
+                "adaptive_max_spp": 144,
                 "denoised": (9, 16, 36, 64, 144), "clamp": (16, 64)},
     # the shelf's adaptive arm spends at most the raw arm's 36 spp per pixel: out to 144 it took 251 CPU-s a render
     # (a third of the bench's time) for relMSE 0.64, and it loses on both scenes
-    "shelf": {"stock": (9, 36), "raw": (9, 36), "adaptive": (0.02,), "adaptive_max_spp": 36,
+    "shelf": {"stock": (9, 36), "raw": (9, 36), "lamps": (9, 36), "adaptive": (0.02,), "adaptive_max_spp": 36,
               "denoised": (9, 16, 36, 64), "clamp": (36,)},
 }
-STAGES = {"integrator": ("stock", "raw"), "adaptive": ("raw", "adaptive"), "denoise": ("raw", "denoised"),
-          "clean": ("stock", "denoised")}
+STAGES = {"integrator": ("stock", "raw"), "wavelengths": ("raw", "lamps"), "adaptive": ("lamps", "adaptive"),
+          "denoise": ("lamps", "denoised"), "clean": ("stock", "denoised")}
 
 
 @dataclass
@@ -210,12 +215,21 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     clamped = load_plain(with_clamp(b.plain, spec, CLAMP))
     guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
         update={"camera_response": "cie"}))))
-    render(stock, 1, 0), render(ours, 1, 0), render(clamped, 1, 0)            # compile before timing
-    render_adaptive(ours, ours.sensors()[0], 4, 0.05, 8, 0)
+    sensor = ours.sensors()[0]
+    wavelengths = wavelength_density(spec.model_copy(update={"render": spec.render.model_copy(
+        update={"wavelengths": "lamps"})}), sensor)
+    print(f"{b.name}: wavelengths " + ("from its lamps" if wavelengths is not None else "from the film (no lamp "
+                                        "with a spectrum)"))
+
+    def lamps(spp, seed):
+        return render_film(ours, sensor, spp, seed, wavelengths).astype(np.float64)
+
+    render(stock, 1, 0), render(ours, 1, 0), render(clamped, 1, 0), lamps(1, 0)     # compile before timing
+    render_adaptive(ours, sensor, 4, 0.05, 8, 0, wavelengths=wavelengths)
     render_guides(ours, guide_sensor, spec.render.guide_spp, 0)
 
     def denoised(spp, seed):
-        rgb = render(ours, spp, seed)
+        rgb = lamps(spp, seed)
         albedo, normal = render_guides(ours, guide_sensor, spec.render.guide_spp, seed)
         return denoise(rgb.astype(np.float32), albedo, normal, spec.render.guide_spp).astype(np.float64)
 
@@ -223,8 +237,9 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     arms = {   # name: [(setting, fn(seed))]
         "stock": [(s, lambda seed, s=s: render(stock, s, seed)) for s in settings["stock"]],
         "raw": [(s, lambda seed, s=s: render(ours, s, seed)) for s in settings["raw"]],
-        "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, ours.sensors()[0], 9, t, settings["adaptive_max_spp"],
-                                                            seed).rgb) for t in settings["adaptive"]],
+        "lamps": [(s, lambda seed, s=s: lamps(s, seed)) for s in settings["lamps"]],
+        "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, sensor, 9, t, settings["adaptive_max_spp"], seed,
+                                                            wavelengths=wavelengths).rgb) for t in settings["adaptive"]],
         "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in settings["denoised"]],
         "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in settings["clamp"]],
     }
@@ -241,7 +256,7 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
                     firsts[(name, setting)] = image
     figures = {"variant": mi.variant(), "resolution": [spec.cameras[0].width, spec.cameras[0].height],
                "reference": f"stock path, independent sampler, {reference_spp} spp",
-               "reference_relmse": ref_own, "repeats": repeats,
+               "reference_relmse": ref_own, "repeats": repeats, "wavelengths_from_lamps": wavelengths is not None,
                "region_pixels": {r: int(m.sum()) for r, m in b.masks.items()}}
     table = []
     for name, series in arms.items():
@@ -290,7 +305,7 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     if previews is not None:
         write_previews(previews, b.name, {"reference": ref, **{f"{n}-{s}": firsts[(n, s)] for n, s in
                                                                 (("stock", settings["stock"][-1]), ("raw", 36),
-                                                                 ("denoised", 16), ("denoised", 36))}},
+                                                                 ("lamps", 36), ("denoised", 16), ("denoised", 36))}},
                        spec.render.exposure)
     return figures
 

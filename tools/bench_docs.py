@@ -75,7 +75,7 @@ def equal_noise(sec: dict) -> list[str]:
     return lines
 
 
-CLEAN_ARMS = ("stock", "raw", "adaptive", "denoised", "clamp")
+CLEAN_ARMS = ("stock", "raw", "lamps", "adaptive", "denoised", "clamp")
 
 
 def clean_section(title: str):
@@ -87,8 +87,9 @@ def clean(sec: dict, title: str) -> list[str]:
     f = sec["figures"]
     own = f.get("reference_relmse", f.get("clean_reference_relmse", {}))
     lines = [f"## Clean images per CPU-second ({title})", "", provenance(sec), "", settings(sec["how"]), "",
-             "Method (tools/bench_clean.py): stock `path` + independent, datagen raw, adaptive, denoised (raw + guides "
-             "+ OIDN) and clamped renders of one view, relMSE per region against a stock `path` reference (its own "
+             "Method (tools/bench_clean.py): stock `path` + independent, datagen raw, lamps (raw through datagen's "
+             "render loop, wavelengths drawn from the lamps), adaptive, denoised (lamps + guides + OIDN) and clamped "
+             "renders of one view, relMSE per region against a stock `path` reference (its own "
              "relMSE subtracted: " + ", ".join(f"{r} {v:.5f}" for r, v in own.items()) + "); CPU seconds to a "
              "target interpolated in log-log along each arm's series per repeat, * extrapolated.", "",
              "| arm | CPU s to relMSE 0.01 | CPU s to relMSE 0.002 |", "| --- | --- | --- |"]
@@ -102,8 +103,9 @@ def clean(sec: dict, title: str) -> list[str]:
         lines.append(f"| {arm} | {cells[0]} | {cells[1]} |")
     if "gains_0p002" in f:
         lines += ["", "| gain (ratio of median CPU s) | at relMSE 0.01 | at relMSE 0.002 |", "| --- | --- | --- |"]
-        names = {"integrator": "integrator (stock / raw)", "adaptive": "adaptive (raw / adaptive)",
-                 "denoise": "denoise (raw / denoised)", "clean": "clean (stock / denoised)"}
+        names = {"integrator": "integrator (stock / raw)", "wavelengths": "wavelengths from the lamps (raw / lamps)",
+                 "adaptive": "adaptive (lamps / adaptive)", "denoise": "denoise (lamps / denoised)",
+                 "clean": "clean (stock / denoised)"}
         lines += [f"| {names.get(k, k)} | {f['gains_0p01'][k]:.2f}x | {f['gains_0p002'][k]:.2f}x |"
                   for k in f["gains_0p002"]]
     renders = [(k[len("clean_"):], v) for k, v in f.items()

@@ -18,6 +18,13 @@ from datagen.spec.models import (MATERIAL_CLASSES, ActiveStereoSpec, AutoExposur
 from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 
+def _wavelengths(render) -> str:
+    """What the render will do: lamp-drawn wavelengths need datagen's render loop (denoised or adaptive images)
+    and a CIE film (render/wavelengths.py)."""
+    own_loop = render.denoise == "oidn" or render.target_error is not None
+    return "lamps" if render.wavelengths == "lamps" and own_loop and render.camera_response == "cie" else "film"
+
+
 def _max_spp(render) -> int | None:
     """Adaptive sampling's cap: the recipe's, else 4 x spp; None when adaptive sampling is off."""
     if render.target_error is None:
@@ -101,6 +108,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           denoise=recipe.render.denoise, keep_noisy=recipe.render.keep_noisy,
                           guide_spp=recipe.render.guide_spp, target_error=recipe.render.target_error,
                           max_spp=_max_spp(recipe.render), clamp=recipe.render.clamp,
+                          wavelengths=_wavelengths(recipe.render),
                           tone=ToneSpec(**recipe.render.tone.model_dump()),
                           denoiser_version=_denoiser_version() if recipe.render.denoise == "oidn" else None),
         floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),

@@ -95,6 +95,11 @@ class RenderCfg(Frozen):
     clamp: float | None = Field(
         None, gt=0, description="biased, off by default: cap each indirect light contribution (after the first "
                                 "bounce) at this radiance, removing fireflies at a measured darkening (README)")
+    wavelengths: Literal["lamps", "film"] = Field(
+        "lamps", description="lamps: each ray's wavelengths drawn half from the lamps' spectra, half from the film's "
+                             "density (unbiased; fluorescent lines stop making colour noise and fireflies), where "
+                             "datagen's render loop renders: denoised (box-filtered) or adaptive images with the cie "
+                             "camera response; film: Mitsuba's own density everywhere")
 
     @field_validator("camera_response")
     @classmethod

@@ -12,18 +12,19 @@ samples that chose the count biases the image dark wherever light comes as rare 
 fireflies: a tile whose pilot missed them looks converged and stops early. Measured on a glass caustic: 17 %
 dark.) Every sample lands in its own pixel (a box filter, as the denoiser wants).
 
-Passes go through `render_pixels`, a render loop over a list of pixels: the list, the film size and the seed
-are data, not code, so every pass of every scene reuses one compiled kernel (Mitsuba's own render loop bakes
-the film's crop window into the kernel, so a tile would compile its own).
+Passes go through datagen's render loop (render/loop.py), which renders a list of pixels: the list, the film
+size and the seed are data, not code, so every pass of every scene reuses one compiled kernel (Mitsuba's own
+render loop bakes the film's crop window into the kernel, so a tile would compile its own).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-# module-level names: Dr.Jit traces the functions below
-import drjit as dr
 import mitsuba as mi
 import numpy as np
+
+from datagen.render.loop import render_pixels
+from datagen.render.wavelengths import WavelengthDensity
 
 TILE = 16
 PILOT_SPP = 4              # the pilot pass: two halves of 2 samples per pixel, for the error estimate only
@@ -34,45 +35,6 @@ RELMSE_EPSILON = 1e-2      # relMSE's offset: dark pixels count by absolute, not
 class AdaptiveImage:
     rgb: np.ndarray       # H x W x 3 float32 linear radiance
     spp: np.ndarray       # H x W uint32: samples spent per pixel
-
-
-def render_pixels(scene, sensor, pixels: np.ndarray, spp: int, seed: int) -> np.ndarray:
-    """Mean linear RGB of `spp` samples in each listed pixel (flat row-major indices into the sensor's film),
-    len(pixels) x 3 float32. Samples stay in their pixel (box filter); non-finite samples count as 0."""
-    film = sensor.film()
-    width, height = (int(v) for v in film.crop_size())
-    count = len(pixels) * spp
-    sampler = sensor.sampler().clone()
-    sampler.set_sample_count(spp)
-    sampler.set_samples_per_wavefront(spp)    # a pixel's samples are neighbours, as in Mitsuba's render loop
-    sampler.seed(seed, count)
-
-    index = dr.repeat(mi.UInt32(np.ascontiguousarray(pixels, dtype=np.uint32)), spp)
-    width_u = dr.opaque(mi.UInt32, width)
-    row = index // width_u
-    position = mi.Vector2f(mi.Float(index - row * width_u), mi.Float(row)) + sampler.next_2d()
-    scale = mi.Vector2f(dr.opaque(mi.Float, 1.0 / width), dr.opaque(mi.Float, 1.0 / height))
-    wavelength_sample = sampler.next_1d()
-    ray, ray_weight = sensor.sample_ray_differential(mi.Float(sensor.shutter_open()), wavelength_sample,
-                                                     position * scale, sampler.next_2d())
-    ray.scale_differential(dr.rsqrt(mi.Float(spp)))
-    radiance, _, _ = scene.integrator().sample(scene, sampler, ray, None, True)
-    channels = _film_channels(film, radiance * ray_weight, ray.wavelengths)
-    sums = [dr.block_reduce(dr.ReduceOp.Add, dr.select(dr.isfinite(c), c, 0.0), spp) for c in channels]
-    dr.eval(sums)
-    return np.stack([np.asarray(s, dtype=np.float32) for s in sums], axis=-1) / np.float32(spp)
-
-
-def _film_channels(film, spectrum, wavelengths) -> list:
-    """What the film records of a sample: linear sRGB (hdrfilm), or the camera's three bands (specfilm)."""
-    if mi.has_flag(film.flags(), mi.FilmFlags.Special):
-        values = film.prepare_sample(spectrum, wavelengths, film.prepare([]), 1.0, 1.0, True)
-        return list(values[:3])
-    if dr.hint(mi.is_spectral, mode="scalar"):
-        rgb = mi.spectrum_to_srgb(mi.unpolarized_spectrum(spectrum), wavelengths)
-    else:
-        rgb = mi.Color3f(mi.unpolarized_spectrum(spectrum))
-    return [rgb.x, rgb.y, rgb.z]
 
 
 def tile_errors(half_a: np.ndarray, half_b: np.ndarray, tile: int = TILE) -> np.ndarray:
@@ -92,7 +54,7 @@ def _tile_means(values: np.ndarray, tile: int) -> np.ndarray:
 
 
 def render_adaptive(scene, sensor, spp: int, target_error: float, max_spp: int, seed: int,
-                    tile: int = TILE) -> AdaptiveImage:
+                    tile: int = TILE, wavelengths: WavelengthDensity | None = None) -> AdaptiveImage:
     """A film's image with `spp` samples in every pixel and up to `max_spp` in the tiles a pilot pass finds
     noisy: a tile gets the samples that bring its predicted relMSE (relMSE falls as 1 / samples) to
     `target_error`, in passes of `spp`."""
@@ -102,7 +64,7 @@ def render_adaptive(scene, sensor, spp: int, target_error: float, max_spp: int, 
     width, height = (int(v) for v in sensor.film().crop_size())
     everything = np.arange(height * width)
     half = PILOT_SPP // 2
-    pilot = [render_pixels(scene, sensor, everything, half, _seed(seed, 0, h)).reshape(height, width, 3)
+    pilot = [render_pixels(scene, sensor, everything, half, _seed(seed, 0, h), wavelengths).reshape(height, width, 3)
              for h in (1, 2)]
     wanted = np.ceil(PILOT_SPP * tile_errors(*pilot, tile) / target_error / spp) * spp
     tile_spp = np.clip(wanted, spp, max(spp, max_spp // spp * spp)).astype(np.uint32)
@@ -111,7 +73,7 @@ def render_adaptive(scene, sensor, spp: int, target_error: float, max_spp: int, 
     sums = np.zeros((height * width, 3), dtype=np.float64)
     for k in range(int(tile_spp.max()) // spp):
         pixels = np.flatnonzero(pixel_spp > k * spp)
-        sums[pixels] += render_pixels(scene, sensor, pixels, spp, _seed(seed, k + 1, 0)) * spp
+        sums[pixels] += render_pixels(scene, sensor, pixels, spp, _seed(seed, k + 1, 0), wavelengths) * spp
     rgb = (sums / pixel_spp[:, None]).reshape(height, width, 3).astype(np.float32)
     return AdaptiveImage(rgb, pixel_spp.reshape(height, width))
 

@@ -7,8 +7,10 @@ import numpy as np
 
 from datagen.assets import Catalog
 from datagen.render.adaptive import render_adaptive
+from datagen.render.loop import render_film
 from datagen.render.objects import to_objects
 from datagen.render.scene_dict import Label, build_scene_dict, without_barriers
+from datagen.render.wavelengths import WavelengthDensity, film_density, lamp_density
 from datagen.spec.models import SceneSpec
 
 
@@ -78,13 +80,29 @@ def render_views(loaded: LoadedScene, scene=None) -> RenderedViews:
 
 
 def _render_sensor(spec: SceneSpec, scene, sensor_index: int) -> tuple[np.ndarray, np.ndarray | None]:
-    """(linear RGB, samples per pixel or None) of one sensor's film."""
+    """(linear RGB, samples per pixel or None) of one sensor's film: datagen's render loop (render/loop.py) for
+    box-filtered (denoised) and adaptive images, where a JIT variant runs; Mitsuba's otherwise."""
     import mitsuba as mi
 
     render = spec.render
+    sensor = scene.sensors()[sensor_index]
+    wavelengths = wavelength_density(spec, sensor)
     if render.target_error is not None:
-        done = render_adaptive(scene, scene.sensors()[sensor_index], render.spp, render.target_error,
-                               render.max_spp, render.seed)
+        done = render_adaptive(scene, sensor, render.spp, render.target_error, render.max_spp, render.seed,
+                               wavelengths=wavelengths)
         return done.rgb, done.spp
+    if render.denoise == "oidn" and not mi.variant().startswith("scalar"):
+        return render_film(scene, sensor, render.spp, render.seed, wavelengths), None
     image = mi.render(scene, sensor=sensor_index, spp=render.spp, seed=render.seed)
     return np.array(image, dtype=np.float32)[..., :3], None
+
+
+def wavelength_density(spec: SceneSpec, sensor) -> WavelengthDensity | None:
+    """The lamps' wavelength density (render/wavelengths.py) when the spec asks for it and this variant and film
+    can draw from it (a spectral JIT variant, hdrfilm); None: the film's own density."""
+    import mitsuba as mi
+
+    if spec.render.wavelengths != "lamps" or not mi.variant().endswith("spectral") \
+            or mi.variant().startswith("scalar") or mi.has_flag(sensor.film().flags(), mi.FilmFlags.Special):
+        return None
+    return lamp_density(spec.lights, film_density())

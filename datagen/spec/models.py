@@ -234,6 +234,8 @@ class RenderSpec(Spec):
     target_error: float | None = None   # adaptive sampling (render/adaptive.py): tile relMSE to reach; None: off
     max_spp: int | None = None          # adaptive sampling: most samples per pixel
     clamp: float | None = None          # biased firefly clamp of indirect contributions; None: off
+    wavelengths: str = "film"           # lamps: drawn from the lamps' spectra where datagen's render loop renders
+                                        # (render/wavelengths.py); film: Mitsuba's own density
 
 
 class ActiveStereoSpec(Spec):

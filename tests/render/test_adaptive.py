@@ -53,7 +53,7 @@ def _specfilm():
 def test_the_pixel_loop_records_what_mitsubas_loop_records(jit, film):
     import mitsuba as mi
 
-    from datagen.render.adaptive import render_pixels
+    from datagen.render.loop import render_pixels
 
     scene = _scene(film(), caustic=False)
     theirs = np.array(mi.render(scene, spp=256, seed=1), dtype=np.float64)[..., :3]

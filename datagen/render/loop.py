@@ -1,0 +1,94 @@
+"""datagen's render loop: the mean of `spp` samples in each of a list of pixels of a sensor's film, through the
+scene's integrator, each sample in its own pixel (a box filter, what the denoiser wants).
+
+Mitsuba's own loop (mi.render) draws a ray's wavelengths in C++ from the film's fixed density; here the
+wavelengths can come from the scene's lamps instead (render/wavelengths.py). The pixel list, the film's size
+and the seed are data, not code, so every call of every scene reuses one compiled kernel (Mitsuba's loop bakes
+the film's crop window into its kernel): adaptive sampling renders its tile passes through it. It records what
+Mitsuba's loop records (hdrfilm and specfilm; image means within 0.05 % at 256 spp, tests/render/test_adaptive.py).
+"""
+from __future__ import annotations
+
+# module-level names: Dr.Jit traces the functions below
+import drjit as dr
+import mitsuba as mi
+import numpy as np
+
+from datagen.render.wavelengths import WavelengthDensity, draw
+
+# samples traced in one kernel launch: its outputs are 3 floats a sample before they are summed per pixel, so
+# 2^24 samples hold 200 MB (a 2448 x 2048 film at 64 spp, 321 M samples, goes in 20 launches)
+SAMPLES_PER_LAUNCH = 1 << 24
+
+
+def render_pixels(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
+                  wavelengths: WavelengthDensity | None = None) -> np.ndarray:
+    """Mean linear RGB of `spp` samples in each listed pixel (flat row-major indices into the sensor's film),
+    len(pixels) x 3 float32. Samples stay in their pixel (box filter); non-finite samples count as 0.
+    `wavelengths`: draw each ray's wavelengths from this density (render/wavelengths.py) instead of the film's;
+    hdrfilm in a spectral variant only."""
+    per_launch = max(1, SAMPLES_PER_LAUNCH // spp)
+    parts = [_render_launch(scene, sensor, pixels[start:start + per_launch], spp, _launch_seed(seed, k), wavelengths)
+             for k, start in enumerate(range(0, len(pixels), per_launch))]
+    return np.concatenate(parts) if parts else np.zeros((0, 3), dtype=np.float32)
+
+
+def render_film(scene, sensor, spp: int, seed: int, wavelengths: WavelengthDensity | None = None) -> np.ndarray:
+    """The sensor's whole film, H x W x 3 float32 linear radiance (render_pixels over every pixel)."""
+    width, height = (int(v) for v in sensor.film().crop_size())
+    return render_pixels(scene, sensor, np.arange(width * height), spp, seed, wavelengths).reshape(height, width, 3)
+
+
+def _launch_seed(seed: int, launch: int) -> int:
+    """The first launch uses `seed`; later ones independent streams (the same seed would repeat its samples)."""
+    if launch == 0:
+        return seed
+    return int(np.random.SeedSequence([seed, launch]).generate_state(1)[0])
+
+
+def _render_launch(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
+                   wavelengths: WavelengthDensity | None) -> np.ndarray:
+    film = sensor.film()
+    width, height = (int(v) for v in film.crop_size())
+    sampler = sensor.sampler().clone()
+    sampler.set_sample_count(spp)
+    spp = sampler.sample_count()              # multijitter rounds a count up to a product of two near factors,
+    count = len(pixels) * spp                 # as it does in Mitsuba's loop (32 -> 35)
+    sampler.set_samples_per_wavefront(spp)    # a pixel's samples are neighbours, as in Mitsuba's render loop
+    sampler.seed(seed, count)
+
+    index = dr.repeat(mi.UInt32(np.ascontiguousarray(pixels, dtype=np.uint32)), spp)
+    width_u = dr.opaque(mi.UInt32, width)
+    row = index // width_u
+    position = mi.Vector2f(mi.Float(index - row * width_u), mi.Float(row)) + sampler.next_2d()
+    scale = mi.Vector2f(dr.opaque(mi.Float, 1.0 / width), dr.opaque(mi.Float, 1.0 / height))
+    wavelength_sample = sampler.next_1d()
+    ray, ray_weight = sensor.sample_ray_differential(mi.Float(sensor.shutter_open()), wavelength_sample,
+                                                     position * scale, sampler.next_2d())
+    if wavelengths is not None:
+        drawn, density = draw(wavelengths, wavelength_sample)
+        # the sensor weighted its own draw by 1 / pdf_rgb_spectrum: swap that for 1 / the mixture's density
+        ray_weight = ray_weight * mi.pdf_rgb_spectrum(ray.wavelengths) / density
+        ray.wavelengths = drawn
+    ray.scale_differential(dr.rsqrt(mi.Float(spp)))
+    radiance, _, _ = scene.integrator().sample(scene, sampler, ray, None, True)
+    channels = _film_channels(film, radiance * ray_weight, ray.wavelengths)
+    values = [dr.select(dr.isfinite(c), c, 0.0) for c in channels]
+    # one kernel for the three channels: block_reduce evaluates its input, so reducing them one at a time would
+    # trace every path three times (measured: 3x the render time)
+    dr.eval(values)
+    sums = [dr.block_reduce(dr.ReduceOp.Add, v, spp) for v in values]
+    dr.eval(sums)
+    return np.stack([np.asarray(s, dtype=np.float32) for s in sums], axis=-1) / np.float32(spp)
+
+
+def _film_channels(film, spectrum, wavelengths) -> list:
+    """What the film records of a sample: linear sRGB (hdrfilm), or the camera's three bands (specfilm)."""
+    if mi.has_flag(film.flags(), mi.FilmFlags.Special):
+        values = film.prepare_sample(spectrum, wavelengths, film.prepare([]), 1.0, 1.0, True)
+        return list(values[:3])
+    if dr.hint(mi.is_spectral, mode="scalar"):
+        rgb = mi.spectrum_to_srgb(mi.unpolarized_spectrum(spectrum), wavelengths)
+    else:
+        rgb = mi.Color3f(mi.unpolarized_spectrum(spectrum))
+    return [rgb.x, rgb.y, rgb.z]
