@@ -25,7 +25,7 @@ SIZE, QUAD = 32, 16            # image side, region side (px): 4 regions of 256 
 SPP = 128                      # per case unless the case says; chosen so each detects a 3 % bias (see CASES)
 LIGHT_HALF = 0.6               # half the side of the area light (m)
 ALPHA = 1e-3                   # family-wise false-positive rate, fixed before looking at data
-# differences below this fraction of the mean are float rounding, not bias (a hazy film is `path` to ~1e-7)
+# differences below this fraction of the mean are float rounding, not bias (where both take the same paths: ~1e-7)
 RELATIVE_FLOOR = 1e-4
 POWER_Z = stats.norm.ppf(0.9)  # a bias of (t_crit + POWER_Z) standard errors is detected 9 times in 10
 
@@ -133,7 +133,7 @@ def scene_dict(name: str, integrator: str, max_depth: int = 12, rr_depth: int = 
     elif name == "hazy_blend":
         film = {"type": thin, "int_ior": 1.45, "specular_transmittance": _rgb([0.92, 0.92, 0.88])}
         rough = {"type": "roughdielectric", "distribution": "ggx", "alpha": 0.2, "int_ior": 1.45}
-        d["sheet"] = _sheet(0.15, {"type": "blendbsdf", "weight": 0.3, "bsdf_0": film, "bsdf_1": rough})
+        d["sheet"] = _sheet(0.15, {"type": plugin_name("blendbsdf"), "weight": 0.3, "bsdf_0": film, "bsdf_1": rough})
     elif name == "textured_tint":
         stripes = np.where((np.arange(16) // 4 % 2 == 0)[None, :, None], [0.95, 0.3, 0.3], [0.3, 0.9, 0.95])
         tint = {"type": "bitmap", "bitmap": mi.Bitmap(np.broadcast_to(stripes, (16, 16, 3)).astype(np.float32)),

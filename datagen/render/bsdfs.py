@@ -1,10 +1,18 @@
-"""Mitsuba's smooth `dielectric` and `thindielectric`, with their index of refraction as data instead of code.
+"""Mitsuba's smooth `dielectric` and `thindielectric`, with their index of refraction as data instead of code,
+and `blendbsdf` with delta lobes weighted right.
 
 The built-in plugins keep eta as a plain C++ float, which Dr.Jit compiles into the render kernel as a constant:
 every glass or film with another IOR is new code, and any new code recompiles the whole kernel
 (kernel_palette.py). These two do the same computation with eta held in an opaque Dr.Jit variable, so every
 instance shares one compiled function. to_mitsuba uses them on JIT variants; scalar variants compile nothing
 and keep the built-ins. A test renders both and compares.
+
+Mitsuba 3.9's blendbsdf, sampling one nested BSDF, mixes the other's density into the sample's pdf and weight,
+also for a delta sample, whose pdf is a probability and not a density: a hazy film's straight-through sample
+(a thin dielectric blended with a rough one) comes back with weight 0.60 instead of 1 (haze 0.3, IOR 1.45, 18
+degrees), so the film lets through 0.39 of the light where its eval_null_transmission, the material's own
+definition, says 0.65. `datagen_blendbsdf` mixes only continuous samples; a delta sample keeps the weight of the
+lobe it came from (tests/render/test_bsdfs.py measures both).
 """
 from __future__ import annotations
 
@@ -12,7 +20,8 @@ from __future__ import annotations
 import drjit as dr
 import mitsuba as mi
 
-NAMES = {"dielectric": "datagen_dielectric", "thindielectric": "datagen_thindielectric"}
+NAMES = {"dielectric": "datagen_dielectric", "thindielectric": "datagen_thindielectric",
+         "blendbsdf": "datagen_blendbsdf"}
 
 
 def _eta(props) -> "mi.Float":
@@ -120,7 +129,65 @@ def _make_classes():
                 t *= self.transmittance.eval(si, active)
             return t
 
-    return {"dielectric": Dielectric, "thindielectric": ThinDielectric}
+    class Blend(mi.BSDF):
+        """(1 - weight) bsdf_0 + weight bsdf_1: bsdf_1 chosen with probability `weight` (a float, held as data).
+        A continuous sample is weighted by the mixture (its pdf is the mixture's); a delta one is the chosen
+        lobe's own sample, its selection probability cancelling the blend weight."""
+
+        def __init__(self, props):
+            mi.BSDF.__init__(self, props)
+            self.weight = mi.Float(min(max(float(props.get("weight", 0.5)), 0.0), 1.0))
+            dr.make_opaque(self.weight)
+            self.nested = (props.get("bsdf_0"), props.get("bsdf_1"))
+            self.m_components = [b.flags(k) for b in self.nested for k in range(b.component_count())]
+            self.m_flags = self.nested[0].flags() | self.nested[1].flags()
+
+        def _mixed(self, ctx, si, bs, value, first, active):
+            """A sample of nested[first] weighted by the mixture; unchanged if it is a delta sample."""
+            share = self.weight if first == 1 else 1.0 - self.weight
+            delta = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta) | mi.has_flag(bs.sampled_type, mi.BSDFFlags.Null)
+            other_value, other_pdf = self.nested[1 - first].eval_pdf(ctx, si, bs.wo, active & ~delta)
+            pdf = share * bs.pdf + (1.0 - share) * other_pdf
+            mixed = (share * value * bs.pdf + (1.0 - share) * other_value) * dr.select(pdf > 0, dr.rcp(pdf), 0.0)
+            bs.pdf = dr.select(delta, bs.pdf, pdf)
+            return bs, dr.select(delta, value, mixed)
+
+        def sample(self, ctx, si, sample1, sample2, active=True):
+            w = self.weight
+            first = active & (sample1 <= w)           # nested[1] with probability w, as blendbsdf draws it
+            bs0, value0 = self.nested[0].sample(ctx, si, (sample1 - w) / (1.0 - w), sample2, active & ~first)
+            bs1, value1 = self.nested[1].sample(ctx, si, sample1 / w, sample2, first)
+            bs0, value0 = self._mixed(ctx, si, bs0, value0, 0, active & ~first)
+            bs1, value1 = self._mixed(ctx, si, bs1, value1, 1, first)
+            return dr.select(first, bs1, bs0), dr.select(active, dr.select(first, value1, value0), 0.0)
+
+        def eval(self, ctx, si, wo, active=True):
+            return (1.0 - self.weight) * self.nested[0].eval(ctx, si, wo, active) \
+                + self.weight * self.nested[1].eval(ctx, si, wo, active)
+
+        def pdf(self, ctx, si, wo, active=True):
+            return (1.0 - self.weight) * self.nested[0].pdf(ctx, si, wo, active) \
+                + self.weight * self.nested[1].pdf(ctx, si, wo, active)
+
+        def eval_pdf(self, ctx, si, wo, active=True):
+            (v0, p0), (v1, p1) = (b.eval_pdf(ctx, si, wo, active) for b in self.nested)
+            return (1.0 - self.weight) * v0 + self.weight * v1, (1.0 - self.weight) * p0 + self.weight * p1
+
+        def eval_null_transmission(self, si, active=True):
+            return (1.0 - self.weight) * self.nested[0].eval_null_transmission(si, active) \
+                + self.weight * self.nested[1].eval_null_transmission(si, active)
+
+        def eval_diffuse_reflectance(self, si, active=True):
+            return (1.0 - self.weight) * self.nested[0].eval_diffuse_reflectance(si, active) \
+                + self.weight * self.nested[1].eval_diffuse_reflectance(si, active)
+
+        def traverse(self, callback):
+            callback.put("weight", self.weight, mi.ParamFlags.NonDifferentiable)
+
+        def to_string(self):
+            return f"Blend[weight={self.weight}]"
+
+    return {"dielectric": Dielectric, "thindielectric": ThinDielectric, "blendbsdf": Blend}
 
 
 def register() -> None:
@@ -133,7 +200,7 @@ def register() -> None:
 
 
 def plugin_name(builtin: str) -> str:
-    """The plugin to load for a built-in dielectric type: ours on JIT variants, Mitsuba's on scalar ones."""
+    """The plugin to load for a built-in type (a smooth dielectric, blendbsdf): ours on JIT variants, Mitsuba's on scalar ones."""
     if builtin not in NAMES or mi.variant().startswith("scalar"):
         return builtin
     register()

@@ -82,7 +82,7 @@ def _conductor(bsdf: dict) -> dict:
 
 def to_mitsuba(material: MaterialSpec, part: Part | None = None, texture: Path | None = None) -> dict:
     """Mitsuba BSDF dict of a material record on one part (colours become RGB spectra, upsampled when spectral;
-    smooth dielectrics use datagen's plugins on JIT variants, bsdfs.py)."""
+    smooth dielectrics and hazy blends use datagen's plugins on JIT variants, bsdfs.py)."""
     return _with_plugins(_bsdf_dict(material, part, texture))
 
 

@@ -139,7 +139,7 @@ def haze_lobe(material: MaterialSpec) -> HazeLobe:
     import mitsuba as mi
 
     blend = to_mitsuba(material)
-    while blend.get("type") != "blendbsdf":    # a bump map wraps it
+    while blend.get("type") not in ("blendbsdf", "datagen_blendbsdf"):    # a bump map wraps it
         blend = blend["bsdf"]
     thin, _ = _sample_transmission(mi, mi.load_dict(to_objects(blend["bsdf_0"])))
     rough, deviations = _sample_transmission(mi, mi.load_dict(to_objects(blend["bsdf_1"])))
