@@ -161,25 +161,25 @@ def _make_classes():
             bs1, value1 = self._mixed(ctx, si, bs1, value1, 1, first)
             return dr.select(first, bs1, bs0), dr.select(active, dr.select(first, value1, value0), 0.0)
 
+        def _mix(self, first, second):
+            """The blend of a quantity of bsdf_0 (`first`) and the same of bsdf_1 (`second`)."""
+            return (1.0 - self.weight) * first + self.weight * second
+
         def eval(self, ctx, si, wo, active=True):
-            return (1.0 - self.weight) * self.nested[0].eval(ctx, si, wo, active) \
-                + self.weight * self.nested[1].eval(ctx, si, wo, active)
+            return self._mix(*(b.eval(ctx, si, wo, active) for b in self.nested))
 
         def pdf(self, ctx, si, wo, active=True):
-            return (1.0 - self.weight) * self.nested[0].pdf(ctx, si, wo, active) \
-                + self.weight * self.nested[1].pdf(ctx, si, wo, active)
+            return self._mix(*(b.pdf(ctx, si, wo, active) for b in self.nested))
 
         def eval_pdf(self, ctx, si, wo, active=True):
             (v0, p0), (v1, p1) = (b.eval_pdf(ctx, si, wo, active) for b in self.nested)
-            return (1.0 - self.weight) * v0 + self.weight * v1, (1.0 - self.weight) * p0 + self.weight * p1
+            return self._mix(v0, v1), self._mix(p0, p1)
 
         def eval_null_transmission(self, si, active=True):
-            return (1.0 - self.weight) * self.nested[0].eval_null_transmission(si, active) \
-                + self.weight * self.nested[1].eval_null_transmission(si, active)
+            return self._mix(*(b.eval_null_transmission(si, active) for b in self.nested))
 
         def eval_diffuse_reflectance(self, si, active=True):
-            return (1.0 - self.weight) * self.nested[0].eval_diffuse_reflectance(si, active) \
-                + self.weight * self.nested[1].eval_diffuse_reflectance(si, active)
+            return self._mix(*(b.eval_diffuse_reflectance(si, active) for b in self.nested))
 
         def traverse(self, callback):
             callback.put("weight", self.weight, mi.ParamFlags.NonDifferentiable)
