@@ -26,6 +26,7 @@ import mitsuba as mi
 import numpy as np
 
 from datagen.render.integrator import register_once
+from datagen.render.loop import render_film
 
 NAME = "datagen_guides"
 AOVS = ("albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z")
@@ -96,6 +97,6 @@ def register() -> str:
 def render_guides(scene, sensor, spp: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """(albedo, normal) of one sensor's film, H x W x 3 float32 each; `sensor` must have an hdrfilm."""
     integrator = mi.load_dict({"type": register()})
-    image = np.array(mi.render(scene, sensor=sensor, integrator=integrator, spp=spp, seed=seed), dtype=np.float32)
-    # hdrfilm's rgb channels (the integrator's zero radiance) come first, then the AOVs in order
-    return np.ascontiguousarray(image[..., 3:6]), np.ascontiguousarray(image[..., 6:9])
+    # datagen's loop, not mi.render: its per-pixel sums are the same bytes on any thread count (loop.py)
+    image = render_film(scene, sensor, spp, seed, integrator=integrator)
+    return np.ascontiguousarray(image[..., 0:3]), np.ascontiguousarray(image[..., 3:6])

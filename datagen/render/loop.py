@@ -22,21 +22,32 @@ SAMPLES_PER_LAUNCH = 1 << 24
 
 
 def render_pixels(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
-                  wavelengths: WavelengthDensity | None = None) -> np.ndarray:
+                  wavelengths: WavelengthDensity | None = None, integrator=None) -> np.ndarray:
     """Mean linear RGB of `spp` samples in each listed pixel (flat row-major indices into the sensor's film),
     len(pixels) x 3 float32. Samples stay in their pixel (box filter); non-finite samples count as 0.
     `wavelengths`: draw each ray's wavelengths from this density (render/wavelengths.py) instead of the film's;
-    hdrfilm in a spectral variant only."""
+    hdrfilm in a spectral variant only. `integrator`: one whose AOVs are wanted instead of its radiance (its
+    aov_names(), len(pixels) x that many); None: the scene's own, its radiance."""
     per_launch = max(1, SAMPLES_PER_LAUNCH // spp)
-    parts = [_render_launch(scene, sensor, pixels[start:start + per_launch], spp, _launch_seed(seed, k), wavelengths)
+    parts = [_render_launch(scene, sensor, pixels[start:start + per_launch], spp, _launch_seed(seed, k), wavelengths,
+                            integrator)
              for k, start in enumerate(range(0, len(pixels), per_launch))]
-    return np.concatenate(parts) if parts else np.zeros((0, 3), dtype=np.float32)
+    channels = 3 if integrator is None else len(integrator.aov_names())
+    return np.concatenate(parts) if parts else np.zeros((0, channels), dtype=np.float32)
 
 
-def render_film(scene, sensor, spp: int, seed: int, wavelengths: WavelengthDensity | None = None) -> np.ndarray:
-    """The sensor's whole film, H x W x 3 float32 linear radiance (render_pixels over every pixel)."""
+def render_film(scene, sensor, spp: int, seed: int, wavelengths: WavelengthDensity | None = None,
+                integrator=None) -> np.ndarray:
+    """The sensor's whole film, H x W x channels float32 (render_pixels over every pixel): linear radiance, or
+    the AOVs of `integrator`.
+
+    The same bytes on any thread count: a pixel's samples are summed by one block reduction in one order, where
+    Mitsuba's film (mi.render) adds them atomically in an order that varies with the threads' timing (a 96x96
+    guide pass at 36 spp through mi.render on 8 threads: 20 repeats never all agreed in 4 tries; through this
+    loop they did in 5 of 5, tests/render/test_denoise.py)."""
     width, height = (int(v) for v in sensor.film().crop_size())
-    return render_pixels(scene, sensor, np.arange(width * height), spp, seed, wavelengths).reshape(height, width, 3)
+    image = render_pixels(scene, sensor, np.arange(width * height), spp, seed, wavelengths, integrator)
+    return image.reshape(height, width, image.shape[-1])
 
 
 def _launch_seed(seed: int, launch: int) -> int:
@@ -47,7 +58,7 @@ def _launch_seed(seed: int, launch: int) -> int:
 
 
 def _render_launch(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
-                   wavelengths: WavelengthDensity | None) -> np.ndarray:
+                   wavelengths: WavelengthDensity | None, integrator) -> np.ndarray:
     film = sensor.film()
     width, height = (int(v) for v in film.crop_size())
     sampler = sensor.sampler().clone()
@@ -71,11 +82,14 @@ def _render_launch(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
         ray_weight = ray_weight * mi.pdf_rgb_spectrum(ray.wavelengths) / density
         ray.wavelengths = drawn
     ray.scale_differential(dr.rsqrt(mi.Float(spp)))
-    radiance, _, _ = scene.integrator().sample(scene, sampler, ray, None, True)
-    channels = _film_channels(film, radiance * ray_weight, ray.wavelengths)
+    if integrator is None:
+        radiance, _, _ = scene.integrator().sample(scene, sampler, ray, None, True)
+        channels = _film_channels(film, radiance * ray_weight, ray.wavelengths)
+    else:
+        _, _, channels = integrator.sample(scene, sampler, ray, None, True)
     values = [dr.select(dr.isfinite(c), c, 0.0) for c in channels]
-    # one kernel for the three channels: block_reduce evaluates its input, so reducing them one at a time would
-    # trace every path three times (measured: 3x the render time)
+    # one kernel for all channels: block_reduce evaluates its input, so reducing them one at a time would
+    # trace every path once per channel (measured: 3x the render time)
     dr.eval(values)
     sums = [dr.block_reduce(dr.ReduceOp.Add, v, spp) for v in values]
     dr.eval(sums)

@@ -262,10 +262,10 @@ def test_ctrl_c_with_one_worker_finishes_the_scene_in_flight_instead_of_writing_
     for n in made:   # the same image as an uninterrupted render of the same scene
         rel = Path("scenes") / n / "cam0" / "rgb.png"
         cut, whole = (read_png(tmp_path / d / rel).astype(int) for d in ("cut", "whole"))
-        # with 2 renderer threads the film's atomic adds run in a varying order: now and then one pixel moves by
-        # one level (1 run in 5 here). A render cut short differs by many levels in most pixels.
+        # denoised, so the same bytes on any thread count (render/loop.py); a render cut short differs by many
+        # levels in most pixels
         differ = np.abs(cut - whole).max(axis=-1)
-        assert differ.max() <= 1 and (differ > 0).mean() < 1e-3, (n, differ.max(), (differ > 0).mean())
+        assert differ.max() == 0, (n, differ.max(), (differ > 0).mean())
 
 
 def test_ray_reruns_a_scene_whose_worker_process_was_killed(backend, catalog, ray_here, tmp_path):

@@ -196,3 +196,36 @@ def test_denoising_moves_no_stereo_disparity(backend, catalog):
     clean, (raw_bias, raw_ok) = disparity(views(16), lambda v: v.rgb), disparity(views(64), lambda v: v.noisy["rgb"])
     assert clean[1] > 0.5 and raw_ok > 0.5
     assert abs(clean[0] - raw_bias) <= 1 / 16 + 1e-6, (clean, raw_bias)     # SGBM's own step is 1/16 px
+
+
+
+@pytest.fixture
+def eight_renderer_threads():
+    """More renderer threads than this machine's cores: threads preempted mid-block make a film's atomic adds
+    interleave more often (the race the test below guards against)."""
+    import drjit as dr
+
+    before = dr.thread_count()
+    dr.set_thread_count(8)
+    yield
+    dr.set_thread_count(before)
+
+
+def test_colour_and_guides_are_the_same_bytes_on_several_threads(backend, eight_renderer_threads):
+    """Colour and guides go through datagen's loop, whose per-pixel sums run in one order, so repeated renders
+    on several threads agree exactly. With the guides through mi.render's film (atomic adds) this test failed
+    4 runs of 4 here; through the loop it passed 5 of 5."""
+    import mitsuba as mi
+
+    from datagen.render.guides import render_guides
+    from datagen.render.integrator import register
+    from datagen.render.loop import render_film
+
+    scene_dict = mi.cornell_box()
+    scene_dict["sensor"]["film"].update(width=96, height=96, rfilter={"type": "box"})
+    scene = mi.load_dict({**scene_dict, "integrator": {"type": register()}})
+    sensor = scene.sensors()[0]
+    first, *others = [render_guides(scene, sensor, 36, 3) for _ in range(20)]
+    assert all(np.array_equal(a, b) for other in others for a, b in zip(other, first))
+    first, *others = [render_film(scene, sensor, 16, 3) for _ in range(4)]
+    assert all(np.array_equal(other, first) for other in others)
