@@ -25,7 +25,7 @@ SIZE, QUAD = 32, 16            # image side, region side (px): 4 regions of 256 
 SPP = 128                      # per case unless the case says; chosen so each detects a 3 % bias (see CASES)
 LIGHT_HALF = 0.6               # half the side of the area light (m)
 ALPHA = 1e-3                   # family-wise false-positive rate, fixed before looking at data
-# differences below this fraction of the mean are float rounding, not bias (a hazy film is `path` to ~1e-7)
+# differences below this fraction of the mean are float rounding, not bias (where both take the same paths: ~1e-7)
 RELATIVE_FLOOR = 1e-4
 POWER_Z = stats.norm.ppf(0.9)  # a bias of (t_crit + POWER_Z) standard errors is detected 9 times in 10
 

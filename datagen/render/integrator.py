@@ -17,12 +17,13 @@ exactly the paths `path` can reach by sampling through the same sheets. A BSDF-s
 `max_crossings` sheets (which a shadow ray does not pass) keeps its full weight. Russian roulette is `path`'s
 (from rr_depth on, survival min(max(throughput) * eta^2, 0.95)), crossings counted in the depth.
 
-A hazy film (a blend of a thin and a rough dielectric) is not a sheet here: it stops shadow rays and its
-straight-through lobe is a vertex, exactly as in `path`. Against Mitsuba 3.9's blendbsdf, whose straight-through
-sample carries 0.38 (18 degrees, haze 0.3, IOR 1.45) where its eval_null_transmission says 0.65, light sampled
-through the film converged 11-37 % away from `path`; datagen's blend (render/bsdfs.py) makes the two agree, but
-with hazy films as sheets a scene's image came to depend, by one 8-bit level in a pixel, on what the process had
-rendered before (tests/e2e/test_pipeline.py, order independence), so they stay vertices until that is understood.
+A hazy film (a blend of a thin and a rough dielectric) is a sheet too on JIT variants: shadow rays cross it with
+its straight-through share, (1 - haze) x the thin slab's transmission, and light its rough lobe scatters is
+found from a vertex on the film, as before. That needs datagen's blend (render/bsdfs.py): Mitsuba 3.9's
+blendbsdf samples the straight-through lobe with an expected throughput of 0.39 (18 degrees, haze 0.3, IOR 1.45)
+where its eval_null_transmission says 0.65, so against it light sampled through the film converged 11-37 %
+away from `path`. Scalar variants keep Mitsuba's blendbsdf, and there a hazy film stops shadow rays and its
+straight-through lobe is a vertex, exactly as in `path`.
 
 `clamp` (render.clamp, off by default) is the one biased option: each light contribution found after the
 first bounce (not the light a camera ray's first surface receives or shows) is scaled so that its largest
@@ -44,9 +45,15 @@ SHEET_FLAGS = mi.RayFlags.Minimal | mi.RayFlags.UV | mi.RayFlags.ShadingFrame
 
 
 def is_sheet(bsdf) -> "mi.Bool":
-    """A thin barrier shadow rays may cross: a null (straight-through) lobe and no rough or diffuse one."""
+    """A thin barrier shadow rays may cross: a null (straight-through) lobe. On JIT variants that includes a
+    hazy film (datagen_blendbsdf of a thin and a rough dielectric: its straight-through sample has the weight its
+    eval_null_transmission gives, bsdfs.py); scalar variants keep Mitsuba's blendbsdf, which weights that sample
+    otherwise, so there a sheet also has no rough or diffuse lobe."""
     flags = bsdf.flags()
-    return mi.has_flag(flags, mi.BSDFFlags.Null) & ~mi.has_flag(flags, mi.BSDFFlags.Smooth)
+    null = mi.has_flag(flags, mi.BSDFFlags.Null)
+    if mi.variant().startswith("scalar"):
+        return null & ~mi.has_flag(flags, mi.BSDFFlags.Smooth)
+    return null
 
 
 def _mis(pdf_a, pdf_b):

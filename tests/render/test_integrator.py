@@ -14,7 +14,7 @@ MAX_DETECTABLE_BIAS = 0.03     # every region of every case must detect a 3 % bi
 def test_datagen_path_converges_to_stock_path(backend, case):
     result = eq.compare(case, seed=100 + list(eq.CASES).index(case))
     assert not result.failures(), result.failures()
-    # ... and not because the case is too noisy to see a bias (hazy films are `path` itself: no noise to see)
+    # ... and not because the case is too noisy to see a bias
     assert result.detectable_bias().max() <= MAX_DETECTABLE_BIAS, np.round(result.detectable_bias(), 3)
 
 
