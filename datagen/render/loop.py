@@ -1,5 +1,7 @@
 """datagen's render loop: the mean of `spp` samples in each of a list of pixels of a sensor's film, through the
-scene's integrator, each sample in its own pixel (a box filter, what the denoiser wants).
+scene's integrator (or the AOVs of another: the denoiser's guides), each sample in its own pixel (a box filter,
+what the denoiser wants). A pixel's samples are summed in one fixed order, so its images are the same bytes on
+any thread count.
 
 Mitsuba's own loop (mi.render) draws a ray's wavelengths in C++ from the film's fixed density; here the
 wavelengths can come from the scene's lamps instead (render/wavelengths.py). The pixel list, the film's size
@@ -16,9 +18,9 @@ import numpy as np
 
 from datagen.render.wavelengths import WavelengthDensity, draw
 
-# samples traced in one kernel launch: its outputs are 3 floats a sample before they are summed per pixel, so
-# 2^24 samples hold 200 MB (a 2448 x 2048 film at 64 spp, 321 M samples, goes in 20 launches)
-SAMPLES_PER_LAUNCH = 1 << 24
+# outputs of one kernel launch before they are summed per pixel: 3 x 2^24 floats, 200 MB (a 2448 x 2048 colour
+# film at 64 spp, 321 M samples of 3 channels, goes in 20 launches; the guides' 6 channels in launches half as big)
+FLOATS_PER_LAUNCH = 3 << 24
 
 
 def render_pixels(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
@@ -28,11 +30,11 @@ def render_pixels(scene, sensor, pixels: np.ndarray, spp: int, seed: int,
     `wavelengths`: draw each ray's wavelengths from this density (render/wavelengths.py) instead of the film's;
     hdrfilm in a spectral variant only. `integrator`: one whose AOVs are wanted instead of its radiance (its
     aov_names(), len(pixels) x that many); None: the scene's own, its radiance."""
-    per_launch = max(1, SAMPLES_PER_LAUNCH // spp)
+    channels = 3 if integrator is None else len(integrator.aov_names())
+    per_launch = max(1, FLOATS_PER_LAUNCH // (channels * spp))
     parts = [_render_launch(scene, sensor, pixels[start:start + per_launch], spp, _launch_seed(seed, k), wavelengths,
                             integrator)
              for k, start in enumerate(range(0, len(pixels), per_launch))]
-    channels = 3 if integrator is None else len(integrator.aov_names())
     return np.concatenate(parts) if parts else np.zeros((0, channels), dtype=np.float32)
 
 
