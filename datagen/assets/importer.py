@@ -1,7 +1,9 @@
 """Import: a mesh file (or generated parts) in, a library entry out. Deterministic, and cached by content hash."""
 from __future__ import annotations
 
+import functools
 import hashlib
+import importlib.metadata
 import io
 import logging
 import time
@@ -28,6 +30,8 @@ from datagen.assets.units import UNIT_SCALE, detect_units, up_rotation
 log = logging.getLogger("datagen.assets")
 
 IMPORTER_VERSION = "1"      # bump when import output changes for the same input, so caches are rebuilt
+# the libraries whose releases can change an import's output for the same input: part of the cache key
+MESH_LIBRARIES = ("trimesh", "pymeshlab", "numpy", "scipy")
 GENERIC_NAMES = {"textured", "textured_simple", "textured_simple_reoriented", "model", "mesh", "meshes", "google_16k",
                  "scan", "untitled", "object", "obj", "models", "poisson", "tsdf", "nontextured"}
 MATERIAL_HINTS = (("glass", "transparent"), ("clear", "transparent"), ("transparent", "transparent"),
@@ -74,8 +78,16 @@ def source_files(path: Path) -> list[Path]:
     return [path]
 
 
+@functools.lru_cache(maxsize=1)
+def _library_versions() -> str:
+    return ",".join(f"{name}={importlib.metadata.version(name)}" for name in MESH_LIBRARIES)
+
+
 def import_key(source_sha256: str, options: ImportOptions) -> str:
-    return hashlib.sha256(f"{source_sha256}|{options.model_dump_json()}|{IMPORTER_VERSION}".encode()).hexdigest()[:32]
+    """Changes with the source bytes, the options, the importer and the mesh libraries' versions: an upgrade
+    of trimesh re-imports instead of mixing meshes made by two versions."""
+    key = f"{source_sha256}|{options.model_dump_json()}|{IMPORTER_VERSION}|{_library_versions()}"
+    return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
 def import_file(path: Path, options: ImportOptions, library: Path, asset_id: str | None = None) -> ImportResult:

@@ -1,5 +1,6 @@
 """Outputs for a fixed seed are byte-identical to the stored digests (tests/golden/outputs.json): every file of
-scenes 0 and 1 of the tote and shelf recipes, rendered in a fresh process with one renderer thread."""
+scenes 0 and 1 of the tote and shelf recipes, rendered in a fresh process with one renderer thread, with the
+package versions of constraints.txt (other versions: skipped, with the versions named)."""
 import json
 import subprocess
 import sys
@@ -19,6 +20,10 @@ def test_fixed_seed_outputs_are_byte_identical(tmp_path):
     now = json.loads(run.stdout)
     if now["variant"] != stored["variant"]:
         pytest.skip(f"golden digests were made with {stored['variant']}, this machine renders with {now['variant']}")
+    other = {name: (v, now["versions"].get(name)) for name, v in stored.get("versions", {}).items()
+             if now["versions"].get(name) != v}
+    if other:   # make setup installs the stored versions (constraints.txt); another environment may not
+        pytest.skip(f"golden digests were made with other package versions (stored, installed): {other}")
     changed = sorted(k for k in stored["files"].keys() | now["files"].keys()
                      if stored["files"].get(k) != now["files"].get(k))
     assert not changed, f"{len(changed)} file(s) differ from the golden set: {changed[:20]}"

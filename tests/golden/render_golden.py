@@ -9,6 +9,7 @@ that changes one byte of a scene directory fails."""
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import json
 import sys
 from pathlib import Path
@@ -24,6 +25,9 @@ ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).resolve().parent / "outputs.json"
 SETS = {"tote": ("scenes/tote.yaml", (48, 48)), "shelf": ("scenes/shelf.yaml", (64, 48))}
 SEED, INDICES, SPP = 0, (0, 1), 4
+# what the bytes depend on besides datagen: a new release of any of these may change a mesh, a sample or an EXR
+PACKAGES = ("mitsuba", "drjit", "numpy", "scipy", "trimesh", "pymeshlab", "coacd", "pybullet", "OpenEXR",
+            "pillow", "pyoidn", "opencv-python-headless")
 
 
 def digests(out: Path) -> dict[str, str]:
@@ -41,7 +45,8 @@ def render(out: Path) -> dict[str, str]:
         failed = [o.error for o in outcomes if not o.ok]
         if failed:
             raise SystemExit(f"{name}: {failed}")
-    return {"variant": chosen.variant, "files": digests(out)}
+    versions = {name: importlib.metadata.version(name) for name in PACKAGES}
+    return {"variant": chosen.variant, "versions": versions, "files": digests(out)}
 
 
 if __name__ == "__main__":
