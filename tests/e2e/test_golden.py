@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from golden.versions import version_mismatch
+
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 
 
@@ -20,8 +22,7 @@ def test_fixed_seed_outputs_are_byte_identical(tmp_path):
     now = json.loads(run.stdout)
     if now["variant"] != stored["variant"]:
         pytest.skip(f"golden digests were made with {stored['variant']}, this machine renders with {now['variant']}")
-    other = {name: (v, now["versions"].get(name)) for name, v in stored.get("versions", {}).items()
-             if now["versions"].get(name) != v}
+    other = version_mismatch(stored)
     if other:   # make setup installs the stored versions (constraints.txt); another environment may not
         pytest.skip(f"golden digests were made with other package versions (stored, installed): {other}")
     changed = sorted(k for k in stored["files"].keys() | now["files"].keys()

@@ -9,7 +9,6 @@ that changes one byte of a scene directory fails."""
 from __future__ import annotations
 
 import hashlib
-import importlib.metadata
 import json
 import sys
 from pathlib import Path
@@ -20,14 +19,12 @@ from datagen.assets import load_catalog
 from datagen.recipe.models import load_recipe
 from datagen.render import backend
 from datagen.run.local import run_local
+from versions import package_versions   # tests/golden/versions.py: this script's folder is on sys.path
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).resolve().parent / "outputs.json"
 SETS = {"tote": ("scenes/tote.yaml", (48, 48)), "shelf": ("scenes/shelf.yaml", (64, 48))}
 SEED, INDICES, SPP = 0, (0, 1), 4
-# what the bytes depend on besides datagen: a new release of any of these may change a mesh, a sample or an EXR
-PACKAGES = ("mitsuba", "drjit", "numpy", "scipy", "trimesh", "pymeshlab", "coacd", "pybullet", "OpenEXR",
-            "pillow", "pyoidn", "opencv-python-headless")
 
 
 def digests(out: Path) -> dict[str, str]:
@@ -45,8 +42,7 @@ def render(out: Path) -> dict[str, str]:
         failed = [o.error for o in outcomes if not o.ok]
         if failed:
             raise SystemExit(f"{name}: {failed}")
-    versions = {name: importlib.metadata.version(name) for name in PACKAGES}
-    return {"variant": chosen.variant, "versions": versions, "files": digests(out)}
+    return {"variant": chosen.variant, "versions": package_versions(), "files": digests(out)}
 
 
 if __name__ == "__main__":

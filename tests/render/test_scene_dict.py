@@ -3,7 +3,7 @@ fixed seed it equals the stored one (tests/golden/scene_dicts.json): the tote, s
 0 of seed 0, before physics. Arrays are compared by dtype, shape and sha256; file paths relative to the
 checkout and the asset cache.
 
-    python tests/render/test_scene_dict.py --write     # store the dicts again (after a deliberate change)"""
+    PYTHONPATH=tests python tests/render/test_scene_dict.py --write     # store the dicts again (after a deliberate change)"""
 import hashlib
 import json
 import sys
@@ -17,6 +17,7 @@ from datagen.layouts.scene import sample_scene
 from datagen.recipe.models import load_recipe
 from datagen.render import backend as render_backend
 from datagen.render.scene_dict import build_scene_dict
+from golden.versions import package_versions, version_mismatch
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden" / "scene_dicts.json"
@@ -61,6 +62,8 @@ def test_scene_dict_is_plain_data_and_matches_the_stored_one(backend, catalog):
     stored = json.loads(GOLDEN.read_text())
     if stored["variant"] != backend.variant:
         pytest.skip(f"stored with {stored['variant']}; this machine renders with {backend.variant}")
+    if version_mismatch(stored):   # make setup installs the stored versions (constraints.txt)
+        pytest.skip(f"stored with other package versions (stored, installed): {version_mismatch(stored)}")
     now = json.loads(json.dumps(scene_dicts(catalog)))
     for name in RECIPES:
         assert list(now[name]["scene"]) == list(stored["dicts"][name]["scene"]), f"{name}: keys or their order"
@@ -71,5 +74,6 @@ def test_scene_dict_is_plain_data_and_matches_the_stored_one(backend, catalog):
 
 if __name__ == "__main__" and "--write" in sys.argv:
     chosen = render_backend.activate()
-    GOLDEN.write_text(json.dumps({"variant": chosen.variant, "dicts": scene_dicts(load_catalog())}, indent=1) + "\n")
+    GOLDEN.write_text(json.dumps({"variant": chosen.variant, "versions": package_versions(),
+                                  "dicts": scene_dicts(load_catalog())}, indent=1) + "\n")
     print(f"wrote {GOLDEN}")
