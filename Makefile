@@ -25,8 +25,11 @@ $(STAMP): pyproject.toml constraints.txt
 llvm:
 	@bash tools/install_llvm.sh
 
+# Test files are spread over TEST_WORKERS processes (pytest-xdist, whole files: a module's rendered batch is made
+# once); tests/conftest.py builds the bundled assets before they start. TEST_WORKERS=0: one process.
+TEST_WORKERS ?= 2
 test: setup
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 # the unit tier: no Mitsuba, under a minute
 test-fast: setup
