@@ -243,29 +243,21 @@ def test_ctrl_c_with_one_worker_finishes_the_scene_in_flight_instead_of_writing_
     """A terminal's Ctrl-C goes to the whole foreground process group. Mitsuba catches SIGINT and returns the image
     rendered so far; the command line's worker leaves the group, so the scene in flight is finished whole."""
     args = ["--recipe", str(SMOKE), "--spp", "64", "--resolution", "96x96", "--no-progress", "--seed", "6"]
-    scenes = 8
-    cmd = [sys.executable, "-m", "datagen.cli", "render", *args, "--scenes", str(scenes), "--out", str(tmp_path / "cut"),
+    cmd = [sys.executable, "-m", "datagen.cli", "render", *args, "--scenes", "4", "--out", str(tmp_path / "cut"),
            "--workers", "1"]
+    # as from a terminal: a non-interactive shell starting this suite in the background (make test &) hands it
+    # SIGINT ignored, which the command would inherit and keep (nohup's behaviour, right for a user who asked)
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 120
     while not scene_dir(tmp_path / "cut", 0).exists() and time.time() < deadline and proc.poll() is None:
         time.sleep(0.02)
     time.sleep(0.3)                                   # scene 1 is rendering now
-    # once in a full CI run a single Ctrl-C went unseen (all scenes written, exit 0; never reproduced alone, in
-    # file order or under load): a user presses again, and so does this test when the first is not obeyed within
-    # 4 s (a scene takes about 2; the second Ctrl-C stops at once, still without a partial scene)
-    for _ in range(3):
-        os.killpg(proc.pid, signal.SIGINT)
-        try:
-            proc.wait(timeout=4)
-            break
-        except subprocess.TimeoutExpired:
-            continue
+    os.killpg(proc.pid, signal.SIGINT)
     output = proc.communicate(timeout=120)[0]
     assert proc.returncode != 0 and "interrupted" in output, output
     made = scene_names(tmp_path / "cut")
-    assert made and all(not n.startswith(".") for n in made) and len(made) < scenes, made
+    assert made and all(not n.startswith(".") for n in made) and len(made) < 4, made
     recipe = load_recipe(SMOKE).with_overrides(spp=64, resolution=(96, 96))
     indices = [int(n) for n in made]
     run_local(recipe, catalog, 6, indices, tmp_path / "whole", {}, progress=False)
