@@ -62,8 +62,9 @@ def test_scene_dict_is_plain_data_and_matches_the_stored_one(backend, catalog):
     stored = json.loads(GOLDEN.read_text())
     if stored["variant"] != backend.variant:
         pytest.skip(f"stored with {stored['variant']}; this machine renders with {backend.variant}")
-    if version_mismatch(stored):   # make setup installs the stored versions (constraints.txt)
-        pytest.skip(f"stored with other package versions (stored, installed): {version_mismatch(stored)}")
+    other = version_mismatch(stored)
+    if other:   # make setup installs the stored versions (constraints.txt)
+        pytest.skip(f"stored with other package versions (stored, installed): {other}")
     now = json.loads(json.dumps(scene_dicts(catalog)))
     for name in RECIPES:
         assert list(now[name]["scene"]) == list(stored["dicts"][name]["scene"]), f"{name}: keys or their order"
