@@ -6,6 +6,7 @@ layout: shelf
 render:
   spp: 36
   max_depth: 16
+  rr_depth: 3              # as scenes/shelf.yaml
 camera:
   resolution: [612, 512]
   fov_deg: 50

@@ -100,7 +100,8 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
     return SceneSpec(
         code_version=__version__, recipe_name=recipe.name, recipe_hash=recipe_hash or recipe.digest(),
         dataset_seed=dataset_seed, scene_index=index, attempt=attempt, views=tuple(c.name for c in cameras),
-        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth, **_exposure(recipe.render),
+        render=RenderSpec(spp=recipe.render.spp, max_depth=recipe.render.max_depth,
+                          rr_depth=recipe.render.rr_depth, **_exposure(recipe.render),
                           seed=render_seed(dataset_seed, index, attempt), linear_exr=recipe.render.linear_exr,
                           camera_response=recipe.render.camera_response, depth_back=recipe.render.depth_back,
                           integrator=recipe.render.integrator, sampler=recipe.render.sampler,

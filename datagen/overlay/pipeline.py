@@ -120,7 +120,8 @@ def overlay_shot(photos: list[Photo], intr: Intrinsics, cfg: OverlayCfg, base: R
     # a photo is already exposed: the recipe's fixed exposure converts it to render units; auto exposure meters a
     # rendered scene, and there is none here, so 1 (render units = the photo's linear values)
     exposure = cfg.render.exposure or (1.0 if base.render.exposure == "auto" else base.render.exposure)
-    render = RenderSpec(spp=cfg.render.spp or base.render.spp, max_depth=base.render.max_depth, exposure=exposure,
+    render = RenderSpec(spp=cfg.render.spp or base.render.spp, max_depth=base.render.max_depth,
+                        rr_depth=base.render.rr_depth, exposure=exposure,
                         seed=render_seed(seed, index), camera_response=base.render.camera_response,
                         sampler=base.render.sampler, paired=True)
     draw = draw_augment(cfg.augment, stream(seed, index, "augment"))

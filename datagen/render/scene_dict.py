@@ -164,7 +164,7 @@ def integrator_dict(spec: SceneSpec, scene: dict) -> dict:
         name = "datagen_path" if has_thin_sheets(scene) or spec.render.clamp else "path"
     if name == "datagen_path":
         register()
-    integrator = {"type": name, "max_depth": spec.render.max_depth, "rr_depth": 8}
+    integrator = {"type": name, "max_depth": spec.render.max_depth, "rr_depth": spec.render.rr_depth}
     if spec.render.clamp:
         if name != "datagen_path":
             raise ValueError(f"render.clamp needs integrator datagen_path or auto, not {name}")

@@ -68,7 +68,7 @@ def sheets_dict(bands: tuple[BarrierSpec, ...], lights: LightsSpec | None, camer
         scene[barrier_key(band.instance_id)] = mesh_dict(barrier_key(band.instance_id), part, np.eye(4),
                                                          to_mitsuba(band.material, part))
     # the thin-barrier path tracer: light reaches the backdrop side through the sheets as in the scene renders
-    scene["integrator"] = {"type": register(), "max_depth": render.max_depth, "rr_depth": 8}
+    scene["integrator"] = {"type": register(), "max_depth": render.max_depth, "rr_depth": render.rr_depth}
     if render.clamp:
         scene["integrator"]["clamp"] = render.clamp
     if lights is None:

@@ -215,6 +215,8 @@ class ToneSpec(Spec):
 class RenderSpec(Spec):
     spp: int
     max_depth: int
+    rr_depth: int = 8               # Russian roulette from this depth (8: what scene.json files written before it
+                                    # was recorded rendered with)
     exposure: float                 # PNG = sRGB(tone(exposure x linear)); with auto_exposure: the metered one
     tone: ToneSpec = ToneSpec()     # clip unless the recipe asks for the shoulder
     seed: int
