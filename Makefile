@@ -42,12 +42,14 @@ smoke: setup
 
 # Every benchmark, then docs/benchmarks.md from bench/results.json. Measured on 2 idle cores (2026-12-18): 47.8 min
 # with its references rendered cold (12.7 min of it), about 32 min once they are cached (the shelf arms: 11.5).
+# The roulette-depth measurement (tools/measure_rr_depth.py) adds about 3 min.
 # References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of scene and code.
 bench: setup
 	PYTHONPATH=. $(BIN)/python tools/bench.py --resolution 96x96 --spp 16 --scenes 2
 	PYTHONPATH=. $(BIN)/python tools/bench_scale.py --resolution 128x128 --spp 16 --scenes 3
 	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py --size 128 --reference-spp 2048 --max-spp 128
 	PYTHONPATH=. $(BIN)/python tools/bench_clean.py
+	PYTHONPATH=. $(BIN)/python tools/measure_rr_depth.py --depths 8,3 --repeats 3
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
 	PYTHONPATH=. $(BIN)/python tools/bench_docs.py
 
@@ -56,6 +58,7 @@ bench: setup
 # a 200-scene long run. Writes bench/results.json only; `make bench-docs` turns it into docs/benchmarks.md.
 bench-quick: setup
 	PYTHONPATH=. $(BIN)/python tools/bench_clean.py --quick
+	PYTHONPATH=. $(BIN)/python tools/measure_rr_depth.py --scene shelf --depths 8,3 --repeats 2
 	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py --size 128 --reference-spp 2048 --max-spp 128
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py --scenes 200
 

@@ -6,7 +6,7 @@ layout: shelf
 render:
   spp: 36
   max_depth: 16
-  rr_depth: 3              # as scenes/shelf.yaml
+  rr_depth: 3              # 1.55x the efficiency of 8 on this recipe's scene (docs/rendering.md)
 camera:
   resolution: [612, 512]
   fov_deg: 50

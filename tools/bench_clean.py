@@ -131,8 +131,11 @@ def load_plain(plain: dict):
 
 
 def stock_dict(plain: dict, max_depth: int) -> dict:
-    """The same scene with stock `path` and the independent sampler on every sensor."""
-    scene = {**plain, "integrator": {"type": "path", "max_depth": max_depth, "rr_depth": 8}}
+    """The same scene with stock `path` and the independent sampler on every sensor; Russian roulette from the
+    depth datagen's integrator uses (render.rr_depth), so the integrator's gain is its own (measure_rr_depth.py
+    measures the roulette's)."""
+    scene = {**plain, "integrator": {"type": "path", "max_depth": max_depth,
+                                     "rr_depth": plain["integrator"]["rr_depth"]}}
     for key, value in scene.items():
         if key.startswith("sensor_") and isinstance(value, dict):
             scene[key] = {**value, "sampler": {"type": "independent"}}
@@ -151,10 +154,11 @@ def render(scene, spp: int, seed: int) -> np.ndarray:
     return np.array(mi.render(scene, sensor=0, spp=spp, seed=seed), dtype=np.float64)[..., :3]
 
 
-def shelf_scene(resolution: tuple[int, int], reference_spp: int, catalog) -> BenchScene:
+def shelf_scene(resolution: tuple[int, int], reference_spp: int, catalog,
+                recipe_path: Path = ROOT / "scenes" / "shelf.yaml") -> BenchScene:
     import mitsuba as mi
 
-    spec = shelf_spec(resolution, catalog)
+    spec = shelf_spec(resolution, catalog, recipe_path)
     plain, _ = build_scene_dict(spec, catalog)
     masks = regions(cast(load(spec, catalog), spec.cameras[0]))
     identity = f"halves|{spec.to_json()}|{reference_spp}|{mi.__version__}|{mi.variant()}|{code_digest()}"

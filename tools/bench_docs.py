@@ -217,9 +217,32 @@ def longrun(sec: dict) -> list[str]:
     return lines
 
 
+def roulette(sec: dict) -> list[str]:
+    """tools/measure_rr_depth.py: Russian roulette depth by efficiency, per scene."""
+    f = sec["figures"]
+    lines = ["## Russian roulette depth: efficiency without a reference", "", provenance(sec), "",
+             settings(sec["how"]), "",
+             "Roulette is unbiased, so a depth's error is its variance, from pairs of independent renders; "
+             "efficiency = 1 / (relative variance x CPU seconds), against the first depth listed "
+             "(shelf recipes: `render.rr_depth: 3`; the rest 8).", ""]
+    for scene, entry in f.items():
+        regions = list(next(iter(entry["depths"].values()))["relvar"])
+        lines += [f"**{scene}** ({entry['resolution'][0]}x{entry['resolution'][1]})", "",
+                  "| rr_depth | CPU s per render | " + " | ".join(f"relvar {r}" for r in regions) + " | " +
+                  " | ".join(f"efficiency {r}" for r in regions) + " |",
+                  "| --- | --- | " + " | ".join("---" for _ in regions * 2) + " |"]
+        for depth, d in entry["depths"].items():
+            lines.append(f"| {depth} | {d['cpu_seconds']:.2f} ({d['cpu_seconds_min']:.2f}-{d['cpu_seconds_max']:.2f}) | "
+                         + " | ".join(f"{d['relvar'][r]:.4f}" for r in regions) + " | "
+                         + " | ".join(f"{d['efficiency_vs_first'][r]:.2f}x" for r in regions) + " |")
+        lines.append("")
+    return lines[:-1]
+
+
 SECTIONS = (("scene_cost", scene_cost), ("scale", scale), ("equal_noise", equal_noise),
             ("clean_barrier", clean_section("barrier scene: tote under a thin sheet")),
             ("clean", clean_section("shelf scene")),
+            ("roulette", roulette),
             ("longrun", longrun))
 
 

@@ -39,3 +39,17 @@ def test_both_clean_scenes_get_their_own_section():
     barrier, shelf = page.index("(barrier scene"), page.index("(shelf scene")
     assert barrier < page.index("30.00x") < shelf < page.index("5.00x")
     assert "not measured yet" in page and "clean_barrier: not measured" not in page
+
+
+def test_roulette_section_has_a_row_per_depth_and_scene():
+    depth = lambda cpu, eff: {"cpu_seconds": cpu, "cpu_seconds_min": cpu, "cpu_seconds_max": cpu,  # noqa: E731
+                              "image_mean": 0.5, "relvar": {"all": 0.1, "barrier": 0.3},
+                              "efficiency_vs_first": {"all": eff, "barrier": eff}}
+    sec = {"machine": {"cpu": "cpu", "cores": 2, "os": "os", "python": "3"}, "mitsuba": "3 v", "commit": "c" * 40,
+           "date": "d", "how": {"spp": 16},
+           "figures": {"shelf": {"resolution": [306, 256], "depths": {"8": depth(6.0, 1.0), "3": depth(4.0, 1.37)}},
+                       "barrier": {"resolution": [256, 256], "depths": {"8": depth(3.0, 1.0), "3": depth(2.5, 0.9)}}}}
+    page = generated({"roulette": sec})
+    shelf, barrier = page.index("**shelf** (306x256)"), page.index("**barrier** (256x256)")
+    assert shelf < page.index("| 3 | 4.00 (4.00-4.00) | 0.1000 | 0.3000 | 1.37x | 1.37x |") < barrier
+    assert barrier < page.index("| 3 | 2.50 (2.50-2.50) | 0.1000 | 0.3000 | 0.90x | 0.90x |")
