@@ -71,7 +71,7 @@ class RenderCfg(Frozen):
     spp: int = Field(64, gt=0)
     max_depth: int = Field(16, ge=1, description="path length; glass needs 12+")
     rr_depth: int = Field(8, ge=1, description="Russian roulette from this path depth on (unbiased; the shelf "
-                                             "recipes take 3: docs/rendering.md, Russian roulette)")
+                                             "recipes take 3: docs/rendering.md, Sampler, path depth)")
     exposure: Annotated[float, Field(gt=0)] | Literal["auto"] = Field(
         1.0, description="PNG = sRGB(tone(exposure x linear)); auto: metered per scene (auto_exposure)")
     auto_exposure: AutoExposureCfg = AutoExposureCfg()
