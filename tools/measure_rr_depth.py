@@ -27,13 +27,19 @@ from datagen.render.load import wavelength_density  # noqa: E402
 from datagen.render.loop import render_film  # noqa: E402
 
 
-def measure(b, depths: list[int], spp: int, repeats: int) -> dict:
-    """{depth: cpu seconds per render, relative variance and efficiency (against depths[0]) per region}."""
+def scenes_by_depth(b, depths: list[int]):
+    """({depth: the bench scene loaded with roulette from that depth}, the lamps' wavelength density)."""
     scenes = {d: bench_clean.load_plain({**b.plain, "integrator": {**b.plain["integrator"], "rr_depth": d}})
               for d in depths}
     spec = b.spec
     wavelengths = wavelength_density(spec.model_copy(update={"render": spec.render.model_copy(
         update={"wavelengths": "lamps"})}), scenes[depths[0]].sensors()[0])
+    return scenes, wavelengths
+
+
+def measure(b, depths: list[int], spp: int, repeats: int) -> dict:
+    """{depth: cpu seconds per render, relative variance and efficiency (against depths[0]) per region}."""
+    scenes, wavelengths = scenes_by_depth(b, depths)
 
     def one(depth, seed):
         scene = scenes[depth]
@@ -81,10 +87,7 @@ def denoised(b, depths: list[int], spp: int, reference_spp: int, repeats: int) -
     own = {r: float(ref_noise[m].mean()) for r, m in b.masks.items()}
     guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
         update={"camera_response": "cie"}))))
-    scenes = {d: bench_clean.load_plain({**b.plain, "integrator": {**b.plain["integrator"], "rr_depth": d}})
-              for d in depths}
-    wavelengths = wavelength_density(spec.model_copy(update={"render": spec.render.model_copy(
-        update={"wavelengths": "lamps"})}), scenes[depths[0]].sensors()[0])
+    scenes, wavelengths = scenes_by_depth(b, depths)
 
     def one(depth, seed):
         scene = scenes[depth]
