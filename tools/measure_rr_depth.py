@@ -37,6 +37,18 @@ def scenes_by_depth(b, depths: list[int]):
     return scenes, wavelengths
 
 
+def interleaved(depths: list[int], repeats: int, one, run) -> dict[int, list]:
+    """{depth: [run(depth, repeat) for each repeat]}, the depths interleaved within each repeat, after one(depth, 0)
+    for each depth untimed (its kernel compiles)."""
+    for d in depths:
+        one(d, 0)
+    results: dict[int, list] = {d: [] for d in depths}
+    for repeat in range(repeats):
+        for d in depths:
+            results[d].append(run(d, repeat))
+    return results
+
+
 def measure(b, depths: list[int], spp: int, repeats: int) -> dict:
     """{depth: cpu seconds per render, relative variance and efficiency (against depths[0]) per region}."""
     scenes, wavelengths = scenes_by_depth(b, depths)
@@ -45,14 +57,12 @@ def measure(b, depths: list[int], spp: int, repeats: int) -> dict:
         scene = scenes[depth]
         return render_film(scene, scene.sensors()[0], spp, seed, wavelengths).astype(np.float64)
 
-    for d in depths:
-        one(d, 0)                                    # compile before timing
-    pairs: dict[int, list] = {d: [] for d in depths}
-    for repeat in range(repeats):
-        for d in depths:
-            a, _, cpu_a = timed(lambda: one(d, 10 * repeat + 1))
-            c, _, cpu_c = timed(lambda: one(d, 10 * repeat + 2))
-            pairs[d].append((a, c, cpu_a, cpu_c))
+    def pair(depth, repeat):
+        a, _, cpu_a = timed(lambda: one(depth, 10 * repeat + 1))
+        c, _, cpu_c = timed(lambda: one(depth, 10 * repeat + 2))
+        return a, c, cpu_a, cpu_c
+
+    pairs = interleaved(depths, repeats, one, pair)
     out, base = {}, None
     for d in depths:
         mean = np.mean([x for a, c, *_ in pairs[d] for x in (a, c)], axis=0)
@@ -95,13 +105,11 @@ def denoised(b, depths: list[int], spp: int, reference_spp: int, repeats: int) -
         albedo, normal = render_guides(scene, guide_sensor, spec.render.guide_spp, seed)
         return denoise(rgb.astype(np.float32), albedo, normal, spec.render.guide_spp).astype(np.float64)
 
-    for d in depths:
-        one(d, 0)                                    # compile before timing
-    runs: dict[int, list] = {d: [] for d in depths}
-    for repeat in range(repeats):
-        for d in depths:
-            image, _, cpu = timed(lambda: one(d, 100 * repeat + 7))
-            runs[d].append((cpu, {r: bench_clean.rel_mse(image, ref, m) - own[r] for r, m in b.masks.items()}))
+    def error(depth, repeat):
+        image, _, cpu = timed(lambda: one(depth, 100 * repeat + 7))
+        return cpu, {r: bench_clean.rel_mse(image, ref, m) - own[r] for r, m in b.masks.items()}
+
+    runs = interleaved(depths, repeats, one, error)
     out = {}
     for d in depths:
         relmse = {r: float(np.median([e[r] for _, e in runs[d]])) for r in b.masks}
