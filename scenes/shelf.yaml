@@ -8,6 +8,7 @@ render:
   spp: 64                  # multijitter takes square counts
   max_depth: 16
   rr_depth: 3              # Russian roulette from depth 3: 1.3-1.6x the efficiency of 8 here
+  barrier_spp_factor: 4    # 4 x spp where bands are seen: most of the error is there (docs/rendering.md)
   exposure: auto           # metered per scene (docs/rendering.md#auto-exposure)
   tone: shoulder           # highlights rolled off, not clipped (docs/rendering.md#tone-curve)
 camera:

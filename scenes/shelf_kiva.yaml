@@ -7,6 +7,7 @@ render:
   spp: 36
   max_depth: 16
   rr_depth: 3              # 1.55x the efficiency of 8 on this recipe's scene (docs/rendering.md)
+  barrier_spp_factor: 4    # 4 x spp where bands are seen: most of the error is there (docs/rendering.md)
 camera:
   resolution: [612, 512]
   fov_deg: 50

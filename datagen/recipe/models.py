@@ -94,6 +94,10 @@ class RenderCfg(Frozen):
         None, gt=0, description="adaptive sampling: after `spp` samples everywhere, more passes of `spp` only on the "
                                 "16 x 16 tiles whose estimated relMSE (raw image) is above this; none: off")
     max_spp: int | None = Field(None, gt=0, description="adaptive sampling: most samples a pixel gets (default 4 x spp)")
+    barrier_spp_factor: int = Field(
+        1, ge=1, description="samples where the camera sees a band: this many times spp in the pixels whose first "
+                             "surface is an ignored barrier and 8 px around them, spp elsewhere (unbiased; "
+                             "render/barrier_samples.py); 1: spp everywhere")
     clamp: float | None = Field(
         None, gt=0, description="biased, off by default: cap each indirect light contribution (after the first "
                                 "bounce) at this radiance, removing fireflies at a measured darkening (README)")
@@ -117,6 +121,11 @@ class RenderCfg(Frozen):
             raise ValueError("max_spp is adaptive sampling's cap: set target_error too")
         if self.max_spp is not None and self.max_spp < self.spp:
             raise ValueError(f"max_spp ({self.max_spp}) is below spp ({self.spp}), the first pass")
+        if self.barrier_spp_factor > 1 and self.target_error is not None:
+            raise ValueError("barrier_spp_factor and target_error both choose where samples go: set one of them")
+        if self.barrier_spp_factor > 1 and self.denoise != "oidn":
+            raise ValueError("barrier_spp_factor renders through datagen's render loop, which the denoised (box-"
+                             "filtered) images use: set denoise: oidn, or barrier_spp_factor: 1")
         if self.clamp is not None and self.integrator == "path":
             raise ValueError("clamp is datagen_path's (stock path has none): use integrator auto or datagen_path")
         return self

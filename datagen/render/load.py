@@ -1,12 +1,14 @@
 """Load a SceneSpec into Mitsuba and path-trace RGB. The variant must be active (datagen.backend.activate)."""
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from datagen.assets import Catalog
 from datagen.render.adaptive import render_adaptive
+from datagen.render.barrier_samples import render_with_barrier_samples
 from datagen.render.loop import render_film
 from datagen.render.objects import to_objects
 from datagen.render.scene_dict import Label, build_scene_dict, without_barriers
@@ -58,40 +60,52 @@ def render_rgb(loaded: LoadedScene, view_index: int, scene=None) -> np.ndarray:
 @dataclass(frozen=True)
 class RenderedViews:
     images: list[np.ndarray]              # per view, H x W x 3 float32 linear radiance
-    spp: list[np.ndarray] | None = None   # per view, H x W samples per pixel (adaptive sampling only)
+    spp: list[np.ndarray] | None = None   # per view, H x W samples per pixel (adaptive sampling, barrier samples)
 
 
-def render_views(loaded: LoadedScene, scene=None) -> RenderedViews:
+def render_views(loaded: LoadedScene, scene=None, barrier_pixels: list[np.ndarray] | None = None) -> RenderedViews:
     """Every view's linear RGB of `scene` (default: the full scene; pass loaded.nobarrier for the paired render):
     in one pass through the batch sensor when the scene has one (it follows the per-view sensors), else view by
-    view. Same sampler seed either way; adaptively sampled when the spec sets render.target_error."""
+    view. Same sampler seed either way; adaptively sampled when the spec sets render.target_error; with
+    render.barrier_spp_factor, that many times the samples in each view's `barrier_pixels` (H x W bool)."""
     spec = loaded.spec
     scene = loaded.scene if scene is None else scene
     n = len(spec.cameras)
     if len(scene.sensors()) == n + 1:
-        image, spp = _render_sensor(spec, scene, n)
+        pixels = None if barrier_pixels is None else np.concatenate(barrier_pixels, axis=1)
+        image, spp = _render_sensor(spec, scene, n, pixels)
         width = spec.cameras[0].width
         columns = [slice(k * width, (k + 1) * width) for k in range(n)]
         views = [image[:, c].copy() for c in columns]
         return RenderedViews(views, None if spp is None else [spp[:, c] for c in columns])
-    rendered = [_render_sensor(spec, scene, k) for k in range(n)]
-    spp = None if spec.render.target_error is None else [s for _, s in rendered]
+    rendered = [_render_sensor(spec, scene, k, None if barrier_pixels is None else barrier_pixels[k])
+                for k in range(n)]
+    spp = None if any(s is None for _, s in rendered) else [s for _, s in rendered]
     return RenderedViews([image for image, _ in rendered], spp)
 
 
-def _render_sensor(spec: SceneSpec, scene, sensor_index: int) -> tuple[np.ndarray, np.ndarray | None]:
+def _render_sensor(spec: SceneSpec, scene, sensor_index: int,
+                   barrier_pixels: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
     """(linear RGB, samples per pixel or None) of one sensor's film: datagen's render loop (render/loop.py) for
-    box-filtered (denoised) and adaptive images, where a JIT variant runs; Mitsuba's otherwise."""
+    box-filtered (denoised), adaptive and barrier-sampled images, where a JIT variant runs; Mitsuba's otherwise
+    (a scalar variant then takes spp everywhere: the spp map is left out, as for any uniform image)."""
     import mitsuba as mi
 
     render = spec.render
     sensor = scene.sensors()[sensor_index]
     wavelengths = wavelength_density(spec, sensor)
+    jit = not mi.variant().startswith("scalar")
+    if render.barrier_spp_factor > 1 and not jit:
+        warnings.warn(f"render.barrier_spp_factor needs a JIT variant: {mi.variant()} takes spp everywhere",
+                      stacklevel=2)
+    if render.barrier_spp_factor > 1 and barrier_pixels is not None and jit:
+        return render_with_barrier_samples(scene, sensor, render.spp, render.barrier_spp_factor, barrier_pixels,
+                                           render.seed, wavelengths)
     if render.target_error is not None:
         done = render_adaptive(scene, sensor, render.spp, render.target_error, render.max_spp, render.seed,
                                wavelengths=wavelengths)
         return done.rgb, done.spp
-    if render.denoise == "oidn" and not mi.variant().startswith("scalar"):
+    if render.denoise == "oidn" and jit:
         return render_film(scene, sensor, render.spp, render.seed, wavelengths), None
     image = mi.render(scene, sensor=sensor_index, spp=render.spp, seed=render.seed)
     return np.array(image, dtype=np.float32)[..., :3], None

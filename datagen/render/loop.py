@@ -52,6 +52,14 @@ def render_film(scene, sensor, spp: int, seed: int, wavelengths: WavelengthDensi
     return image.reshape(height, width, image.shape[-1])
 
 
+def samples_taken(sensor, spp: int) -> int:
+    """The samples per pixel the sensor's sampler takes when asked for `spp` (multijitter rounds up to a product
+    of two near factors, 32 -> 35): what render_pixels averages over."""
+    sampler = sensor.sampler().clone()
+    sampler.set_sample_count(spp)
+    return int(sampler.sample_count())
+
+
 def _launch_seed(seed: int, launch: int) -> int:
     """The first launch uses `seed`; later ones independent streams (the same seed would repeat its samples)."""
     if launch == 0:

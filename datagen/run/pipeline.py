@@ -18,6 +18,7 @@ from datagen.physics.settle import settle
 from datagen.recipe.models import Recipe
 from datagen.recipe.resources import ResourceError
 from datagen.render import camera_noise, kernel_palette
+from datagen.render.barrier_samples import barrier_pixels
 from datagen.render.denoise import denoise_views
 from datagen.render.exposure import metered_spec, needs_metering, sensor_white
 from datagen.render.groundtruth import cast
@@ -78,25 +79,26 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
     spec = SceneSpec.from_json(spec.to_json())
     with timer.stage("scene_build"):
         loaded = load(spec, catalog)
+    with timer.stage("ground_truth"):    # before the colour: render.barrier_spp_factor samples where it shows bands
+        truths = [cast(loaded, camera, depth_back=spec.render.depth_back) for camera in spec.cameras]
     with timer.stage("render"):
-        rendered = render_views(loaded)
+        extra = _barrier_pixels(spec, truths)
+        rendered = render_views(loaded, barrier_pixels=extra)
         images = rendered.images
         spp = rendered.spp or [None] * len(images)
         # no ignored barrier (no hard plastic) in this scene: the paired render is the one already made
         if loaded.nobarrier is not None:
-            paired = render_views(loaded, loaded.nobarrier).images
+            paired = render_views(loaded, loaded.nobarrier, extra).images
         else:
             paired = [rgb.copy() if spec.render.paired or spec.barriers else None for rgb in images]
         if loaded.bare is not None:
-            bare = render_views(loaded, loaded.bare).images
+            bare = render_views(loaded, loaded.bare, extra).images
         else:
             bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
     noisy = [{} for _ in spec.cameras]
     if spec.render.denoise == "oidn":
         with timer.stage("denoise"):
             images, paired, bare = _denoised(spec, loaded, images, paired, bare, noisy)
-    with timer.stage("ground_truth"):
-        truths = [cast(loaded, camera, depth_back=spec.render.depth_back) for camera in spec.cameras]
     if needs_metering(spec):    # after denoising, before the camera's noise (render/exposure.py says why)
         spec = metered_spec(spec, images, [gt.depth > 0 for gt in truths], paired, bare)
     if spec.camera_noise is not None:
@@ -111,6 +113,16 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
                 sensor = sensor_depth(spec, catalog, camera, gt.depth, k)
         views.append(ViewSample(camera, rgb, gt, sensor, rgb_nobarrier, rgb_bare, noisy[k], spp_map))
     return Sample(spec, tuple(views))
+
+
+def _barrier_pixels(spec: SceneSpec, truths) -> list | None:
+    """Per view, the pixels render.barrier_spp_factor gives more samples (where a band is the first surface, and
+    a border); None when the factor is 1 or the scene shows no band."""
+    masks = [gt.barrier_mask for gt in truths]
+    if spec.render.barrier_spp_factor <= 1 or all(m is None or not m.any() for m in masks):
+        return None
+    return [np.zeros((c.height, c.width), bool) if m is None else barrier_pixels(m)
+            for c, m in zip(spec.cameras, masks)]
 
 
 def _camera_views(spec: SceneSpec, views: list):

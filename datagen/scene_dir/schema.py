@@ -35,7 +35,7 @@ PACKAGING = "packaging.png"              # uint8 0 none, 1 soft, 2 hard
 IR_LEFT = "ir_left.png"                  # active stereo's grey pair
 IR_RIGHT = "ir_right.png"
 TRANSMITTANCE = "transmittance.exr"      # `datagen overlay`: RGB transmittance through the bands (1 outside)
-SPP = "spp.png"                          # uint16 samples per pixel of rgb (render.target_error: adaptive sampling)
+SPP = "spp.png"                          # uint16 samples per pixel of rgb (adaptive sampling, barrier_spp_factor)
 
 DEPTH_CHANNEL = "Z"                      # the one channel of every depth EXR
 DISPARITY_CHANNEL = "D"

@@ -235,6 +235,7 @@ class RenderSpec(Spec):
     keep_noisy: bool = False        # also write the raw images beside the denoised ones
     target_error: float | None = None   # adaptive sampling (render/adaptive.py): tile relMSE to reach; None: off
     max_spp: int | None = None          # adaptive sampling: most samples per pixel
+    barrier_spp_factor: int = 1         # x spp where a band is the first surface, and 8 px around (barrier_samples.py)
     clamp: float | None = None          # biased firefly clamp of indirect contributions; None: off
     wavelengths: str = "film"           # lamps: drawn from the lamps' spectra where datagen's render loop renders
                                         # (render/wavelengths.py); film: Mitsuba's own density

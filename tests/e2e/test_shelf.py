@@ -175,6 +175,11 @@ def test_written_shelf_scene_has_pairs_crops_and_passes_gtcheck(backend, catalog
                 "instance.png", "semantic.png", "material.png", "camera.json"} <= names
         camera = json.loads((scene / view / "camera.json").read_text())
         assert camera["stereo_pair"] == ["left", "right"] and camera["baseline"] > 0
+    # the recipe's barrier_spp_factor: its extra passes cover every pixel that shows a band (4 x 4 samples there)
+    assert spec["render"]["barrier_spp_factor"] == 4
+    for view in ("left", "right"):
+        spp, bands = read_png(scene / view / "spp.png"), read_png(scene / view / "barrier_mask.png") > 0
+        assert bands.any() and (spp[bands] == 16).all() and set(np.unique(spp)) == {4, 16}
     assert spec["crops"]
     for crop in spec["crops"]:
         cdir = scene / "crops" / f"c{crop['container_id']:03d}"

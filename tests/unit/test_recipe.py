@@ -41,7 +41,7 @@ def broken(**sections):
     ({"objects__materials": {"specular/brass": 1.0}}, "objects.materials.specular/brass",
      "has no variant 'brass'; variants: conductor, glossy_plastic"),
     ({"render__spp_count": 3}, "render.spp_count",
-     "unknown key; expected one of: auto_exposure, camera_response, clamp, denoise, depth_back, exposure, guide_spp, "
+     "unknown key; expected one of: auto_exposure, barrier_spp_factor, camera_response, clamp, denoise, depth_back, exposure, guide_spp, "
      "integrator, keep_noisy, linear_exr, max_depth, max_spp, rr_depth, sampler, spp, target_error"),
     ({"render__camera_response": "webcam"}, "render.camera_response", "expected one of cie, industrial_rgb"),
     ({"lighting__sphere__spectrum": "sodium"}, "lighting.sphere.spectrum", "unknown spectrum 'sodium'"),
