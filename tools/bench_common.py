@@ -50,20 +50,55 @@ def seconds_to(points: list[tuple[float, float]], target: float) -> tuple[float,
     return float(t * e / target), True
 
 
-def code_digest() -> str:
-    """sha256 of datagen's render/ sources: a reference is rendered again when the renderer's code changes."""
-    h = hashlib.sha256()
-    for source in sorted((ROOT / "datagen" / "render").glob("*.py")):
-        h.update(source.read_bytes())
+# datagen's own BSDF plugins (render/bsdfs.py) can sit in a stock `path` scene: their source is part of what a
+# reference renders. No other datagen plugin (its integrators) may: scene_digest refuses one.
+PLUGIN_SOURCES = {"datagen_dielectric": "bsdfs.py", "datagen_thindielectric": "bsdfs.py",
+                  "datagen_blendbsdf": "bsdfs.py"}
+
+
+def scene_digest(scene: dict) -> str:
+    """sha256 of what a stock `path` reference of `scene` (a plain scene dict) renders: the dict itself (canonical
+    JSON, arrays and the files it names by the sha256 of their bytes, so a clone elsewhere shares the cache) and
+    the source of the datagen BSDF plugins it uses. A reference is rendered again when any of them changes, and
+    only then: a change to datagen's integrator, denoiser or guides (the code under test) keeps the references."""
+    plugins = set()
+
+    def plain(value):
+        if isinstance(value, dict):
+            kind = value.get("type")
+            if isinstance(kind, str) and kind.startswith("datagen_"):
+                if kind not in PLUGIN_SOURCES:
+                    raise ValueError(f"scene_digest: {kind} is datagen code under test, not a reference's")
+                plugins.add(PLUGIN_SOURCES[kind])
+            return {str(k): (f"file {hashlib.sha256(Path(v).read_bytes()).hexdigest()}"
+                             if k == "filename" and isinstance(v, str) else plain(v)) for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [plain(v) for v in value]
+        if isinstance(value, np.ndarray):
+            return f"array {value.dtype} {value.shape} {hashlib.sha256(value.tobytes()).hexdigest()}"
+        if isinstance(value, (str, int, float, bool)) or value is None:
+            return value
+        return repr(value)
+
+    h = hashlib.sha256(json.dumps(plain(scene), sort_keys=True).encode())
+    for source in sorted(plugins):
+        h.update((ROOT / "datagen" / "render" / source).read_bytes())
     return h.hexdigest()
+
+
+def cache_file(identity: str) -> Path:
+    return CACHE / f"{hashlib.sha256(identity.encode()).hexdigest()[:20]}.npz"
+
+
+def is_cached(identity: str) -> bool:
+    return cache_file(identity).is_file()
 
 
 def cached_reference(identity: str, render_half) -> tuple[np.ndarray, np.ndarray, bool]:
     """(image, its own relMSE per pixel, was cached): two independent halves render_half(seed) averaged; the
     noise estimate is (A - B)^2 / 4 / (R^2 + 0.01). Cached in .cache/bench-references/ under sha256(identity),
-    where identity names the scene, the spp, Mitsuba's version and variant and code_digest()."""
-    key = hashlib.sha256(identity.encode()).hexdigest()
-    cached = CACHE / f"{key[:20]}.npz"
+    where identity names the scene (scene_digest), the spp and Mitsuba's version and variant."""
+    cached = cache_file(identity)
     if cached.is_file():
         data = np.load(cached)
         return data["image"], data["noise"], True

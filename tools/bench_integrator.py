@@ -31,7 +31,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import begin, cached_reference, code_digest, record, rel_mse, seconds_to, spread, timed  # noqa: E402
+from bench_common import begin, cached_reference, record, rel_mse, scene_digest, seconds_to, spread, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.layouts.scene import sample_scene  # noqa: E402
@@ -73,13 +73,16 @@ def benchmark_scene(size: int, catalog=None):
     return scene_dict, spec
 
 
-def reference_identity(spec, max_depth: int, spp: int) -> str:
+RR_DEPTH = 8    # Russian roulette from this depth in every arm: the tote recipes' render.rr_depth
+
+
+def reference_identity(scene_dict: dict, max_depth: int, rr_depth: int, spp: int) -> str:
     """The cache identity of the barrier scene's stock `path` reference (independent sampler, `spp` in two
     halves): bench_clean.py names the same, so both benchmarks share one cached reference."""
     import mitsuba as mi
 
-    return (f"equal-noise|{spec.to_json()}|sheet 1.49|stock path independent|{max_depth}|"
-            f"{spp}|{mi.__version__}|{mi.variant()}|{code_digest()}")
+    return (f"equal-noise|{scene_digest({**scene_dict, 'integrator': None})}|stock path independent|{max_depth}|"
+            f"{rr_depth}|{spp}|{mi.__version__}|{mi.variant()}")
 
 
 def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
@@ -89,7 +92,7 @@ def load_with(scene_dict: dict, integrator: str, max_depth: int, sampler: str):
 
     register()
     d = dict(scene_dict)
-    d["integrator"] = {"type": integrator, "max_depth": max_depth, "rr_depth": 8}
+    d["integrator"] = {"type": integrator, "max_depth": max_depth, "rr_depth": RR_DEPTH}
     for key, value in d.items():
         if key.startswith("sensor_") and isinstance(value, dict):
             d[key] = {**value, "sampler": {"type": sampler}}
@@ -128,7 +131,7 @@ def main() -> None:
     chosen = backend.activate(args.variant)
     scene_dict, spec = benchmark_scene(args.size)
     scenes = {name: load_with(scene_dict, integrator, args.max_depth, sampler) for name, integrator, sampler in ARMS}
-    identity = reference_identity(spec, args.max_depth, args.reference_spp)
+    identity = reference_identity(scene_dict, args.max_depth, RR_DEPTH, args.reference_spp)
     ref, ref_noise_map, was_cached = cached_reference(
         identity, lambda seed: render(scenes["stock_independent"], args.reference_spp // 2, seed)[0])
     ref_noise = float(ref_noise_map.mean())

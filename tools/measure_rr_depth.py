@@ -140,8 +140,8 @@ def main() -> None:
     depths = [int(v) for v in args.depths.split(",")]
     figures = {}
     for name in (("shelf", "barrier") if args.scene == "both" else (args.scene,)):
-        b = (bench_clean.shelf_scene((width, height), args.reference_spp, catalog, args.shelf_recipe)
-             if name == "shelf" else bench_clean.barrier_scene(args.barrier_size, args.reference_spp, catalog))
+        b = (bench_clean.shelf_scene((width, height), catalog, args.shelf_recipe)
+             if name == "shelf" else bench_clean.barrier_scene(args.barrier_size, catalog))
         figures[name] = {"resolution": [b.spec.cameras[0].width, b.spec.cameras[0].height],
                          "depths": measure(b, depths, args.spp, args.repeats)}
         if args.denoised_spp:
