@@ -9,9 +9,9 @@ SCENES ?= 4
 SHELF_OUT    ?= out/shelf
 SHELF_SCENES ?= 6
 SHELF_RESOLUTION ?= 612x512
-SHELF_SPP    ?= 25
+SHELF_SPP    ?= 16
 
-.PHONY: setup llvm test test-fast smoke bench bench-quick bench-longrun bench-docs dataset shelf-dataset gallery clean distclean
+.PHONY: setup llvm test test-fast smoke bench bench-quick bench-reference bench-longrun bench-docs dataset shelf-dataset gallery clean distclean
 
 setup: $(STAMP)
 
@@ -43,7 +43,9 @@ smoke: setup
 # Every benchmark, then docs/benchmarks.md from bench/results.json. Measured on 2 idle cores (2026-12-18): 47.8 min
 # with its references rendered cold (12.7 min of it), about 32 min once they are cached (the shelf arms: 11.5).
 # The roulette-depth measurement (tools/measure_rr_depth.py) adds about 3 min.
-# References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of scene and code.
+# References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of what they render (scene dict,
+# its files, datagen's BSDF plugins): changing the integrator, guides or denoiser keeps them. The shelf's is 1024 spp
+# unless `make bench-reference` has cached a converged one, which bench then uses.
 bench: setup
 	PYTHONPATH=. $(BIN)/python tools/bench.py --resolution 96x96 --spp 16 --scenes 2
 	PYTHONPATH=. $(BIN)/python tools/bench_scale.py --resolution 128x128 --spp 16 --scenes 3
@@ -62,6 +64,11 @@ bench-quick: setup
 	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py --size 128 --reference-spp 2048 --max-spp 128
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py --scenes 200
 
+# Once, for make bench: the default shelf scene's converged reference (612x512, stock `path`, 8192 spp; about 45 min
+# on 2 cores, cached as above). Without it the shelf's relMSE below about 0.01 is the 1024 spp reference's noise.
+bench-reference: setup
+	PYTHONPATH=. $(BIN)/python tools/bench_clean.py --scene shelf --reference-only --reference-spp 8192
+
 # 1000 tiny scenes through the local pool with an injected bad asset and physics failure (part of `make bench`)
 bench-longrun: setup
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
@@ -75,9 +82,9 @@ dataset: setup
 	$(BIN)/datagen preview $(OUT)
 
 # The headline dataset: $(SHELF_SCENES) shelf scenes behind elastic bands (stereo, with and without bands, crops)
-# into $(SHELF_OUT), then contact sheets, at 612x512 and 25 spp, denoised: relMSE 3.7x lower than the raw 36 spp
-# this target rendered before (8x lower behind the bands) in 70 % of its time (docs/rendering.md, clean-image
-# bench). The paper's images:
+# into $(SHELF_OUT), then contact sheets, at 612x512 and 16 spp (the recipe's barrier_spp_factor: 64 where bands
+# are seen), denoised: 59 s a scene here, relMSE 0.0049 against an 8192 spp reference (docs/rendering.md, Samples
+# behind the bands). The paper's images:
 # make shelf-dataset SHELF_RESOLUTION=2448x2048 SHELF_SPP=64 (the recipe's own settings).
 shelf-dataset: setup
 	$(BIN)/datagen render --recipe scenes/shelf.yaml --scenes $(SHELF_SCENES) --out $(SHELF_OUT) \

@@ -26,17 +26,21 @@ their range, wall seconds beside them. Gains per stage are ratios of those media
 wavelengths = raw / lamps, adaptive = lamps / adaptive, denoise = lamps / denoised, clean = stock / denoised
 (`clean_speedup_vs_stock`).
 
-References are cached under .cache/bench-references/ by a hash of the scene, the reference spp, Mitsuba's version
-and variant and datagen's render/ sources: rendered again only when one of them changes. The barrier scene's is
+References are cached under .cache/bench-references/ by a hash of what stock `path` renders (the scene dict, the
+files it names, datagen's BSDF plugins: bench_common.scene_digest), the reference spp and Mitsuba's version and
+variant: rendered again only when one of them changes, not when the code under test does. The barrier scene's is
 the one bench_integrator.py caches (the same identity) when size and spp agree.
-Usage: python tools/bench_clean.py [--scene barrier|shelf|both] [--barrier-size 256] [--barrier-reference-spp 4096]
-       [--resolution 612x512] [--reference-spp 1024] [--repeats 3] [--quick] [--previews DIR]
+Without --reference-spp the most converged reference cached for the scene is used (`make bench-reference` renders
+8192 spp ones once: about 45 min for the shelf at 612x512 on 2 cores), else 1024 spp (shelf) / 4096 (barrier).
+Usage: python tools/bench_clean.py [--scene barrier|shelf|both] [--barrier-size 256] [--barrier-reference-spp N]
+       [--resolution 612x512] [--reference-spp N] [--repeats 3] [--quick] [--reference-only] [--previews DIR]
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,7 +48,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import (begin, cached_reference, code_digest, record, rel_mse, seconds_to,  # noqa: E402
+from bench_common import (begin, cached_reference, is_cached, record, rel_mse, scene_digest, seconds_to,  # noqa: E402
                           spread, timed)
 from bench_integrator import SHEET, benchmark_scene, reference_identity  # noqa: E402
 
@@ -54,6 +58,7 @@ from datagen.physics.settle import SceneRejected, settle  # noqa: E402
 from datagen.recipe.models import load_recipe  # noqa: E402
 from datagen.render import backend  # noqa: E402
 from datagen.render.adaptive import render_adaptive  # noqa: E402
+from datagen.render.barrier_samples import barrier_pixels, render_with_barrier_samples  # noqa: E402
 from datagen.render.denoise import denoise  # noqa: E402
 from datagen.render.groundtruth import cast, intersect  # noqa: E402
 from datagen.render.guides import render_guides  # noqa: E402
@@ -65,7 +70,8 @@ from datagen.render.scene_dict import build_scene_dict, integrator_dict, sensor_
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = (0.01, 0.002)
 CLAMP = 8.0
-ARM_NAMES = ("stock", "raw", "lamps", "adaptive", "denoised", "clamp")
+CONVERGED_SPPS = (65536, 32768, 16384, 8192)    # references `make bench-reference` renders, most converged first
+ARM_NAMES = ("stock", "raw", "lamps", "adaptive", "denoised", "bands", "clamp")
 # Each arm's series per scene: spp (adaptive: target errors). Unbiased arms (stock, raw, clamp) fall as 1 / time,
 # so two points place them; the denoised arm falls slower (the barrier scene: about time^-0.4 from 64 to 144 spp),
 # so its series runs out to where it meets relMSE 0.002 rather than extrapolating to it. The shelf at 612x512 costs
@@ -77,10 +83,12 @@ SERIES = {
     # the shelf's adaptive arm spends at most the raw arm's 36 spp per pixel: out to 144 it took 251 CPU-s a render
     # (a third of the bench's time) for relMSE 0.64, and it loses on both scenes
     "shelf": {"stock": (9, 36), "raw": (9, 36), "lamps": (9, 36), "adaptive": (0.02,), "adaptive_max_spp": 36,
-              "denoised": (9, 16, 36, 64), "clamp": (36,)},
+              "denoised": (9, 16, 36, 64), "bands": (9, 16, 36), "clamp": (36,)},
 }
 STAGES = {"integrator": ("stock", "raw"), "wavelengths": ("raw", "lamps"), "adaptive": ("lamps", "adaptive"),
-          "denoise": ("lamps", "denoised"), "clean": ("stock", "denoised")}
+          "denoise": ("lamps", "denoised"), "clean": ("stock", "denoised"),
+          "bands": ("denoised", "bands"), "clean_default": ("stock", "bands")}   # the last two: scenes whose
+# recipe sets render.barrier_spp_factor (the shelf)
 
 
 @dataclass
@@ -91,7 +99,7 @@ class BenchScene:
     spec: object            # SceneSpec: camera 0 and render settings
     plain: dict             # the scene dict, datagen's integrator as render.integrator picks it
     masks: dict             # region -> H x W bool
-    identity: str           # its reference's cache identity
+    identity: Callable[[int], str]   # its reference's cache identity at a reference spp
 
 
 def shelf_spec(resolution: tuple[int, int], catalog, recipe_path: Path = ROOT / "scenes" / "shelf.yaml"):
@@ -154,19 +162,23 @@ def render(scene, spp: int, seed: int) -> np.ndarray:
     return np.array(mi.render(scene, sensor=0, spp=spp, seed=seed), dtype=np.float64)[..., :3]
 
 
-def shelf_scene(resolution: tuple[int, int], reference_spp: int, catalog,
+def shelf_scene(resolution: tuple[int, int], catalog,
                 recipe_path: Path = ROOT / "scenes" / "shelf.yaml") -> BenchScene:
     import mitsuba as mi
 
     spec = shelf_spec(resolution, catalog, recipe_path)
     plain, _ = build_scene_dict(spec, catalog)
     masks = regions(cast(load(spec, catalog), spec.cameras[0]))
-    identity = f"halves|{spec.to_json()}|{reference_spp}|{mi.__version__}|{mi.variant()}|{code_digest()}"
+    digest = scene_digest(stock_dict(plain, spec.render.max_depth))
+
+    def identity(reference_spp: int) -> str:
+        return f"halves|{digest}|{reference_spp}|{mi.__version__}|{mi.variant()}"
+
     return BenchScene("shelf", "clean", "scenes/shelf.yaml (seed 2026, scene 0), left view", spec, plain, masks,
                       identity)
 
 
-def barrier_scene(size: int, reference_spp: int, catalog) -> BenchScene:
+def barrier_scene(size: int, catalog) -> BenchScene:
     """bench_integrator's tote under a thin sheet; its barrier region is where camera rays meet the sheet first
     (the sheet is not in the spec, so cast() cannot mark it), the other regions from cast() of the spec's scene."""
     from datagen.geometry.cameras import pixel_rays
@@ -183,14 +195,14 @@ def barrier_scene(size: int, reference_spp: int, catalog) -> BenchScene:
     masks = regions(cast(load(spec, catalog), camera), barrier)
     return BenchScene("barrier", "clean_barrier", "tools/bench_integrator.py's benchmark scene: tote.yaml, 6 glass "
                       "and glossy items (seed 2024, scene 0), a thin tinted sheet over the rim", spec, plain, masks,
-                      reference_identity(spec, spec.render.max_depth, reference_spp))
+                      lambda spp: reference_identity(plain, spec.render.max_depth, spec.render.rr_depth, spp))
 
 
 def reference(bench: BenchScene, stock, spp: int) -> tuple[np.ndarray, np.ndarray]:
     """(reference image, its own relMSE per pixel from its two independent halves), rendered by stock `path` and
     cached (bench_common.cached_reference)."""
     t0 = time.perf_counter()
-    image, noise, was_cached = cached_reference(bench.identity, lambda seed: render(stock, spp // 2, seed))
+    image, noise, was_cached = cached_reference(bench.identity(spp), lambda seed: render(stock, spp // 2, seed))
     print(f"{bench.name} reference: " + ("cached" if was_cached else
                                          f"stock path, {spp} spp in {time.perf_counter() - t0:.0f} s"))
     return image, noise
@@ -232,10 +244,16 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     render_adaptive(ours, sensor, 4, 0.05, 8, 0, wavelengths=wavelengths)
     render_guides(ours, guide_sensor, spec.render.guide_spp, 0)
 
-    def denoised(spp, seed):
-        rgb = lamps(spp, seed)
+    def denoised(spp, seed, factor=1):
+        if factor > 1:
+            rgb, _ = render_with_barrier_samples(ours, sensor, spp, factor, band_pixels, seed, wavelengths)
+        else:
+            rgb = lamps(spp, seed)
         albedo, normal = render_guides(ours, guide_sensor, spec.render.guide_spp, seed)
         return denoise(rgb.astype(np.float32), albedo, normal, spec.render.guide_spp).astype(np.float64)
+
+    factor = spec.render.barrier_spp_factor
+    band_pixels = barrier_pixels(b.masks["barrier"]) if factor > 1 and "barrier" in b.masks else None
 
     settings = SERIES[b.name]
     arms = {   # name: [(setting, fn(seed))]
@@ -245,8 +263,12 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
         "adaptive": [(t, lambda seed, t=t: render_adaptive(ours, sensor, 9, t, settings["adaptive_max_spp"], seed,
                                                             wavelengths=wavelengths).rgb) for t in settings["adaptive"]],
         "denoised": [(s, lambda seed, s=s: denoised(s, seed)) for s in settings["denoised"]],
+        # the recipe's default: denoised, with barrier_spp_factor x the samples where bands are seen
+        "bands": [(s, lambda seed, s=s: denoised(s, seed, factor)) for s in settings.get("bands", ())
+                  if band_pixels is not None],
         "clamp": [(s, lambda seed, s=s: render(clamped, s, seed)) for s in settings["clamp"]],
     }
+    arms = {name: series for name, series in arms.items() if series}
     ref_own = {region: float(ref_noise[m].mean()) for region, m in b.masks.items()}
     runs: dict[tuple[str, object], list[dict]] = {}
     firsts: dict[tuple[str, object], np.ndarray] = {}
@@ -255,7 +277,10 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
             for k, (setting, fn) in enumerate(series):
                 image, wall, cpu = timed(lambda: fn(1000 * repeat + 100 * (a + 1) + k))
                 errs = {region: max(rel_mse(image, ref, m) - ref_own[region], 1e-9) for region, m in b.masks.items()}
-                runs.setdefault((name, setting), []).append({"cpu": cpu, "wall": wall, "relmse": errs})
+                # mean brightness against the reference per region: what the denoiser took away (or added)
+                means = {region: float(image[m].mean() / max(ref[m].mean(), 1e-9)) for region, m in b.masks.items()}
+                runs.setdefault((name, setting), []).append({"cpu": cpu, "wall": wall, "relmse": errs,
+                                                             "mean": means})
                 if repeat == 0:
                     firsts[(name, setting)] = image
     figures = {"variant": mi.variant(), "resolution": [spec.cameras[0].width, spec.cameras[0].height],
@@ -268,12 +293,15 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
             rs = runs[(name, setting)]
             cpu = spread([r["cpu"] for r in rs])
             relmse = {region: spread([r["relmse"][region] for r in rs]) for region in b.masks}
+            means = {region: float(np.median([r["mean"][region] for r in rs])) for region in b.masks}
             table.append(f"{name:9s} {str(setting):>5s} {cpu['median']:7.2f} cpu-s ({cpu['min']:.2f}-{cpu['max']:.2f}) "
-                         + " ".join(f"{r} {e['median']:.4f}" for r, e in relmse.items()))
+                         + " ".join(f"{r} {e['median']:.4f}" for r, e in relmse.items())
+                         + " | mean vs reference " + " ".join(f"{r} {v:.3f}" for r, v in means.items()))
             figures[f"clean_{name}_{setting}"] = {
                 "seconds": cpu["median"], "spread": cpu["max"] - cpu["min"], "cpu_seconds": cpu,
                 "wall_seconds": spread([r["wall"] for r in rs]),
-                "relmse": {region: e["median"] for region, e in relmse.items()}, "relmse_spread": relmse}
+                "relmse": {region: e["median"] for region, e in relmse.items()}, "relmse_spread": relmse,
+                "mean_vs_reference": means}
         for target in TARGETS:
             per_repeat = [seconds_to([(runs[(name, s)][i]["cpu"], runs[(name, s)][i]["relmse"]["all"])
                                       for s, _ in series], target) for i in range(repeats)]
@@ -283,8 +311,13 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
             figures[key + "_extrapolated"] = any(extra for _, extra in per_repeat)
     for tag in ("0p01", "0p002"):
         figures[f"gains_{tag}"] = {stage: figures[f"seconds_to_relmse_{tag}_{slow}"]
-                                   / figures[f"seconds_to_relmse_{tag}_{fast}"] for stage, (slow, fast) in STAGES.items()}
+                                   / figures[f"seconds_to_relmse_{tag}_{fast}"] for stage, (slow, fast) in STAGES.items()
+                                   if slow in arms and fast in arms}
     figures["clean_speedup_vs_stock"] = figures["gains_0p002"]["clean"]
+    if "bands" in arms:
+        figures["clean_speedup_vs_stock_default"] = figures["gains_0p002"]["clean_default"]
+        figures["barrier_spp_factor"] = factor
+        figures["band_pixels_share"] = float(band_pixels.mean())
     if "barrier" in b.masks:
         figures["barrier_relmse_denoised"] = figures["clean_denoised_36"]["relmse"]["barrier"]
     clamp_image = firsts[("clamp", settings["clamp"][-1])]
@@ -309,22 +342,35 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     if previews is not None:
         write_previews(previews, b.name, {"reference": ref, **{f"{n}-{s}": firsts[(n, s)] for n, s in
                                                                 (("stock", settings["stock"][-1]), ("raw", 36),
-                                                                 ("lamps", 36), ("denoised", 16), ("denoised", 36))}},
+                                                                 ("lamps", 36), ("denoised", 16), ("denoised", 36),
+                                                                 *((("bands", 16),) if "bands" in arms else ()))}},
                        spec.render.exposure)
     return figures
+
+
+def choose_reference_spp(b: BenchScene, asked: int | None, default: int) -> int:
+    """The reference's spp: as asked, else the most converged one cached for this scene (`make bench-reference`
+    renders them), else `default` (rendered now)."""
+    if asked is not None:
+        return asked
+    return next((spp for spp in CONVERGED_SPPS if is_cached(b.identity(spp))), default)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--scene", choices=("barrier", "shelf", "both"), default="both")
     ap.add_argument("--barrier-size", type=int, default=256)
-    ap.add_argument("--barrier-reference-spp", type=int, default=4096,
-                    help="4096: its own relMSE must sit well below the 0.002 target (2048 spp: about 0.006)")
+    ap.add_argument("--barrier-reference-spp", type=int, default=None,
+                    help="default: the highest of 65536 ... 8192 cached, else 4096 (its own relMSE must sit well "
+                         "below the 0.002 target; 2048 spp: about 0.006)")
     ap.add_argument("--resolution", default="612x512", help="the shelf scene's")
-    ap.add_argument("--reference-spp", type=int, default=1024, help="the shelf scene's")
+    ap.add_argument("--reference-spp", type=int, default=None,
+                    help="the shelf scene's; default: the highest of 65536 ... 8192 cached, else 1024")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true",
                     help="barrier 128x128 (bench-quick's equal-noise reference), shelf 306x256 against 512 spp")
+    ap.add_argument("--reference-only", action="store_true",
+                    help="render (or find cached) the references and stop: `make bench-reference`")
     ap.add_argument("--previews", type=Path, default=None, help="write PNGs of the reference and arms here")
     ap.add_argument("--variant", default=None)
     args = ap.parse_args()
@@ -336,10 +382,15 @@ def main() -> None:
     for name in (("barrier", "shelf") if args.scene == "both" else (args.scene,)):
         began = begin()
         if name == "barrier":
-            b, spp = barrier_scene(args.barrier_size, args.barrier_reference_spp, catalog), args.barrier_reference_spp
+            b = barrier_scene(args.barrier_size, catalog)
+            spp = choose_reference_spp(b, args.barrier_reference_spp, 4096)
         else:
             width, height = (int(v) for v in args.resolution.split("x"))
-            b, spp = shelf_scene((width, height), args.reference_spp, catalog), args.reference_spp
+            b = shelf_scene((width, height), catalog)
+            spp = choose_reference_spp(b, args.reference_spp, 1024)
+        if args.reference_only:
+            reference(b, load_plain(stock_dict(b.plain, b.spec.render.max_depth)), spp)
+            continue
         figures = bench(b, spp, args.repeats, args.previews)
         record(b.section, figures, {
             "scene": b.describe, "resolution": figures["resolution"],

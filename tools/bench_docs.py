@@ -75,7 +75,7 @@ def equal_noise(sec: dict) -> list[str]:
     return lines
 
 
-CLEAN_ARMS = ("stock", "raw", "lamps", "adaptive", "denoised", "clamp")
+CLEAN_ARMS = ("stock", "raw", "lamps", "adaptive", "denoised", "bands", "clamp")
 
 
 def clean_section(title: str):
@@ -88,8 +88,9 @@ def clean(sec: dict, title: str) -> list[str]:
     own = f.get("reference_relmse", f.get("clean_reference_relmse", {}))
     lines = [f"## Clean images per CPU-second ({title})", "", provenance(sec), "", settings(sec["how"]), "",
              "Method (tools/bench_clean.py): stock `path` + independent, datagen raw, lamps (raw through datagen's "
-             "render loop, wavelengths drawn from the lamps), adaptive, denoised (lamps + guides + OIDN) and clamped "
-             "renders of one view, relMSE per region against a stock `path` reference (its own "
+             "render loop, wavelengths drawn from the lamps), adaptive, denoised (lamps + guides + OIDN), bands "
+             "(denoised with render.barrier_spp_factor x the samples where bands are seen, the shelf's default) and "
+             "clamped renders of one view, relMSE per region against a stock `path` reference (its own "
              "relMSE subtracted: " + ", ".join(f"{r} {v:.5f}" for r, v in own.items()) + "); CPU seconds to a "
              "target interpolated in log-log along each arm's series per repeat, * extrapolated.", "",
              "| arm | CPU s to relMSE 0.01 | CPU s to relMSE 0.002 |", "| --- | --- | --- |"]
@@ -100,26 +101,35 @@ def clean(sec: dict, title: str) -> list[str]:
             star = "*" if f.get(key + "_extrapolated") else ""
             cells.append("-" if key not in f else
                          f"{mr(f[key + '_spread'], '.1f')}{star}" if key + "_spread" in f else f"{f[key]:.1f}{star}")
-        lines.append(f"| {arm} | {cells[0]} | {cells[1]} |")
+        if cells != ["-", "-"]:
+            lines.append(f"| {arm} | {cells[0]} | {cells[1]} |")
     if "gains_0p002" in f:
         lines += ["", "| gain (ratio of median CPU s) | at relMSE 0.01 | at relMSE 0.002 |", "| --- | --- | --- |"]
         names = {"integrator": "integrator (stock / raw)", "wavelengths": "wavelengths from the lamps (raw / lamps)",
                  "adaptive": "adaptive (lamps / adaptive)", "denoise": "denoise (lamps / denoised)",
-                 "clean": "clean (stock / denoised)"}
+                 "clean": "clean (stock / denoised)", "bands": "barrier samples (denoised / bands)",
+                 "clean_default": "clean, the recipe's default (stock / bands)"}
         lines += [f"| {names.get(k, k)} | {f['gains_0p01'][k]:.2f}x | {f['gains_0p002'][k]:.2f}x |"
                   for k in f["gains_0p002"]]
     renders = [(k[len("clean_"):], v) for k, v in f.items()
                if k.startswith("clean_") and isinstance(v, dict) and "seconds" in v]
     regions = list(renders[0][1]["relmse"]) if renders else []
-    lines += ["", "| render | CPU s | " + " | ".join(f"relMSE {r}" for r in regions) + " |",
-              "| --- | --- | " + " | ".join("---" for _ in regions) + " |"]
+    means = "barrier" in regions and any("mean_vs_reference" in v for _, v in renders)
+    lines += ["", "| render | CPU s | " + " | ".join(f"relMSE {r}" for r in regions)
+              + (" | mean in barrier / reference's" if means else "") + " |",
+              "| --- | --- | " + " | ".join("---" for _ in regions) + (" | ---" if means else "") + " |"]
     for name, v in renders:
         seconds = mr(v["cpu_seconds"], ".2f") if "cpu_seconds" in v else f"{v['seconds']:.2f}"
-        lines.append(f"| {name} | {seconds} | " + " | ".join(f"{v['relmse'][r]:.4f}" for r in regions) + " |")
+        mean = f" | {v['mean_vs_reference']['barrier']:.3f}" if means and "mean_vs_reference" in v else (
+            " | -" if means else "")
+        lines.append(f"| {name} | {seconds} | " + " | ".join(f"{v['relmse'][r]:.4f}" for r in regions) + mean + " |")
     barrier = f.get("barrier_relmse_denoised")
     lines += ["", f"Speed-up of denoised over stock at relMSE 0.002 (`clean_speedup_vs_stock`): "
               f"{f['clean_speedup_vs_stock']:.2f}x"
               + ("" if barrier is None else f"; denoised relMSE inside the barrier at 36 spp: {barrier:.4f}")
+              + ("" if "clean_speedup_vs_stock_default" not in f else
+                 f"; with the recipe's barrier samples (x{f['barrier_spp_factor']} on "
+                 f"{100 * f['band_pixels_share']:.1f} % of the pixels): {f['clean_speedup_vs_stock_default']:.2f}x")
               + f"; clamp 8.0 darkens the image {100 * f['clamp_darkening']:.1f} %."]
     return lines
 

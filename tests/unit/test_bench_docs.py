@@ -53,3 +53,20 @@ def test_roulette_section_has_a_row_per_depth_and_scene():
     shelf, barrier = page.index("**shelf** (306x256)"), page.index("**barrier** (256x256)")
     assert shelf < page.index("| 3 | 4.00 (4.00-4.00) | 0.1000 | 0.3000 | 1.37x | 1.37x |") < barrier
     assert barrier < page.index("| 3 | 2.50 (2.50-2.50) | 0.1000 | 0.3000 | 0.90x | 0.90x |")
+
+
+def test_a_shelf_section_with_barrier_samples_shows_their_gain_and_the_brightness_behind_the_bands():
+    sec = _clean_section(1.0)
+    f = sec["figures"]
+    for tag in ("0p01", "0p002"):
+        f[f"seconds_to_relmse_{tag}_bands"] = 0.5
+        f[f"gains_{tag}"].update(bands=2.0, clean_default=40.0)
+    f.update(clean_speedup_vs_stock_default=40.0, barrier_spp_factor=4, band_pixels_share=0.115,
+             clean_bands_16={"seconds": 0.5, "relmse": {"all": 0.001, "barrier": 0.002},
+                             "mean_vs_reference": {"all": 0.999, "barrier": 0.981}})
+    f["clean_denoised_36"]["mean_vs_reference"] = {"all": 0.996, "barrier": 0.927}
+    page = generated({"clean": sec})
+    assert "| bands | 0.5 | 0.5 |" in page and "| barrier samples (denoised / bands) | 2.00x | 2.00x |" in page
+    assert "| bands_16 | 0.50 | 0.0010 | 0.0020 | 0.981 |" in page and "| denoised_36 | 1.00 | 0.0020 | 0.0030 | 0.927 |" in page
+    assert "(x4 on 11.5 % of the pixels): 40.00x" in page
+    assert "| lamps |" not in page      # an arm the section did not measure gets no row
