@@ -19,9 +19,9 @@ from datagen.spec.seeding import render_seed, sensor_seed, stream
 
 
 def _wavelengths(render) -> str:
-    """What the render will do: lamp-drawn wavelengths need datagen's render loop (denoised or adaptive images)
-    and a CIE film (render/wavelengths.py)."""
-    own_loop = render.denoise == "oidn" or render.target_error is not None
+    """What the render will do: lamp-drawn wavelengths need datagen's render loop (denoised, adaptive or
+    barrier-sampled images) and a CIE film (render/wavelengths.py)."""
+    own_loop = render.denoise == "oidn" or render.target_error is not None or render.barrier_spp_factor > 1
     return "lamps" if render.wavelengths == "lamps" and own_loop and render.camera_response == "cie" else "film"
 
 

@@ -123,9 +123,6 @@ class RenderCfg(Frozen):
             raise ValueError(f"max_spp ({self.max_spp}) is below spp ({self.spp}), the first pass")
         if self.barrier_spp_factor > 1 and self.target_error is not None:
             raise ValueError("barrier_spp_factor and target_error both choose where samples go: set one of them")
-        if self.barrier_spp_factor > 1 and self.denoise != "oidn":
-            raise ValueError("barrier_spp_factor renders through datagen's render loop, which the denoised (box-"
-                             "filtered) images use: set denoise: oidn, or barrier_spp_factor: 1")
         if self.clamp is not None and self.integrator == "path":
             raise ValueError("clamp is datagen_path's (stock path has none): use integrator auto or datagen_path")
         return self

@@ -28,7 +28,8 @@ def check_recipe():
     """scenes/shelf.yaml, small and undenoised (the raw path tracer on both sides), one bay, three bands."""
     data = yaml.safe_load((ROOT / "scenes" / "shelf.yaml").read_text())
     data["camera"].update(resolution=[96, 80], sensor_noise="none")   # the raw radiance: compositing, not noise
-    data["render"].update(spp=CHECK_SPP, denoise="none", tone="clip")   # PNG = sRGB(e x radiance): invertible
+    # PNG = sRGB(e x radiance): invertible; Mitsuba's own loop, the same spp everywhere, as the overlay renders
+    data["render"].update(spp=CHECK_SPP, denoise="none", tone="clip", barrier_spp_factor=1)
     data["shelf"]["bins"].update(bays=1, rows=1)
     data["shelf"]["bands"]["count"] = 3
     data["shelf"]["empty_probability"] = 0.0

@@ -78,7 +78,6 @@ def test_recipes_name_what_barrier_samples_cannot_go_with():
 
     render = tiny_recipe().render
     for bad, words in (({"barrier_spp_factor": 3, "target_error": 0.01}, "set one of them"),
-                       ({"barrier_spp_factor": 3, "denoise": "none"}, "denoise: oidn"),
                        ({"barrier_spp_factor": 0}, "greater than or equal to 1")):
         with pytest.raises(ValidationError, match=words):
             type(render).model_validate({**render.model_dump(), **bad})
