@@ -50,6 +50,11 @@ def cost(section: dict) -> str:
     return f" The benchmark took {t['wall'] / 60:.1f} min wall, {t['cpu'] / 60:.1f} CPU-min."
 
 
+def head(title: str, sec: dict) -> list[str]:
+    """A section's opening lines: its title, when and where it was measured, and its settings."""
+    return [title, "", provenance(sec), "", settings(sec["how"]), ""]
+
+
 def settings(how: dict) -> str:
     return "Settings: " + "; ".join(f"{k.replace('_', ' ')} {v}" for k, v in how.items() if k != "timing") + \
         (f". Timing: {how['timing']}." if "timing" in how else ".")
@@ -57,8 +62,7 @@ def settings(how: dict) -> str:
 
 def equal_noise(sec: dict) -> list[str]:
     f = sec["figures"]
-    lines = ["## Equal noise: integrator and sampler, separately and together", "", provenance(sec), "",
-             settings(sec["how"]), "",
+    lines = [*head("## Equal noise: integrator and sampler, separately and together", sec),
              "Method (tools/bench_integrator.py): four arms render the same scene; CPU seconds to relMSE 0.01 against "
              "a stock `path` reference, interpolated along each arm's spp series per repeat (the reference's own "
              f"relMSE, {f['reference_relmse']:.5f}, is subtracted). A gain is the ratio of two arms' times within one "
@@ -86,7 +90,7 @@ def clean_section(title: str):
 def clean(sec: dict, title: str) -> list[str]:
     f = sec["figures"]
     own = f.get("reference_relmse", f.get("clean_reference_relmse", {}))
-    lines = [f"## Clean images per CPU-second ({title})", "", provenance(sec), "", settings(sec["how"]), "",
+    lines = [*head(f"## Clean images per CPU-second ({title})", sec),
              "Method (tools/bench_clean.py): stock `path` + independent, datagen raw, lamps (raw through datagen's "
              "render loop, wavelengths drawn from the lamps), adaptive, denoised (lamps + guides + OIDN), bands "
              "(denoised with render.barrier_spp_factor x the samples where bands are seen, the shelf's default) and "
@@ -137,8 +141,7 @@ def clean(sec: dict, title: str) -> list[str]:
 def scene_cost(sec: dict) -> list[str]:
     f = sec["figures"]
     t = f["tote"]
-    lines = ["## Seconds per tote scene, per stage and per material family", "", provenance(sec), "",
-             settings(sec["how"]), "",
+    lines = [*head("## Seconds per tote scene, per stage and per material family", sec),
              "Method (tools/bench.py): the same scenes rendered in one process once per arm per round, arms "
              "interleaved; per-stage wall seconds from the pipeline's stage timer.", "",
              f"Per scene: {mr(t['wall_seconds_per_scene'], '.2f', ' s')} wall, "
@@ -181,7 +184,7 @@ def scale(sec: dict) -> list[str]:
         if f.get(key) is not None:
             rows.append((key.replace("_", " "), f"{f[key]:.3g}", how))
     res = sec["how"].get("resolution")
-    lines = ["## Scale: overhead, workers, kernel compile, memory", "", provenance(sec), "", settings(sec["how"]), "",
+    lines = [*head("## Scale: overhead, workers, kernel compile, memory", sec),
              f"The overhead shares depend on the render's size: these worker runs rendered {res[0]}x{res[1]} at "
              f"{sec['how'].get('spp')} spp (tote.yaml's own: 256x256 at 64 spp, where the path tracer's share is "
              "larger). Wall seconds on a shared machine: the other jobs' load is in them.", "",
@@ -195,8 +198,7 @@ def longrun(sec: dict) -> list[str]:
     f = sec["figures"]
     fmt = lambda v, d=2: "-" if v is None else f"{v:.{d}f}"  # noqa: E731
     check = ", ".join(f"{k.replace('_', ' ')}: {'yes' if v else 'NO'}" for k, v in f["check"].items())
-    lines = ["## Long run: memory, throughput and faults over many scenes", "", provenance(sec), "",
-             settings(sec["how"]), "",
+    lines = [*head("## Long run: memory, throughput and faults over many scenes", sec),
              f"Method (tools/bench_longrun.py, tools/longrun.py): {f['scenes']} scenes through the local pool of "
              f"{f['workers']} spawned workers, each replaced after {f['scenes_per_worker']} scenes; VmRSS of every "
              "worker and of the parent read from /proc every second; a worker's samples are fitted against the scenes "
@@ -230,8 +232,7 @@ def longrun(sec: dict) -> list[str]:
 def roulette(sec: dict) -> list[str]:
     """tools/measure_rr_depth.py: Russian roulette depth by efficiency, per scene."""
     f = sec["figures"]
-    lines = ["## Russian roulette depth: efficiency without a reference", "", provenance(sec), "",
-             settings(sec["how"]), "",
+    lines = [*head("## Russian roulette depth: efficiency without a reference", sec),
              "Roulette is unbiased, so a depth's error is its variance, from pairs of independent renders; "
              "efficiency = 1 / (relative variance x CPU seconds), against the first depth listed "
              "(shelf recipes: `render.rr_depth: 3`; the rest 8).", ""]
