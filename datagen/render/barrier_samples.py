@@ -36,9 +36,9 @@ def render_with_barrier_samples(scene, sensor, spp: int, factor: int, pixels: np
     """(H x W x 3 float32 linear radiance, H x W uint32 samples per pixel): the film at `spp`, and factor - 1
     more sets of `spp` in the `pixels` (H x W bool), each pixel the mean of all its samples.
 
-    The extra sets go in one launch, the pixel list repeated factor - 1 times: each launch retraces the
-    integrator (about a second of CPU here), and sets of `spp` keep the sampler's count as the recipe chose it
-    (multijitter rounds other counts up, 48 -> 49)."""
+    The extra sets go in one launch, the pixel list repeated factor - 1 times (a launch of a few pixels costs
+    0.16 CPU-s here, so passes would cost about the same), and sets of `spp` keep the sampler's count as the
+    recipe chose it (multijitter rounds other counts up, 48 -> 49)."""
     image = render_film(scene, sensor, spp, seed, wavelengths).astype(np.float64)
     height, width = image.shape[:2]
     taken = samples_taken(sensor, spp)

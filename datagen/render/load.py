@@ -95,12 +95,12 @@ def _render_sensor(spec: SceneSpec, scene, sensor_index: int,
     sensor = scene.sensors()[sensor_index]
     wavelengths = wavelength_density(spec, sensor)
     jit = not mi.variant().startswith("scalar")
-    if render.barrier_spp_factor > 1 and not jit:
+    if barrier_pixels is not None:      # given only when render.barrier_spp_factor > 1 (pipeline.py)
+        if jit:
+            return render_with_barrier_samples(scene, sensor, render.spp, render.barrier_spp_factor,
+                                               barrier_pixels, render.seed, wavelengths)
         warnings.warn(f"render.barrier_spp_factor needs a JIT variant: {mi.variant()} takes spp everywhere",
                       stacklevel=2)
-    if render.barrier_spp_factor > 1 and barrier_pixels is not None and jit:
-        return render_with_barrier_samples(scene, sensor, render.spp, render.barrier_spp_factor, barrier_pixels,
-                                           render.seed, wavelengths)
     if render.target_error is not None:
         done = render_adaptive(scene, sensor, render.spp, render.target_error, render.max_spp, render.seed,
                                wavelengths=wavelengths)
