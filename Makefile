@@ -40,9 +40,10 @@ test-fast: setup
 smoke: setup
 	$(BIN)/python -m pytest -q -m smoke
 
-# Every benchmark, then docs/benchmarks.md from bench/results.json. Measured on 2 idle cores (2026-12-18): 47.8 min
-# with its references rendered cold (12.7 min of it), about 32 min once they are cached (the shelf arms: 11.5).
-# The roulette-depth measurement (tools/measure_rr_depth.py) adds about 3 min.
+# Every benchmark, then docs/benchmarks.md from bench/results.json. Under 30 min on 2 idle cores once the references
+# are cached (2026-12-25: MEASURED_BENCH); rendered cold they add about 13 min, the shelf's converged one 47
+# (`make bench-reference`). Its two largest parts were cut to fit: the 2448x2048 peak-RSS render runs at 16 spp
+# (the same peak as 64 spp, a third of the time: tools/bench_scale.py) and the shelf's arms repeat twice.
 # References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of what they render (scene dict,
 # its files, datagen's BSDF plugins): changing the integrator, guides or denoiser keeps them. The shelf's is 1024 spp
 # unless `make bench-reference` has cached a converged one, which bench then uses.
@@ -50,7 +51,8 @@ bench: setup
 	PYTHONPATH=. $(BIN)/python tools/bench.py --resolution 96x96 --spp 16 --scenes 2
 	PYTHONPATH=. $(BIN)/python tools/bench_scale.py --resolution 128x128 --spp 16 --scenes 3
 	PYTHONPATH=. $(BIN)/python tools/bench_integrator.py --size 128 --reference-spp 2048 --max-spp 128
-	PYTHONPATH=. $(BIN)/python tools/bench_clean.py
+	PYTHONPATH=. $(BIN)/python tools/bench_clean.py --scene barrier
+	PYTHONPATH=. $(BIN)/python tools/bench_clean.py --scene shelf --repeats 2
 	PYTHONPATH=. $(BIN)/python tools/measure_rr_depth.py --depths 8,3 --repeats 3
 	PYTHONPATH=. $(BIN)/python tools/bench_longrun.py
 	PYTHONPATH=. $(BIN)/python tools/bench_docs.py

@@ -180,7 +180,7 @@ def scale(sec: dict) -> list[str]:
                      ("jit_fraction_first_scene_warm_cache", "same, a later fresh process on the warm cache"),
                      ("jit_fraction_later_scenes", "later scenes in one process"),
                      ("peak_rss_gb_768", "one worker, one scene at 768x768, 64 spp"),
-                     ("peak_rss_gb_2448x2048_64spp", "one worker, one scene at 2448x2048, 64 spp")):
+                     ("peak_rss_gb_2448x2048", "one worker, one scene at 2448x2048, 16 spp (64 spp peaks the same: launches are capped at 2^24 samples)")):
         if f.get(key) is not None:
             rows.append((key.replace("_", " "), f"{f[key]:.3g}", how))
     res = sec["how"].get("resolution")

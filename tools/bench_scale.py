@@ -54,7 +54,7 @@ from datagen.run.local import run_local
 from datagen.recipe.models import load_recipe
 backend.activate(None)
 w, h = (int(v) for v in sys.argv[2].split("x"))
-recipe = load_recipe(sys.argv[1]).with_overrides(spp=64, resolution=(w, h))
+recipe = load_recipe(sys.argv[1]).with_overrides(spp=int(sys.argv[4]), resolution=(w, h))
 run_local(recipe, load_catalog(), 0, [0], Path(sys.argv[3]), {}, progress=False)
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
@@ -219,10 +219,15 @@ def worker_runs(recipe, catalog, scenes: int, variant: str, rounds: int) -> dict
             "speedup_2_workers_vs_1_worker_2_threads_rounds": threaded}
 
 
-def peak_rss_gb(resolution: str) -> float:
-    """Peak RSS of one worker process rendering one tote scene at `resolution`, 64 spp."""
+def peak_rss_gb(resolution: str, spp: int) -> float:
+    """Peak RSS of one worker process rendering one tote scene at `resolution` and `spp`.
+
+    From 2^24 samples a render goes in launches of at most that many (render/loop.py, FLOATS_PER_LAUNCH), so a
+    larger spp adds launches, not memory: 2448x2048 at 16 spp peaked at 3.884 GB, at 64 spp at 3.882 GB, in 160 s
+    against 436 s. The bench renders it at 16 spp; 768x768 stays at 64 spp (9.4 M samples at 16 spp, under the
+    cap: 1.38 GB against 1.50 GB)."""
     with tempfile.TemporaryDirectory() as tmp:
-        done = subprocess.run([sys.executable, "-c", RSS_SCRIPT, str(RECIPE), resolution, tmp],
+        done = subprocess.run([sys.executable, "-c", RSS_SCRIPT, str(RECIPE), resolution, tmp, str(spp)],
                               capture_output=True, text=True, check=True)
     return int(done.stdout.split()[-1]) / 2**20
 
@@ -252,9 +257,9 @@ def main() -> None:
                **({} if args.no_jit else cold_jit_figures()),
                **worker_runs(recipe, catalog, args.scenes, chosen.variant, args.rounds),
                **one_process_overhead(recipe, catalog, 4),
-               "peak_rss_gb_768": peak_rss_gb("768x768") if not args.no_large else None}
+               "peak_rss_gb_768": peak_rss_gb("768x768", 64) if not args.no_large else None}
     if not args.no_large:
-        results["peak_rss_gb_2448x2048_64spp"] = peak_rss_gb("2448x2048")
+        results["peak_rss_gb_2448x2048"] = peak_rss_gb("2448x2048", 16)   # as much memory as 64 spp
     print(f"scale figures, tote.yaml at {recipe.camera.resolution[0]}x{recipe.camera.resolution[1]}, "
           f"{recipe.render.spp} spp ({chosen.variant}):")
     for key, value in results.items():
