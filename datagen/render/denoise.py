@@ -18,9 +18,11 @@ from datagen.render.scene_dict import batch_sensor_dict, batchable, sensor_dict
 from datagen.spec.models import SceneSpec
 
 QUALITY = "high"
-# guides at this many samples per pixel or more go to OIDN as noise-free (cleanAux: it does not prefilter them);
-# below it they are prefiltered. On the bench's barrier scene clean guides at 36 spp lower the denoised relMSE by
-# 1-10 % against the same guides prefiltered; at 16 spp taking them as clean raises it by 15-35 % (guides.py)
+# guides at this many samples per pixel or more go to OIDN as noise-free (cleanAux); below it as noisy (OIDN then
+# uses weights trained on noisy guides; it does not filter them first). On the bench's barrier scene clean guides at
+# 36 spp lower the denoised relMSE by 1-10 % against the same guides taken as noisy; at 16 spp taking them as clean
+# raises it by 15-35 % (guides.py). Prefiltering them with OIDN's own filter first buys nothing on the shelf view
+# for 2.9x the filter's time (tools/measure_denoise.py, docs/rendering.md)
 CLEAN_GUIDE_SPP = 36
 PAD = 16         # pixels mirrored out at each border before denoising
 
@@ -44,7 +46,7 @@ def guides(spec: SceneSpec, scene) -> list[tuple[np.ndarray, np.ndarray]]:
 
 def denoise(color: np.ndarray, albedo: np.ndarray, normal: np.ndarray, guide_spp: int) -> np.ndarray:
     """OIDN's ray-tracing filter on linear HDR colour with albedo and normal guides rendered at `guide_spp`
-    (prefiltered by OIDN below CLEAN_GUIDE_SPP, taken as noise-free from it on).
+    (taken as noisy below CLEAN_GUIDE_SPP, as noise-free from it on).
 
     The images are mirrored out by PAD pixels first and cut back after: at the image's own border OIDN lacks
     context (a flat floor at 16 spp: outermost rows 2-3 % off, single pixels 12 %)."""
