@@ -41,7 +41,7 @@ smoke: setup
 	$(BIN)/python -m pytest -q -m smoke
 
 # Every benchmark, then docs/benchmarks.md from bench/results.json. Under 30 min on 2 idle cores once the references
-# are cached (2026-12-25: MEASURED_BENCH); rendered cold they add about 13 min, the shelf's converged one 47
+# are cached (2026-12-25: 23.9 min, one run on the idle machine); rendered cold they add about 13 min, the shelf's converged one 47
 # (`make bench-reference`). Its two largest parts were cut to fit: the 2448x2048 peak-RSS render runs at 16 spp
 # (the same peak as 64 spp, a third of the time: tools/bench_scale.py) and the shelf's arms repeat twice.
 # References are stock Mitsuba `path`, cached in .cache/bench-references/ by a hash of what they render (scene dict,
