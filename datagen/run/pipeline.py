@@ -86,13 +86,15 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         rendered = render_views(loaded, barrier_pixels=extra)
         images = rendered.images
         spp = rendered.spp or [None] * len(images)
+        # the paired renders leave the bands out, so they take spp alone where the bands were (the extra samples
+        # there bought rgb_nobarrier 8 % less error for 26 % more time: tools/measure_paired_samples.py);
         # no ignored barrier (no hard plastic) in this scene: the paired render is the one already made
         if loaded.nobarrier is not None:
-            paired = render_views(loaded, loaded.nobarrier, extra).images
+            paired = render_views(loaded, loaded.nobarrier).images
         else:
             paired = [rgb.copy() if spec.render.paired or spec.barriers else None for rgb in images]
         if loaded.bare is not None:
-            bare = render_views(loaded, loaded.bare, extra).images
+            bare = render_views(loaded, loaded.bare).images
         else:
             bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
     noisy = [{} for _ in spec.cameras]

@@ -85,6 +85,30 @@ def test_without_bands_depth_is_unchanged_and_mask_is_empty(shelf_sample, catalo
         assert diff[mask].mean() > 3 * diff[~mask].mean()
 
 
+
+def test_the_paired_render_takes_plain_spp_where_the_bands_were(shelf_sample, catalog):
+    """render.barrier_spp_factor follows the bands, which rgb_nobarrier leaves out: the paired render is the same
+    bytes as a plain render of the scene without bands, while rgb took the extra pass there (raw images: no
+    denoiser, no camera noise)."""
+    from datagen.render.load import load, render_views
+    from datagen.spec.models import SceneSpec
+
+    spec, _ = shelf_sample
+    assert spec.render.barrier_spp_factor == 4
+    raw = spec.model_copy(update={"camera_noise": None,
+                                  "render": spec.render.model_copy(update={"denoise": "none"})})
+    sample = render_spec(raw, catalog)
+    loaded = load(SceneSpec.from_json(raw.to_json()), catalog)
+    plain = render_views(loaded, loaded.nobarrier).images
+    banded = render_views(loaded).images
+    for view, nobarrier, rgb in zip(sample.views, plain, banded):
+        assert np.array_equal(view.rgb_nobarrier, nobarrier)
+        bands = view.gt.barrier_mask.astype(bool)
+        assert (view.spp[bands] == 16).all()
+        # rgb differs from a plain render where the extra pass landed and nowhere else
+        changed = np.abs(view.rgb - rgb).max(-1) > 0
+        assert changed[bands].mean() > 0.9 and not changed[view.spp == 4].any()
+
 def test_disparity_maps_left_pixels_onto_right_pixels_of_the_same_depth(shelf_sample):
     spec, sample = shelf_sample
     left, right = sample.views
