@@ -1,8 +1,8 @@
 """Does the paired render (rgb_nobarrier) need render.barrier_spp_factor's extra samples where the bands were?
 
 The bench's shelf view (tools/bench_clean.py: scenes/shelf.yaml, seed 2026, scene 0, left view) without its
-bands, as the pipeline renders rgb_nobarrier, denoised: 16 spp everywhere, 16 spp with 4x on the band pixels
-(rgb's pixels: barrier_mask and its border), and 25 spp everywhere (about the second's time), against a stock
+bands, denoised: 16 spp everywhere, 16 spp with 4x on the band pixels (rgb's pixels, barrier_mask and its border:
+what the pipeline gives rgb_nobarrier), and 25 spp everywhere (about the second's time), against a stock
 `path` reference of the same scene without bands (cached, bench_common), less its own noise. relMSE over all
 pixels, inside barrier_mask ("band") and outside it; CPU seconds of the process per render (colour, guides, OIDN),
 medians over interleaved repeats on new seeds.

@@ -9,9 +9,8 @@ than samples spent everywhere (docs/rendering.md, Samples behind the bands).
 Unbiased: which pixels get the extra pass depends only on the scene's geometry (a ray cast per pixel centre,
 groundtruth.py), never on the samples, and a pixel's value is the plain mean of all its samples. The border
 keeps the denoiser's neighbourhood of a band's edge as clean as the band. The paired renders (without the
-bands, without packaging) take `spp` everywhere: without the bands those pixels converge as fast as the rest
-(the bench's shelf view at 306x256 without its bands, denoised at 16 spp: relMSE 0.0094 where the bands were,
-0.0049 elsewhere; with the extra pass there 0.0058, for 26 % more time; tools/measure_paired_samples.py).
+bands, without packaging) take the same pixels and counts, so outside the bands a pair's samples are the same
+(spp alone would have saved them 26 % of their time for 8 % more error: tools/measure_paired_samples.py).
 """
 from __future__ import annotations
 

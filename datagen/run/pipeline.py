@@ -86,15 +86,16 @@ def render_spec(spec: SceneSpec, catalog: Catalog, timer: Timer | None = None) -
         rendered = render_views(loaded, barrier_pixels=extra)
         images = rendered.images
         spp = rendered.spp or [None] * len(images)
-        # the paired renders leave the bands out, so they take spp alone where the bands were (the extra samples
-        # there bought rgb_nobarrier 8 % less error for 26 % more time: tools/measure_paired_samples.py);
-        # no ignored barrier (no hard plastic) in this scene: the paired render is the one already made
+        # the paired renders take rgb's pixels and counts: outside the bands a pair must agree (datagen verify);
+        # at spp alone there, a 160x128 4 spp pair differed by 2.3 levels (median) outside them
+        # (docs/rendering.md, Samples behind the bands). No ignored barrier (no hard plastic) in this scene: the
+        # paired render is the one already made
         if loaded.nobarrier is not None:
-            paired = render_views(loaded, loaded.nobarrier).images
+            paired = render_views(loaded, loaded.nobarrier, extra).images
         else:
             paired = [rgb.copy() if spec.render.paired or spec.barriers else None for rgb in images]
         if loaded.bare is not None:
-            bare = render_views(loaded, loaded.bare).images
+            bare = render_views(loaded, loaded.bare, extra).images
         else:
             bare = [p.copy() if spec.render.packaging_mask else None for p in paired]
     noisy = [{} for _ in spec.cameras]

@@ -86,10 +86,11 @@ def test_without_bands_depth_is_unchanged_and_mask_is_empty(shelf_sample, catalo
 
 
 
-def test_the_paired_render_takes_plain_spp_where_the_bands_were(shelf_sample, catalog):
-    """render.barrier_spp_factor follows the bands, which rgb_nobarrier leaves out: the paired render is the same
-    bytes as a plain render of the scene without bands, while rgb took the extra pass there (raw images: no
-    denoiser, no camera noise)."""
+def test_the_paired_render_takes_the_band_samples_of_rgb(shelf_sample, catalog):
+    """rgb_nobarrier takes rgb's extra pass in the same pixels, so outside the bands the pair's samples are the same
+    (datagen verify holds pairs to that): it is the same bytes as the scene without bands rendered with rgb's band
+    pixels, and not a plain render's there (raw images: no denoiser, no camera noise)."""
+    from datagen.render.barrier_samples import barrier_pixels
     from datagen.render.load import load, render_views
     from datagen.spec.models import SceneSpec
 
@@ -99,15 +100,16 @@ def test_the_paired_render_takes_plain_spp_where_the_bands_were(shelf_sample, ca
                                   "render": spec.render.model_copy(update={"denoise": "none"})})
     sample = render_spec(raw, catalog)
     loaded = load(SceneSpec.from_json(raw.to_json()), catalog)
+    extra = [barrier_pixels(view.gt.barrier_mask) for view in sample.views]
+    paired = render_views(loaded, loaded.nobarrier, extra).images
     plain = render_views(loaded, loaded.nobarrier).images
-    banded = render_views(loaded).images
-    for view, nobarrier, rgb in zip(sample.views, plain, banded):
-        assert np.array_equal(view.rgb_nobarrier, nobarrier)
-        bands = view.gt.barrier_mask.astype(bool)
-        assert (view.spp[bands] == 16).all()
-        # rgb differs from a plain render where the extra pass landed and nowhere else
-        changed = np.abs(view.rgb - rgb).max(-1) > 0
-        assert changed[bands].mean() > 0.9 and not changed[view.spp == 4].any()
+    for view, expected, uniform, chosen in zip(sample.views, paired, plain, extra):
+        assert np.array_equal(view.rgb_nobarrier, expected)
+        assert (view.spp[chosen] == 16).all() and (view.spp[~chosen] == 4).all()
+        # the extra pass landed in the chosen pixels and nowhere else
+        changed = np.abs(view.rgb_nobarrier - uniform).max(-1) > 0
+        assert changed[chosen].mean() > 0.9 and not changed[~chosen].any()
+
 
 def test_disparity_maps_left_pixels_onto_right_pixels_of_the_same_depth(shelf_sample):
     spec, sample = shelf_sample
