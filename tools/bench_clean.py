@@ -198,6 +198,19 @@ def barrier_scene(size: int, catalog) -> BenchScene:
                       lambda spp: reference_identity(plain, spec.render.max_depth, spec.render.rr_depth, spp))
 
 
+def view_setup(spec, plain: dict):
+    """(scene, its sensor 0, the lamps' wavelength density or None, the guide pass's hdrfilm sensor) of a bench
+    view, as the pipeline renders it denoised."""
+    import mitsuba as mi
+
+    scene = load_plain(plain)
+    sensor = scene.sensors()[0]
+    lamps = spec.model_copy(update={"render": spec.render.model_copy(update={"wavelengths": "lamps"})})
+    guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
+        update={"camera_response": "cie"}))))
+    return scene, sensor, wavelength_density(lamps, sensor), guide_sensor
+
+
 def reference(bench: BenchScene, stock, spp: int) -> tuple[np.ndarray, np.ndarray]:
     """(reference image, its own relMSE per pixel from its two independent halves), rendered by stock `path` and
     cached (bench_common.cached_reference)."""
@@ -227,13 +240,8 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     spec = b.spec
     stock = load_plain(stock_dict(b.plain, spec.render.max_depth))
     ref, ref_noise = reference(b, stock, reference_spp)
-    ours = load_plain(b.plain)
+    ours, sensor, wavelengths, guide_sensor = view_setup(spec, b.plain)
     clamped = load_plain(with_clamp(b.plain, spec, CLAMP))
-    guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
-        update={"camera_response": "cie"}))))
-    sensor = ours.sensors()[0]
-    wavelengths = wavelength_density(spec.model_copy(update={"render": spec.render.model_copy(
-        update={"wavelengths": "lamps"})}), sensor)
     print(f"{b.name}: wavelengths " + ("from its lamps" if wavelengths is not None else "from the film (no lamp "
                                         "with a spectrum)"))
 

@@ -19,16 +19,13 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_clean import (barrier_pixels, load_plain, reference, render_with_barrier_samples,  # noqa: E402
-                         shelf_scene, stock_dict)
+                         shelf_scene, stock_dict, view_setup)
 from bench_common import rel_mse, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.render import backend  # noqa: E402
 from datagen.render.denoise import PAD  # noqa: E402
 from datagen.render.guides import render_guides  # noqa: E402
-from datagen.render.load import wavelength_density  # noqa: E402
-from datagen.render.objects import to_objects  # noqa: E402
-from datagen.render.scene_dict import sensor_dict  # noqa: E402
 
 GUIDE_SPPS = (36, 16, 8, 4)
 # (guide spp, how OIDN takes them)
@@ -65,19 +62,12 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=2)
     args = ap.parse_args()
     backend.activate(None)
-    import mitsuba as mi
-
     width, height = (int(v) for v in args.resolution.split("x"))
     b = shelf_scene((width, height), load_catalog())
     spec = b.spec
     ref, ref_noise = reference(b, load_plain(stock_dict(b.plain, spec.render.max_depth)), args.reference_spp)
     own = {region: float(ref_noise[m].mean()) for region, m in b.masks.items()}
-    scene = load_plain(b.plain)
-    sensor = scene.sensors()[0]
-    lamps = spec.model_copy(update={"render": spec.render.model_copy(update={"wavelengths": "lamps"})})
-    wavelengths = wavelength_density(lamps, sensor)
-    guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
-        update={"camera_response": "cie"}))))
+    scene, sensor, wavelengths, guide_sensor = view_setup(spec, b.plain)
     bands = barrier_pixels(b.masks["barrier"])
     band = b.masks["barrier"]
     factor = spec.render.barrier_spp_factor

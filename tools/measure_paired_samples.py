@@ -19,17 +19,15 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_clean import (barrier_pixels, load_plain, render, render_with_barrier_samples, shelf_scene,  # noqa: E402
-                         stock_dict)
+                         stock_dict, view_setup)
 from bench_common import cached_reference, rel_mse, scene_digest, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.render import backend  # noqa: E402
 from datagen.render.denoise import denoise  # noqa: E402
 from datagen.render.guides import render_guides  # noqa: E402
-from datagen.render.load import wavelength_density  # noqa: E402
 from datagen.render.loop import render_film  # noqa: E402
-from datagen.render.objects import to_objects  # noqa: E402
-from datagen.render.scene_dict import sensor_dict, without_barriers  # noqa: E402
+from datagen.render.scene_dict import without_barriers  # noqa: E402
 
 ARMS = ("16", "16x4", "25")
 
@@ -55,12 +53,7 @@ def main() -> None:
     regions = {"all": np.ones_like(band), "band": band, "outside": ~band}
     own = {r: float(ref_noise[m].mean()) for r, m in regions.items()}
     print("reference's own relMSE " + " ".join(f"{r} {v:.4f}" for r, v in own.items()))
-    scene = load_plain(plain)
-    sensor = scene.sensors()[0]
-    lamps = spec.model_copy(update={"render": spec.render.model_copy(update={"wavelengths": "lamps"})})
-    wavelengths = wavelength_density(lamps, sensor)
-    guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
-        update={"camera_response": "cie"}))))
+    scene, sensor, wavelengths, guide_sensor = view_setup(spec, plain)
     extra = barrier_pixels(band)
     print(f"band pixels {band.mean():.3f} of the image, {extra.mean():.3f} with the border")
 

@@ -105,8 +105,8 @@ def _render_sensor(spec: SceneSpec, scene, sensor_index: int,
         done = render_adaptive(scene, sensor, render.spp, render.target_error, render.max_spp, render.seed,
                                wavelengths=wavelengths)
         return done.rgb, done.spp
-    # a barrier-sampled scene's paired renders (spp everywhere) go through the same loop as its rgb: each sample
-    # in its own pixel, wavelengths drawn alike (layouts/scene.py chose them for that loop)
+    # a barrier-sampled scene whose views show no band (no pixels given) stays in datagen's loop too: layouts/
+    # scene.py chose its wavelengths (the lamps') for that loop, and Mitsuba's cannot draw them
     if jit and (render.denoise == "oidn" or render.barrier_spp_factor > 1):
         return render_film(scene, sensor, render.spp, render.seed, wavelengths), None
     image = mi.render(scene, sensor=sensor_index, spp=render.spp, seed=render.seed)
