@@ -25,3 +25,16 @@ def render_recipes() -> list[Path]:
 
     return [p for p in sorted((ROOT / "scenes").glob("*.yaml"))
             if "recipe" not in (yaml.safe_load(p.read_text()) or {})]
+
+
+def top_down_sensor(film: dict, sampler: str = "multijitter", fov: float = 50) -> dict:
+    """A Mitsuba perspective sensor 4 m above the origin looking down -z: the render tests' floor scenes."""
+    import mitsuba as mi
+
+    return {"type": "perspective", "fov": fov, "sampler": {"type": sampler}, "film": film,
+            "to_world": mi.ScalarTransform4f().look_at([0, 0, 4], [0, 0, 0], [0, 1, 0])}
+
+
+def box_hdrfilm(width: int, height: int) -> dict:
+    """An RGB film with a box filter: each pixel holds only its own samples."""
+    return {"type": "hdrfilm", "width": width, "height": height, "pixel_format": "rgb", "rfilter": {"type": "box"}}

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from helpers import box_hdrfilm, top_down_sensor
+
 WIDTH, HEIGHT = 48, 32
 
 
@@ -25,8 +27,7 @@ def _scene(film: dict, integrator: dict | None = None, caustic: bool = True):
     light = {"radius": 0.12, "value": 700} if caustic else {"radius": 0.4, "value": 60}
     return mi.load_dict({
         "type": "scene", "integrator": integrator or {"type": "path", "max_depth": 8},
-        "sensor": {"type": "perspective", "fov": 50, "film": film, "sampler": {"type": "multijitter"},
-                   "to_world": mi.ScalarTransform4f().look_at([0, 0, 4], [0, 0, 0], [0, 1, 0])},
+        "sensor": top_down_sensor(film),
         "env": {"type": "constant", "radiance": {"type": "rgb", "value": [0.4, 0.4, 0.4]}},
         "light": {"type": "sphere", "center": [-1.2, 0, 2.5], "radius": light["radius"],
                   "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [light["value"]] * 3}}},
@@ -39,7 +40,7 @@ def _scene(film: dict, integrator: dict | None = None, caustic: bool = True):
 
 
 def _hdrfilm():
-    return {"type": "hdrfilm", "width": WIDTH, "height": HEIGHT, "pixel_format": "rgb", "rfilter": {"type": "box"}}
+    return box_hdrfilm(WIDTH, HEIGHT)
 
 
 def _specfilm():

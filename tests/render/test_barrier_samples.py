@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from datagen.render.barrier_samples import barrier_pixels
+from helpers import box_hdrfilm, top_down_sensor
 
 WIDTH, HEIGHT = 40, 24
 
@@ -36,10 +37,7 @@ def _scene():
 
     return mi.load_dict({
         "type": "scene", "integrator": {"type": "path", "max_depth": 6},
-        "sensor": {"type": "perspective", "fov": 50, "sampler": {"type": "multijitter"},
-                   "film": {"type": "hdrfilm", "width": WIDTH, "height": HEIGHT, "pixel_format": "rgb",
-                            "rfilter": {"type": "box"}},
-                   "to_world": mi.ScalarTransform4f().look_at([0, 0, 4], [0, 0, 0], [0, 1, 0])},
+        "sensor": top_down_sensor(box_hdrfilm(WIDTH, HEIGHT)),
         "env": {"type": "constant", "radiance": {"type": "rgb", "value": [0.4, 0.4, 0.4]}},
         "light": {"type": "sphere", "center": [-1.2, 0, 2.5], "radius": 0.4,
                   "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [60, 60, 60]}}},
