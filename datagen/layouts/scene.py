@@ -111,6 +111,7 @@ def sample_scene(recipe: Recipe, catalog: Catalog, dataset_seed: int, index: int
                           max_spp=_max_spp(recipe.render), barrier_spp_factor=recipe.render.barrier_spp_factor,
                           clamp=recipe.render.clamp,
                           wavelengths=_wavelengths(recipe.render),
+                          light_selection=recipe.render.light_selection,
                           tone=ToneSpec(**recipe.render.tone.model_dump()),
                           denoiser_version=_denoiser_version() if recipe.render.denoise == "oidn" else None),
         floor=floor, objects=tuple(objects), barriers=tuple(barriers), containers=tuple(containers),

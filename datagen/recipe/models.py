@@ -106,6 +106,10 @@ class RenderCfg(Frozen):
                              "density (unbiased; fluorescent lines stop making colour noise and fireflies), where "
                              "datagen's render loop renders: denoised (box-filtered) or adaptive images with the cie "
                              "camera response; film: Mitsuba's own density everywhere")
+    light_selection: Literal["visible", "uniform"] = Field(
+        "visible", description="visible: shadow rays go to each lamp in proportion to the light it casts on what the "
+                               "cameras see, an environment's share divided by 8, each at least a quarter of the "
+                               "uniform share (unbiased; render/light_selection.py); uniform: Mitsuba's one in N")
 
     @field_validator("camera_response")
     @classmethod

@@ -9,6 +9,7 @@ import numpy as np
 from datagen.assets import Catalog
 from datagen.render.adaptive import render_adaptive
 from datagen.render.barrier_samples import render_with_barrier_samples
+from datagen.render.light_selection import select_visible_lights
 from datagen.render.loop import render_film
 from datagen.render.objects import to_objects
 from datagen.render.scene_dict import Label, build_scene_dict, without_barriers
@@ -49,7 +50,23 @@ def load(spec: SceneSpec, catalog: Catalog) -> LoadedScene:
         loaded.nobarrier = scene(without_barriers(scene_dict, spec, only_ignored=True))
     if spec.render.packaging_mask and any(not b.ignored for b in spec.barriers):
         loaded.bare = scene(without_barriers(scene_dict, spec))
+    select_lights(spec, [s for s in (loaded.scene, loaded.nobarrier, loaded.bare) if s is not None],
+                  loaded.truth_scene)
     return loaded
+
+
+def select_lights(spec: SceneSpec, scenes: list, truth_scene) -> None:
+    """render.light_selection: visible sets every scene's emitter weights from `truth_scene` seen through the
+    spec's views (render/light_selection.py); a scalar variant keeps Mitsuba's uniform choice and says so."""
+    import mitsuba as mi
+
+    if spec.render.light_selection != "visible":
+        return
+    if mi.variant().startswith("scalar"):
+        warnings.warn(f"render.light_selection: visible needs a JIT variant: {mi.variant()} picks lights uniformly",
+                      stacklevel=2)
+        return
+    select_visible_lights(scenes, truth_scene, truth_scene.sensors()[:len(spec.cameras)], spec.render.seed)
 
 
 def render_rgb(loaded: LoadedScene, view_index: int, scene=None) -> np.ndarray:

@@ -239,6 +239,8 @@ class RenderSpec(Spec):
     clamp: float | None = None          # biased firefly clamp of indirect contributions; None: off
     wavelengths: str = "film"           # lamps: drawn from the lamps' spectra where datagen's render loop renders
                                         # (render/wavelengths.py); film: Mitsuba's own density
+    light_selection: str = "uniform"    # visible: emitter sampling weights from the light each casts on what the
+                                        # cameras see (render/light_selection.py); uniform: Mitsuba's default
 
 
 class ActiveStereoSpec(Spec):

@@ -111,6 +111,27 @@ def test_the_paired_render_takes_the_band_samples_of_rgb(shelf_sample, catalog):
         assert changed[chosen].mean() > 0.9 and not changed[~chosen].any()
 
 
+def test_the_paired_scenes_send_shadow_rays_to_the_same_lamps(shelf_sample, catalog):
+    """render.light_selection: visible (the recipe's default) weights the shelf's panels by the light they cast on
+    what the cameras see, and rgb_nobarrier's scene takes the same weights (its samples stay rgb's outside the
+    bands); `uniform` leaves Mitsuba's one in N."""
+    import mitsuba as mi
+
+    from datagen.render.load import load
+
+    spec, _ = shelf_sample
+    if mi.variant().startswith("scalar"):
+        pytest.skip("light selection needs a JIT variant")
+    assert spec.render.light_selection == "visible"
+    loaded = load(spec, catalog)
+    weights = [np.array([e.sampling_weight() for e in s.emitters()]) for s in (loaded.scene, loaded.nobarrier)]
+    assert len(weights[0]) == 1 + len(spec.lights.panels)          # the environment and the ceiling panels
+    assert np.array_equal(weights[0], weights[1])
+    assert weights[0].max() > 2 * weights[0].min()
+    uniform = spec.model_copy(update={"render": spec.render.model_copy(update={"light_selection": "uniform"})})
+    assert {e.sampling_weight() for e in load(uniform, catalog).scene.emitters()} == {1.0}
+
+
 def test_disparity_maps_left_pixels_onto_right_pixels_of_the_same_depth(shelf_sample):
     spec, sample = shelf_sample
     left, right = sample.views

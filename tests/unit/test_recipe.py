@@ -42,7 +42,7 @@ def broken(**sections):
      "has no variant 'brass'; variants: conductor, glossy_plastic"),
     ({"render__spp_count": 3}, "render.spp_count",
      "unknown key; expected one of: auto_exposure, barrier_spp_factor, camera_response, clamp, denoise, depth_back, exposure, guide_spp, "
-     "integrator, keep_noisy, linear_exr, max_depth, max_spp, rr_depth, sampler, spp, target_error"),
+     "integrator, keep_noisy, light_selection, linear_exr, max_depth, max_spp, rr_depth, sampler, spp, target_error"),
     ({"render__camera_response": "webcam"}, "render.camera_response", "expected one of cie, industrial_rgb"),
     ({"lighting__sphere__spectrum": "sodium"}, "lighting.sphere.spectrum", "unknown spectrum 'sodium'"),
     ({"lighting__sphere__temperature_k": 500}, "lighting.sphere.temperature_k", ">= 1000"),
