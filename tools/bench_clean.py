@@ -62,10 +62,10 @@ from datagen.render.barrier_samples import barrier_pixels, render_with_barrier_s
 from datagen.render.denoise import denoise  # noqa: E402
 from datagen.render.groundtruth import cast, intersect  # noqa: E402
 from datagen.render.guides import render_guides  # noqa: E402
-from datagen.render.load import load, wavelength_density  # noqa: E402
+from datagen.render.load import load, select_lights, wavelength_density  # noqa: E402
 from datagen.render.loop import render_film  # noqa: E402
 from datagen.render.objects import to_objects  # noqa: E402
-from datagen.render.scene_dict import build_scene_dict, integrator_dict, sensor_dict  # noqa: E402
+from datagen.render.scene_dict import build_scene_dict, integrator_dict, sensor_dict, without_barriers  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = (0.01, 0.002)
@@ -204,6 +204,10 @@ def view_setup(spec, plain: dict):
     import mitsuba as mi
 
     scene = load_plain(plain)
+    # the lamps' weights as load() sets them: from the scene less its bands, through the bench's view
+    truth = (load_plain(without_barriers(plain, spec, only_ignored=True)) if any(b.ignored for b in spec.barriers)
+             else scene)
+    select_lights(spec.model_copy(update={"cameras": spec.cameras[:1]}), [scene], truth)
     sensor = scene.sensors()[0]
     lamps = spec.model_copy(update={"render": spec.render.model_copy(update={"wavelengths": "lamps"})})
     guide_sensor = mi.load_dict(to_objects(sensor_dict(spec.cameras[0], spec.render.model_copy(
