@@ -85,7 +85,7 @@ dataset: setup
 
 # The headline dataset: $(SHELF_SCENES) shelf scenes behind elastic bands (stereo, with and without bands, crops)
 # into $(SHELF_OUT), then contact sheets, at 612x512 and 16 spp (the recipe's barrier_spp_factor: 64 where bands
-# are seen), denoised: 59 s a scene here, relMSE 0.0049 against an 8192 spp reference (docs/rendering.md, Samples
+# are seen), denoised: 41-66 s a scene here (AVX-512 / AVX2 machines), relMSE 0.0049 against an 8192 spp reference (docs/rendering.md, Samples
 # behind the bands). The paper's images:
 # make shelf-dataset SHELF_RESOLUTION=2448x2048 SHELF_SPP=64 (the recipe's own settings).
 shelf-dataset: setup
