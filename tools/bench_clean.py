@@ -215,6 +215,19 @@ def view_setup(spec, plain: dict):
     return scene, sensor, wavelength_density(lamps, sensor), guide_sensor
 
 
+def denoised_view(setup: tuple, spp: int, seed: int, guide_spp: int, factor: int = 1,
+                  band_pixels: np.ndarray | None = None) -> np.ndarray:
+    """A view_setup view as the pipeline renders it denoised: the colour at `spp` (`factor` x that on
+    `band_pixels` where given), the guides at `guide_spp`, then OIDN; float64."""
+    scene, sensor, wavelengths, guide_sensor = setup
+    if factor > 1 and band_pixels is not None:
+        rgb, _ = render_with_barrier_samples(scene, sensor, spp, factor, band_pixels, seed, wavelengths)
+    else:
+        rgb = render_film(scene, sensor, spp, seed, wavelengths)
+    albedo, normal = render_guides(scene, guide_sensor, guide_spp, seed)
+    return denoise(np.asarray(rgb, dtype=np.float32), albedo, normal, guide_spp).astype(np.float64)
+
+
 def reference(bench: BenchScene, stock, spp: int) -> tuple[np.ndarray, np.ndarray]:
     """(reference image, its own relMSE per pixel from its two independent halves), rendered by stock `path` and
     cached (bench_common.cached_reference)."""
@@ -244,7 +257,8 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     spec = b.spec
     stock = load_plain(stock_dict(b.plain, spec.render.max_depth))
     ref, ref_noise = reference(b, stock, reference_spp)
-    ours, sensor, wavelengths, guide_sensor = view_setup(spec, b.plain)
+    setup = view_setup(spec, b.plain)
+    ours, sensor, wavelengths, guide_sensor = setup
     clamped = load_plain(with_clamp(b.plain, spec, CLAMP))
     print(f"{b.name}: wavelengths " + ("from its lamps" if wavelengths is not None else "from the film (no lamp "
                                         "with a spectrum)"))
@@ -257,12 +271,7 @@ def bench(b: BenchScene, reference_spp: int, repeats: int, previews: Path | None
     render_guides(ours, guide_sensor, spec.render.guide_spp, 0)
 
     def denoised(spp, seed, factor=1):
-        if factor > 1:
-            rgb, _ = render_with_barrier_samples(ours, sensor, spp, factor, band_pixels, seed, wavelengths)
-        else:
-            rgb = lamps(spp, seed)
-        albedo, normal = render_guides(ours, guide_sensor, spec.render.guide_spp, seed)
-        return denoise(rgb.astype(np.float32), albedo, normal, spec.render.guide_spp).astype(np.float64)
+        return denoised_view(setup, spp, seed, spec.render.guide_spp, factor, band_pixels)
 
     factor = spec.render.barrier_spp_factor
     band_pixels = barrier_pixels(b.masks["barrier"]) if factor > 1 and "barrier" in b.masks else None

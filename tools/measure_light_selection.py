@@ -16,14 +16,13 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_clean import CONVERGED_SPPS, barrier_pixels, barrier_scene, shelf_scene, view_setup  # noqa: E402
+from bench_clean import (CONVERGED_SPPS, barrier_pixels, barrier_scene, denoised_view, shelf_scene,  # noqa: E402
+                         view_setup)
 from bench_common import EPS, cache_file, cached_reference, rel_mse, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.render import backend  # noqa: E402
 from datagen.render.barrier_samples import render_with_barrier_samples  # noqa: E402
-from datagen.render.denoise import denoise  # noqa: E402
-from datagen.render.guides import render_guides  # noqa: E402
 from datagen.render.loop import render_film  # noqa: E402
 
 ARMS = ("uniform", "visible")
@@ -63,10 +62,7 @@ def main() -> None:
         return render_with_barrier_samples(scene, sensor, SPP, factor, extra, seed, wavelengths)[0].astype(np.float64)
 
     def denoised(arm: str, seed: int) -> np.ndarray:
-        scene, _, _, guide_sensor = setups[arm]
-        rgb = raw(arm, seed)
-        albedo, normal = render_guides(scene, guide_sensor, b.spec.render.guide_spp, seed)
-        return denoise(rgb.astype(np.float32), albedo, normal, b.spec.render.guide_spp).astype(np.float64)
+        return denoised_view(setups[arm], SPP, seed, b.spec.render.guide_spp, factor, extra)
 
     for arm in ARMS:
         denoised(arm, 0)                     # compile before timing

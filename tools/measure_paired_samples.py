@@ -18,15 +18,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_clean import (barrier_pixels, load_plain, render, render_with_barrier_samples, shelf_scene,  # noqa: E402
-                         stock_dict, view_setup)
+from bench_clean import (barrier_pixels, denoised_view, load_plain, render, shelf_scene, stock_dict,  # noqa: E402
+                         view_setup)
 from bench_common import cached_reference, rel_mse, scene_digest, timed  # noqa: E402
 
 from datagen.assets import load_catalog  # noqa: E402
 from datagen.render import backend  # noqa: E402
-from datagen.render.denoise import denoise  # noqa: E402
-from datagen.render.guides import render_guides  # noqa: E402
-from datagen.render.loop import render_film  # noqa: E402
 from datagen.render.scene_dict import without_barriers  # noqa: E402
 
 ARMS = ("16", "16x4", "25")
@@ -53,17 +50,14 @@ def main() -> None:
     regions = {"all": np.ones_like(band), "band": band, "outside": ~band}
     own = {r: float(ref_noise[m].mean()) for r, m in regions.items()}
     print("reference's own relMSE " + " ".join(f"{r} {v:.4f}" for r, v in own.items()))
-    scene, sensor, wavelengths, guide_sensor = view_setup(spec, plain)
+    setup = view_setup(spec, plain)
     extra = barrier_pixels(band)
     print(f"band pixels {band.mean():.3f} of the image, {extra.mean():.3f} with the border")
 
     def denoised(arm: str, seed: int) -> np.ndarray:
         if arm == "16x4":
-            rgb, _ = render_with_barrier_samples(scene, sensor, 16, 4, extra, seed, wavelengths)
-        else:
-            rgb = render_film(scene, sensor, int(arm), seed, wavelengths)
-        albedo, normal = render_guides(scene, guide_sensor, spec.render.guide_spp, seed)
-        return denoise(rgb, albedo, normal, spec.render.guide_spp).astype(np.float64)
+            return denoised_view(setup, 16, seed, spec.render.guide_spp, 4, extra)
+        return denoised_view(setup, int(arm), seed, spec.render.guide_spp)
 
     for arm in ARMS:
         denoised(arm, 0)                    # compile first
